@@ -5,6 +5,8 @@ add_library(formsim_mujoco
   scene_xml.cpp
   mj_model.cpp
   quadrotor_team.cpp
+  worker_pool.cpp
   dynamic_plant.cpp
 )
-target_link_libraries(formsim_mujoco PUBLIC formsim_sim formsim_flight mujoco::mujoco yaml-cpp)
+target_link_libraries(formsim_mujoco PUBLIC formsim_sim formsim_flight mujoco::mujoco yaml-cpp
+  Threads::Threads)
