@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "formsim/mujoco/frames.hpp"
+
 namespace formsim {
 namespace {
 
@@ -22,13 +24,18 @@ std::string TimeText(double t_s) {
 
 }  // namespace
 
-QuadrotorTeam::QuadrotorTeam(const Airframe& airframe, const SceneOptions& options)
-    : airframe_(airframe) {
+QuadrotorTeam::QuadrotorTeam(const Airframe& airframe, const SceneOptions& options,
+                             int first_vehicle_index)
+    : airframe_(airframe), first_vehicle_index_(first_vehicle_index) {
   if (options.vehicle_kind != VehicleBodyKind::kFree) {
     throw std::invalid_argument("QuadrotorTeam needs free-body vehicles");
   }
-  xml_ = BuildSceneXml(airframe, options);
-  model_ = CompileMjcf(xml_);
+  if (first_vehicle_index < 0) {
+    throw std::invalid_argument("first_vehicle_index: must be >= 0, got " +
+                                std::to_string(first_vehicle_index));
+  }
+  xml_ = std::make_shared<const std::string>(BuildSceneXml(airframe, options));
+  model_ = CompileMjcf(*xml_);
   data_ = MakeMjData(*model_);
   const mjModel& m = *model_;
   const int n = static_cast<int>(options.initial_positions_ne_m.rows());
@@ -55,6 +62,39 @@ QuadrotorTeam::QuadrotorTeam(const Airframe& airframe, const SceneOptions& optio
         vehicle_of_body[static_cast<size_t>(m.geom_bodyid[g])];
   }
   ground_geom_ = RequireId(m, mjOBJ_GEOM, kGroundGeomName);
+  Settle();
+}
+
+QuadrotorTeam::QuadrotorTeam(const QuadrotorTeam& prototype,
+                             const TeamMatrix& initial_positions_ne_m, int first_vehicle_index)
+    : airframe_(prototype.airframe_),
+      first_vehicle_index_(first_vehicle_index),
+      xml_(prototype.xml_),
+      model_(prototype.model_),
+      data_(MakeMjData(*model_)),
+      vehicles_(prototype.vehicles_),
+      vehicle_of_geom_(prototype.vehicle_of_geom_),
+      ground_geom_(prototype.ground_geom_) {
+  if (initial_positions_ne_m.rows() != vehicle_count() || initial_positions_ne_m.cols() != 2 ||
+      !initial_positions_ne_m.allFinite()) {
+    throw std::invalid_argument("initial_positions_ne_m: expected " +
+                                std::to_string(vehicle_count()) + " finite rows of 2");
+  }
+  if (first_vehicle_index < 0) {
+    throw std::invalid_argument("first_vehicle_index: must be >= 0, got " +
+                                std::to_string(first_vehicle_index));
+  }
+  // mj_makeData started from qpos0: keep each vehicle's altitude and attitude, move it in x, y.
+  for (int i = 0; i < vehicle_count(); ++i) {
+    const Eigen::Vector3d p_W = EnuFromNe(initial_positions_ne_m.row(i).transpose(), 0.0);
+    mjtNum* q = data_->qpos + vehicles_[static_cast<size_t>(i)].qpos;
+    q[0] = p_W.x();
+    q[1] = p_W.y();
+  }
+  Settle();
+}
+
+void QuadrotorTeam::Settle() {
   mj_forward(model_.get(), data_.get());
   for (int w = 0; w < mjNWARNING; ++w)
     warnings_at_start_[static_cast<size_t>(w)] = data_->warning[w].number;
@@ -120,8 +160,11 @@ std::optional<PlantFault> QuadrotorTeam::CheckHealth(const std::vector<bool>& ai
     bool finite = true;
     for (int a = 0; a < 7; ++a) finite = finite && std::isfinite(data_->qpos[v.qpos + a]);
     for (int a = 0; a < 6; ++a) finite = finite && std::isfinite(data_->qvel[v.qvel + a]);
-    const std::string who = "vehicle " + std::to_string(i + 1);
-    if (!finite) return PlantFault{who + ": non-finite state at t = " + TimeText(t) + " s", i};
+    const int team_index = first_vehicle_index_ + i;
+    const std::string who = "vehicle " + std::to_string(team_index + 1);
+    if (!finite) {
+      return PlantFault{who + ": non-finite state at t = " + TimeText(t) + " s", team_index};
+    }
     // R_WB(2, 2) = 1 - 2 (x^2 + y^2) / |q|^2, the cosine of the tilt, straight from the quaternion.
     const mjtNum* q = data_->qpos + v.qpos + 3;
     const double cos_tilt = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]) /
@@ -129,7 +172,8 @@ std::optional<PlantFault> QuadrotorTeam::CheckHealth(const std::vector<bool>& ai
     if (cos_tilt < 0.0) {
       const double tilt_deg = std::acos(std::max(-1.0, cos_tilt)) * 180.0 / M_PI;
       return PlantFault{
-          who + " flipped (tilt " + TimeText(tilt_deg) + " deg) at t = " + TimeText(t) + " s", i};
+          who + " flipped (tilt " + TimeText(tilt_deg) + " deg) at t = " + TimeText(t) + " s",
+          team_index};
     }
   }
   for (int c = 0; c < data_->ncon; ++c) {
@@ -140,9 +184,10 @@ std::optional<PlantFault> QuadrotorTeam::CheckHealth(const std::vector<bool>& ai
     if (other < 0) continue;
     const int i = vehicle_of_geom_[static_cast<size_t>(other)];
     if (i >= 0 && airborne[static_cast<size_t>(i)]) {
-      return PlantFault{"vehicle " + std::to_string(i + 1) +
+      const int team_index = first_vehicle_index_ + i;
+      return PlantFault{"vehicle " + std::to_string(team_index + 1) +
                             " hit the ground after take-off at t = " + TimeText(t) + " s",
-                        i};
+                        team_index};
     }
   }
   return std::nullopt;

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,7 +18,10 @@
 
 namespace formsim {
 
-/// Owns mjModel (immutable after compilation) and mjData (the state) of one team.
+/// Holds mjModel (immutable after compilation, possibly shared with other teams of the same
+/// model) and owns mjData (the state) of one team, or of one shard of a large team. Vehicle
+/// indices i of the accessors count the vehicles of this model (0 .. vehicle_count() - 1); faults
+/// name and index the large team's vehicle first_vehicle_index() + i.
 ///
 /// Step(): the quadratic drag of the airframe (airframe.hpp) is written to xfrc_applied,
 ///   F_W = -CDl v_W |v_W| (per world axis),  M_W = R_WB (-CDr w_B |w_B|) (per body axis),
@@ -25,13 +29,25 @@ namespace formsim {
 /// commands set with SetRotorCommands() hold until changed.
 class QuadrotorTeam {
  public:
+  /// Compiles the scene of @p options.
+  /// @param first_vehicle_index the large team's index (0-based) of this model's vehicle 0.
   /// @throws std::invalid_argument for bad options or a mocap scene; std::runtime_error if MuJoCo
   ///         rejects the model.
-  QuadrotorTeam(const Airframe& airframe, const SceneOptions& options);
+  QuadrotorTeam(const Airframe& airframe, const SceneOptions& options, int first_vehicle_index = 0);
+
+  /// A team of @p prototype's model (shared, not compiled again) whose vehicle i starts at
+  /// initial_positions_ne_m.row(i) instead, at the model's initial altitude and attitude, at rest.
+  /// A free body's pose is its joint's qpos alone (MuJoCo ignores the body's position in the
+  /// model), so this team moves as one compiled at these positions would.
+  /// @throws std::invalid_argument unless there is one finite row per vehicle of the prototype.
+  QuadrotorTeam(const QuadrotorTeam& prototype, const TeamMatrix& initial_positions_ne_m,
+                int first_vehicle_index);
 
   int vehicle_count() const { return static_cast<int>(vehicles_.size()); }
+  /// The large team's index (0-based) of this model's vehicle 0.
+  int first_vehicle_index() const { return first_vehicle_index_; }
   const Airframe& airframe() const { return airframe_; }
-  const std::string& xml() const { return xml_; }
+  const std::string& xml() const { return *xml_; }
   const mjModel& model() const { return *model_; }
   mjData& data() { return *data_; }
   const mjData& data() const { return *data_; }
@@ -58,7 +74,7 @@ class QuadrotorTeam {
 
   /// Checks the state after a step: a vehicle upside down (tilt > 90 deg), non-finite state, a
   /// vehicle with airborne[i] touching the ground, or a new MuJoCo warning. Returns the first
-  /// problem found.
+  /// problem found; its vehicle (index and number in the message) is first_vehicle_index() + i.
   std::optional<PlantFault> CheckHealth(const std::vector<bool>& airborne) const;
 
  private:
@@ -69,9 +85,13 @@ class QuadrotorTeam {
     std::array<int, 4> actuators{};
   };
 
+  /// Runs mj_forward and records the warning counters (the baseline of CheckHealth()).
+  void Settle();
+
   Airframe airframe_;
-  std::string xml_;
-  MjModelPtr model_;
+  int first_vehicle_index_ = 0;
+  std::shared_ptr<const std::string> xml_;
+  std::shared_ptr<const mjModel> model_;
   MjDataPtr data_;
   std::vector<Vehicle> vehicles_;
   std::vector<int> vehicle_of_geom_;  ///< -1 for geoms of no vehicle
