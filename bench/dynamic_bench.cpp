@@ -35,9 +35,9 @@ std::unique_ptr<DynamicPlant> FlyingTeam(const std::string& inner_loop) {
 // (a) mj_step alone on the same compiled model and state (rotor commands held, drag not applied).
 void BM_BareMjStep(benchmark::State& state) {
   const auto plant = FlyingTeam("tuned");
-  const mjModel& m = plant->team().model();
+  const mjModel& m = plant->shard(0).model();
   MjDataPtr d = MakeMjData(m);
-  mj_copyData(d.get(), &m, &plant->team().data());
+  mj_copyData(d.get(), &m, &plant->shard(0).data());
   long steps = 0;
   for (auto _ : state) {
     mj_step(&m, d.get());

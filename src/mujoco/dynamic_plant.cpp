@@ -28,61 +28,134 @@ SceneOptions SceneOptionsOf(const DynamicPlantConfig& c, const TeamMatrix& p0_ne
 
 DynamicPlant::DynamicPlant(const DynamicPlantConfig& config,
                            const TeamMatrix& initial_positions_ne_m)
-    : config_(config), team_(config.airframe, SceneOptionsOf(config, initial_positions_ne_m)) {
+    : config_(config), vehicle_count_(static_cast<int>(initial_positions_ne_m.rows())) {
   if (!(std::isfinite(config.takeoff_altitude_m) && config.takeoff_altitude_m > 0.0)) {
     throw std::invalid_argument("dynamic.takeoff_altitude_m: must be a finite number > 0");
   }
-  const int n = team_.vehicle_count();
-  loops_.reserve(static_cast<size_t>(n));
-  airborne_.assign(static_cast<size_t>(n), false);
-  const bool start_airborne = config.initial_altitude_m.has_value();
-  const double hover_thrust_n = config.airframe.mass_kg * team_.gravity_mps2() / 4.0;
-  for (int i = 0; i < n; ++i) {
-    loops_.emplace_back(config.airframe, config.inner_loop, team_.gravity_mps2());
-    loops_.back().Reset(team_.state(i).p_W_m.z(), start_airborne);
-    airborne_[static_cast<size_t>(i)] = start_airborne;
-    if (start_airborne) team_.SetRotorThrusts(i, Eigen::Vector4d::Constant(hover_thrust_n));
+  if (config.vehicles_per_shard < 1) {
+    throw std::invalid_argument("vehicles_per_shard: must be >= 1, got " +
+                                std::to_string(config.vehicles_per_shard));
   }
+  if (config.threads < 0) {
+    throw std::invalid_argument("threads: must be >= 0, got " + std::to_string(config.threads));
+  }
+  CheckDynamicTeamSize(vehicle_count_, config.vehicle_collisions);
+  const int n = vehicle_count_;
+  const bool one_model = config.vehicle_collisions || n <= config.vehicles_per_shard;
+  vehicles_per_shard_ = one_model ? std::max(n, 1) : config.vehicles_per_shard;
+  const int shard_count = one_model ? 1 : (n + vehicles_per_shard_ - 1) / vehicles_per_shard_;
+  const bool start_airborne = config.initial_altitude_m.has_value();
+  shards_.reserve(static_cast<size_t>(shard_count));
+  for (int k = 0; k < shard_count; ++k) {
+    const int first = k * vehicles_per_shard_;
+    const int count = one_model ? n : std::min(vehicles_per_shard_, n - first);
+    const TeamMatrix p0_ne = initial_positions_ne_m.middleRows(first, count);
+    // Shards of the same size share shard 0's compiled model (compiling one costs milliseconds and
+    // a temporary mjData); only a smaller last shard is compiled on its own.
+    if (k > 0 && count == shards_.front()->team.vehicle_count()) {
+      shards_.push_back(std::make_unique<Shard>(shards_.front()->team, p0_ne, first));
+    } else {
+      shards_.push_back(
+          std::make_unique<Shard>(config.airframe, SceneOptionsOf(config, p0_ne), first));
+    }
+    Shard& shard = *shards_.back();
+    QuadrotorTeam& team = shard.team;
+    const double hover_thrust_n = config.airframe.mass_kg * team.gravity_mps2() / 4.0;
+    shard.loops.reserve(static_cast<size_t>(count));
+    shard.airborne.assign(static_cast<size_t>(count), start_airborne);
+    for (int j = 0; j < count; ++j) {
+      shard.loops.emplace_back(config.airframe, config.inner_loop, team.gravity_mps2());
+      shard.loops.back().Reset(team.state(j).p_W_m.z(), start_airborne);
+      if (start_airborne) team.SetRotorThrusts(j, Eigen::Vector4d::Constant(hover_thrust_n));
+    }
+  }
+  const int threads = std::min(ResolveThreadCount(config.threads), shard_count);
+  if (threads > 1) pool_ = std::make_unique<WorkerPool>(threads);
   p_ne_m_.resize(n, 2);
   UpdatePositions();
 }
 
+const InnerLoop& DynamicPlant::inner_loop(int i) const {
+  const Shard& shard = *shards_[static_cast<size_t>(i / vehicles_per_shard_)];
+  return shard.loops[static_cast<size_t>(i % vehicles_per_shard_)];
+}
+
+VehicleState DynamicPlant::vehicle_state(int i) const {
+  return shards_[static_cast<size_t>(i / vehicles_per_shard_)]->team.state(i % vehicles_per_shard_);
+}
+
 void DynamicPlant::UpdatePositions() {
   for (int i = 0; i < vehicle_count(); ++i)
-    p_ne_m_.row(i) = NeFromEnu(team_.state(i).p_W_m).transpose();
+    p_ne_m_.row(i) = NeFromEnu(vehicle_state(i).p_W_m).transpose();
 }
 
 TeamMatrix DynamicPlant::velocities_ne_mps() const {
   TeamMatrix v(vehicle_count(), 2);
   for (int i = 0; i < vehicle_count(); ++i)
-    v.row(i) = NeFromEnu(team_.state(i).v_W_mps).transpose();
+    v.row(i) = NeFromEnu(vehicle_state(i).v_W_mps).transpose();
   return v;
+}
+
+void DynamicPlant::StepShard(Shard& shard, const TeamMatrix& v_ref_ne_mps, long substeps) const {
+  QuadrotorTeam& team = shard.team;
+  const int first = team.first_vehicle_index();
+  InnerLoopSetpoint setpoint;
+  setpoint.altitude_m = config_.takeoff_altitude_m;
+  for (long k = 0; k < substeps; ++k) {
+    for (int j = 0; j < team.vehicle_count(); ++j) {
+      const VehicleState state = team.state(j);
+      setpoint.v_ref_W_xy_mps = XyFromNe(v_ref_ne_mps.row(first + j).transpose());
+      InnerLoop& loop = shard.loops[static_cast<size_t>(j)];
+      const InnerLoopOutput out = loop.Update(state, setpoint);
+      shard.airborne[static_cast<size_t>(j)] = loop.airborne();
+      team.SetRotorCommands(j, out.rotor_thrusts_n);
+      team.ApplyDrag(j, state);
+    }
+    team.StepPhysics();
+    if ((shard.fault = team.CheckHealth(shard.airborne))) {
+      shard.fault_substep = k;
+      return;
+    }
+  }
 }
 
 std::optional<PlantFault> DynamicPlant::Step(const TeamMatrix& v_ref_ne_mps, double dt_s) {
   if (fault_) return fault_;
-  const double h = team_.timestep_s();
+  const double h = shards_.front()->team.timestep_s();
   const long substeps = std::lround(dt_s / h);
   if (substeps < 1 || std::abs(static_cast<double>(substeps) * h - dt_s) > 1e-9 * dt_s) {
     throw std::invalid_argument("dt_s (" + std::to_string(dt_s) +
                                 " s) must be a whole multiple of the physics timestep (" +
                                 std::to_string(h) + " s)");
   }
-  const int n = vehicle_count();
-  InnerLoopSetpoint setpoint;
-  setpoint.altitude_m = config_.takeoff_altitude_m;
-  for (long k = 0; k < substeps; ++k) {
-    for (int i = 0; i < n; ++i) {
-      const VehicleState state = team_.state(i);
-      setpoint.v_ref_W_xy_mps = XyFromNe(v_ref_ne_mps.row(i).transpose());
-      InnerLoop& loop = loops_[static_cast<size_t>(i)];
-      const InnerLoopOutput out = loop.Update(state, setpoint);
-      airborne_[static_cast<size_t>(i)] = loop.airborne();
-      team_.SetRotorCommands(i, out.rotor_thrusts_n);
-      team_.ApplyDrag(i, state);
+  if (v_ref_ne_mps.rows() != vehicle_count() || v_ref_ne_mps.cols() != 2) {
+    throw std::invalid_argument("v_ref_ne_mps: expected " + std::to_string(vehicle_count()) +
+                                " x 2, got " + std::to_string(v_ref_ne_mps.rows()) + " x " +
+                                std::to_string(v_ref_ne_mps.cols()));
+  }
+  // Each call touches its own shard only and reads v_ref and config_, which nothing writes.
+  auto step_shard = [&](int k) {
+    StepShard(*shards_[static_cast<size_t>(k)], v_ref_ne_mps, substeps);
+  };
+  if (pool_) {
+    pool_->ParallelFor(shard_count(), step_shard);
+  } else {
+    for (int k = 0; k < shard_count(); ++k) step_shard(k);
+  }
+  const Shard* first_fault = nullptr;
+  for (const auto& shard : shards_) {
+    if (shard->fault && (!first_fault || shard->fault_substep < first_fault->fault_substep)) {
+      first_fault = shard.get();
     }
-    team_.StepPhysics();
-    if ((fault_ = team_.CheckHealth(airborne_))) break;
+  }
+  if (first_fault) {
+    fault_ = first_fault->fault;
+    if (shard_count() > 1 && !fault_->vehicle) {  // a MuJoCo warning: say which model
+      const QuadrotorTeam& team = first_fault->team;
+      fault_->message += " (in the model of vehicles " +
+                         std::to_string(team.first_vehicle_index() + 1) + " to " +
+                         std::to_string(team.first_vehicle_index() + team.vehicle_count()) + ")";
+    }
   }
   UpdatePositions();
   return fault_;
@@ -91,7 +164,7 @@ std::optional<PlantFault> DynamicPlant::Step(const TeamMatrix& v_ref_ne_mps, dou
 std::optional<std::vector<VehiclePose>> DynamicPlant::poses_W() const {
   std::vector<VehiclePose> poses(static_cast<size_t>(vehicle_count()));
   for (int i = 0; i < vehicle_count(); ++i) {
-    const VehicleState s = team_.state(i);
+    const VehicleState s = vehicle_state(i);
     poses[static_cast<size_t>(i)].p_W = s.p_W_m;
     poses[static_cast<size_t>(i)].q_WB = Eigen::Quaterniond(s.R_WB);
   }
@@ -117,7 +190,7 @@ std::vector<std::string> DynamicPlant::ExtraColumnNames() const {
 
 void DynamicPlant::AppendExtraColumns(std::vector<double>& row) const {
   for (int i = 0; i < vehicle_count(); ++i) {
-    const VehicleState s = team_.state(i);
+    const VehicleState s = vehicle_state(i);
     const Vector2d v_ne = NeFromEnu(s.v_W_mps);
     const Eigen::Vector2d rp = RollPitchDeg(s.R_WB);
     row.push_back(s.p_W_m.z());
@@ -179,13 +252,20 @@ SceneOptions SceneOptionsFor(const Scenario& scenario, const DynamicPlantConfig&
   return SceneOptionsOf(config, scenario.initial_positions_ne_m());
 }
 
-std::unique_ptr<Plant> MakeDynamicPlant(const Scenario& scenario, const std::string& models_dir) {
-  if (scenario.vehicles.size() > static_cast<size_t>(kMaxDynamicVehicles)) {
+void CheckDynamicTeamSize(int vehicle_count, bool vehicle_collisions) {
+  if (vehicle_collisions && vehicle_count > kMaxDynamicVehiclesWithCollisions) {
     throw std::invalid_argument(
-        "the dynamic plant flies at most " + std::to_string(kMaxDynamicVehicles) +
-        " vehicles (MuJoCo 2.2 allocates dense constraint matrices that grow with the square of "
-        "the team), the scenario has " + std::to_string(scenario.vehicles.size()));
+        "dynamic.vehicle_collisions: with collisions between vehicles the dynamic plant flies at "
+        "most " + std::to_string(kMaxDynamicVehiclesWithCollisions) +
+        " vehicles (one MuJoCo model, whose dense constraint matrices grow with the square of the "
+        "team); the team has " + std::to_string(vehicle_count) +
+        "; without collisions any number flies");
   }
+}
+
+std::unique_ptr<Plant> MakeDynamicPlant(const Scenario& scenario, const std::string& models_dir) {
+  CheckDynamicTeamSize(static_cast<int>(scenario.vehicles.size()),
+                       scenario.dynamic.vehicle_collisions);
   return std::make_unique<DynamicPlant>(DynamicPlantConfigFor(scenario, models_dir),
                                         scenario.initial_positions_ne_m());
 }

@@ -146,7 +146,8 @@ std::string BuildSceneXml(const Airframe& airframe, const SceneOptions& o) {
   // Contacts: a resting hull touches the plane at up to 4 points (arms and discs sit above it);
   // leave as much again for vehicle-vehicle contacts. Each contact (condim 3, pyramidal cone)
   // takes 4 constraint rows. MuJoCo 2.2 allocates dense njmax x njmax matrices in mjData, so the
-  // sizes must stay proportionate: DynamicPlant limits the team size accordingly.
+  // sizes must stay proportionate: DynamicPlant splits a large team into models of a few vehicles
+  // each, and limits the team size when vehicles collide with each other.
   const int nconmax = 20 + 8 * n;
 
   std::ostringstream x;

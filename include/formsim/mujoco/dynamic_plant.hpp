@@ -16,10 +16,22 @@
 #include "formsim/flight/inner_loop.hpp"
 #include "formsim/mujoco/quadrotor_team.hpp"
 #include "formsim/mujoco/scene_xml.hpp"
+#include "formsim/mujoco/worker_pool.hpp"
 #include "formsim/sim/plant.hpp"
 #include "formsim/sim/scenario.hpp"
 
 namespace formsim {
+
+/// Largest team that flies as one MuJoCo model with dynamic.vehicle_collisions, where every
+/// vehicle may touch every other: mjData's dense njmax x njmax matrices take about 8 (32 N)^2
+/// bytes, some 330 MB at this size.
+inline constexpr int kMaxDynamicVehiclesWithCollisions = 200;
+
+/// Vehicles per MuJoCo model when a team without vehicle collisions is split into shards
+/// (DynamicPlant). Chosen by measurement (bench/dynamic_bench, BM_ShardSize): MuJoCo 2.2's cost per
+/// vehicle grows with the model (dense njmax-sized buffers and actuator arrays), while each model
+/// has a fixed cost of its own.
+inline constexpr int kDefaultVehiclesPerShard = 4;
 
 /// Everything a DynamicPlant is built from (a Scenario's `dynamic:` section resolved against the
 /// model files: see DynamicPlantConfigFor()).
@@ -34,6 +46,12 @@ struct DynamicPlantConfig {
   std::optional<double> initial_altitude_m;
   std::vector<Eigen::Vector3d> palette;  ///< vehicle colours (palette.hpp); empty: grey
   SceneFraming framing;
+  /// Without vehicle_collisions, a team of more vehicles is split into shards of this many (the
+  /// last one smaller), each its own MuJoCo model with its own ground plane. >= 1.
+  int vehicles_per_shard = kDefaultVehiclesPerShard;
+  /// Threads that step the shards (the caller included); 0: std::thread::hardware_concurrency().
+  /// The trajectories are the same, bit for bit, for every count. >= 0.
+  int threads = 0;
 };
 
 /// The team in closed loop with its inner loops. One Step(v_ref, dt) runs dt / physics_timestep_s
@@ -42,14 +60,26 @@ struct DynamicPlantConfig {
 ///
 /// Faults (returned by Step(), and again by every later Step()): a vehicle upside down (tilt over
 /// 90 deg), touching the ground after its take-off, non-finite state, or any MuJoCo warning.
+///
+/// Shards. Without vehicle collisions a vehicle interacts with the ground only, so a team of more
+/// than vehicles_per_shard vehicles is split: vehicles s k .. s (k + 1) - 1 (s = vehicles_per_shard,
+/// 0-based) form shard k, a QuadrotorTeam of their own (all of one size share one compiled model).
+/// Memory and time then grow linearly with the team, where one model would grow with its square. Shards step
+/// independently, on `threads` threads, each over the whole dt, so the result does not depend on
+/// the thread count. It differs from one model of the whole team only where vehicles touch the
+/// ground (MuJoCo solves all contacts of a model together, and its solver's iterations depend on
+/// all of them); in the air the two agree exactly. A fault names the team's vehicle number; if
+/// several shards fault within one Step(), the earliest physics step wins (the lowest shard on a
+/// tie), and the other shards may have run on to the end of dt.
 class DynamicPlant final : public Plant {
  public:
-  /// @throws std::invalid_argument for invalid parameters; std::runtime_error if MuJoCo rejects
-  ///         the generated model.
+  /// @throws std::invalid_argument for invalid parameters, or more than
+  ///         kMaxDynamicVehiclesWithCollisions vehicles with vehicle_collisions (checked before
+  ///         anything is built); std::runtime_error if MuJoCo rejects the generated model.
   DynamicPlant(const DynamicPlantConfig& config, const TeamMatrix& initial_positions_ne_m);
 
   std::string name() const override { return "dynamic"; }
-  int vehicle_count() const override { return team_.vehicle_count(); }
+  int vehicle_count() const override { return vehicle_count_; }
   const TeamMatrix& positions_ne_m() const override { return p_ne_m_; }
   TeamMatrix velocities_ne_mps() const override;
   /// @throws std::invalid_argument if dt_s is not a whole multiple of the physics timestep.
@@ -63,21 +93,45 @@ class DynamicPlant final : public Plant {
   void AppendExtraColumns(std::vector<double>& row) const override;
 
   const DynamicPlantConfig& config() const { return config_; }
-  const QuadrotorTeam& team() const { return team_; }
-  const InnerLoop& inner_loop(int i) const { return loops_[static_cast<size_t>(i)]; }
-  VehicleState vehicle_state(int i) const { return team_.state(i); }
+  /// Number of MuJoCo models: 1 for a team of at most vehicles_per_shard vehicles or with
+  /// vehicle_collisions, else ceil(N / vehicles_per_shard).
+  int shard_count() const { return static_cast<int>(shards_.size()); }
+  /// Shard k (0 .. shard_count() - 1): its model and data; its vehicle j is the team's vehicle
+  /// shard(k).first_vehicle_index() + j.
+  const QuadrotorTeam& shard(int k) const { return shards_[static_cast<size_t>(k)]->team; }
+  /// Threads that step the shards (1 when there is one shard).
+  int thread_count() const { return pool_ ? pool_->thread_count() : 1; }
+  /// The team's vehicle i (0-based): its inner loop and its state.
+  const InnerLoop& inner_loop(int i) const;
+  VehicleState vehicle_state(int i) const;
 
   /// ZYX Euler roll and pitch of the FLU body in ENU, deg: roll about the body x axis (positive
   /// lowers the right side), pitch about the body y axis (positive lowers the nose).
   static Eigen::Vector2d RollPitchDeg(const Eigen::Matrix3d& R_WB);
 
  private:
+  /// One MuJoCo model and the inner loops of its vehicles; stepped by one thread at a time.
+  struct Shard {
+    Shard(const Airframe& airframe, const SceneOptions& options, int first_vehicle_index)
+        : team(airframe, options, first_vehicle_index) {}
+    Shard(const QuadrotorTeam& prototype, const TeamMatrix& p0_ne_m, int first_vehicle_index)
+        : team(prototype, p0_ne_m, first_vehicle_index) {}
+    QuadrotorTeam team;
+    std::vector<InnerLoop> loops;
+    std::vector<bool> airborne;
+    std::optional<PlantFault> fault;
+    long fault_substep = 0;  ///< the physics step within Step() after which `fault` was found
+  };
+
+  /// Runs @p substeps physics steps of shard k with the set-points of its rows of @p v_ref.
+  void StepShard(Shard& shard, const TeamMatrix& v_ref_ne_mps, long substeps) const;
   void UpdatePositions();
 
   DynamicPlantConfig config_;
-  QuadrotorTeam team_;
-  std::vector<InnerLoop> loops_;
-  std::vector<bool> airborne_;
+  int vehicle_count_ = 0;
+  int vehicles_per_shard_ = 0;  ///< vehicles in every shard but perhaps the last
+  std::vector<std::unique_ptr<Shard>> shards_;
+  std::unique_ptr<WorkerPool> pool_;  ///< empty: the shards step on the caller's thread
   TeamMatrix p_ne_m_;
   std::optional<PlantFault> fault_;
 };
@@ -98,11 +152,13 @@ DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, const std::st
 /// The scene options of a scenario's team (free bodies), for export or for a renderer to modify.
 SceneOptions SceneOptionsFor(const Scenario& scenario, const DynamicPlantConfig& config);
 
-/// Largest team the dynamic plant builds: mjData's dense njmax x njmax matrices take about
-/// 8 (32 N)^2 bytes, some 330 MB at this size.
-inline constexpr int kMaxDynamicVehicles = 200;
+/// @throws std::invalid_argument naming dynamic.vehicle_collisions if @p vehicle_collisions and
+///         @p vehicle_count > kMaxDynamicVehiclesWithCollisions.
+void CheckDynamicTeamSize(int vehicle_count, bool vehicle_collisions);
 
 /// The dynamic plant of a scenario, at its initial positions, resting on the ground.
+/// @throws std::invalid_argument naming dynamic.vehicle_collisions for a team above
+///         kMaxDynamicVehiclesWithCollisions with vehicle collisions, before any file is read.
 /// @param models_dir the folder holding airframes/ and palette.json (DataDir() + "/models").
 std::unique_ptr<Plant> MakeDynamicPlant(const Scenario& scenario, const std::string& models_dir);
 
