@@ -273,6 +273,16 @@ std::vector<BadInput> Cases() {
       "vehicles.count", "exceed the limit of 10000 vehicles per run");
   cli("set_trillion_steps", {"--set", "duration_s=1e10"}, "--set duration_s=1e10", "duration_s",
       "the limit (RunLimits::kMaxSteps) is 100000000 steps per run");
+  // Any number of vehicles flies on the dynamic plant, but colliding vehicles share one MuJoCo
+  // model, which holds at most 200.
+  cli("dynamic_collisions_over_the_limit",
+      {"--plant", "dynamic", "--set",
+       "vehicles={count: 201, initial_positions: {grid_spacing_m: 2}, biases: "
+       "{constant_ne_mps: [0.1, 0.1]}}",
+       "--set", "graph={type: cycle}", "--set", "formation={shape: regular_polygon, side_m: 2}",
+       "--set", "dynamic.vehicle_collisions=true"},
+      "--plant dynamic", "dynamic.vehicle_collisions",
+      "at most 200 vehicles (one MuJoCo model");
 
   // --- Command line: output folders. /proc and /sys refuse new folders even to root.
   auto out = [&](std::string name, std::string dir, std::vector<std::string> extra,
