@@ -74,8 +74,8 @@ formsim_add_test(render_test
   LIBS formsim_render)
 add_dependencies(render_test formsim)
 
-# The scenario library (issue 7): every file in scenarios/ on the kinematic plant, three on the
-# dynamic plant.
+# The scenario library (issue 7): every file in scenarios/ on the kinematic plant, four on the
+# dynamic plant (the 3000-vehicle ring for 0.2 s).
 formsim_add_test(scenario_library_test
   SOURCES app/scenario_library_test.cpp
   LIBS formsim_app)

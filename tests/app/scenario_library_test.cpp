@@ -4,7 +4,8 @@
 // must also do what their comments promise: converge (true edge errors below 5 cm at the end, bias
 // estimates within a stated tolerance of the true biases), or, without compensation, drift and
 // distort exactly as the closed form says. The triangle, the hexagon and the ring converge on the
-// dynamic plant too (real MuJoCo physics, about 20 s of CPU together).
+// dynamic plant too (real MuJoCo physics, about 20 s of CPU together), and the 3000-vehicle ring
+// builds and lifts off there.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -203,6 +204,18 @@ TEST_P(DynamicLibraryTest, Converges) {
 
 INSTANTIATE_TEST_SUITE_P(Library, DynamicLibraryTest,
                          ::testing::Values("report-triangle", "hexagon-cycle", "ring-12"), TestName);
+
+// The benchmark team on the dynamic plant (3000 vehicles in shards of 4): 0.2 s of resting and
+// lifting off, to show that it builds and flies (a whole run: README, "Performance").
+TEST(DynamicLibraryLargeTeamTest, TheThreeThousandVehicleRingFlies) {
+  const Scenario s =
+      LoadScenarioFile((kLibraryDir / "ring-3000.yaml").string(), {"duration_s=0.2"});
+  ASSERT_EQ(s.vehicles.size(), 3000u);
+  const Flown f = Fly(s, "dynamic");
+  ASSERT_EQ(f.outcome.status, RunStatus::kCompleted) << f.outcome.message;
+  EXPECT_EQ(f.outcome.steps, 20);
+  EXPECT_TRUE(f.edge_errors_ne_m.allFinite());
+}
 
 }  // namespace
 }  // namespace formsim
