@@ -4,6 +4,7 @@
 find_package(PNG REQUIRED)
 add_library(formsim_render
   offscreen.cpp
+  bitmap_font.cpp
   image.cpp
   team_scene.cpp
   cameras.cpp

@@ -11,7 +11,11 @@
 namespace formsim {
 namespace {
 
-constexpr int kTrailPoints = 300;   // per vehicle, within the trail window
+// Points kept per trail within its window. Every segment is one draw call for llvmpipe: at
+// 640x480, 300 points a vehicle doubled the render thread's time per frame against 100
+// (render_bench, BM_RenderOverlays/640/480/0); 120 over the default 100 s window is a point
+// every 0.83 s, a few centimetres of the report's motion. Large teams get fewer.
+int TrailPointsFor(int vehicles) { return std::clamp(6000 / std::max(1, vehicles), 8, 120); }
 constexpr int kMaxTextRows = 12;    // vehicles listed in the text overlay
 constexpr int kMaxPairVehicles = 5; // all pairs in the side-length plot up to this team size
 constexpr double kPlotPanelShare = 0.34;
@@ -115,7 +119,7 @@ TeamRenderer::TeamRenderer(const TeamRendererConfig& config)
     }
     throw std::invalid_argument("no camera '" + config_.camera.name + "' (cameras: " + names + ")");
   }
-  const int max_geoms = 500 + scene_.model().ngeom + n * (kTrailPoints + 8) +
+  const int max_geoms = 500 + scene_.model().ngeom + n * (TrailPointsFor(n) + 8) +
                         3 * static_cast<int>(config_.edges.size());
   // Costs on llvmpipe at 1280x720 (measured): 4x multisampling doubles the time of a frame, the
   // ground's reflection adds a second pass, and a 4096^2 shadow map more again. A top view needs
@@ -126,6 +130,7 @@ TeamRenderer::TeamRenderer(const TeamRendererConfig& config)
   const bool top = config_.camera.kind == CameraChoice::Kind::kTop;
   renderer_->scene()->flags[mjRND_SHADOW] = top ? 0 : 1;
   renderer_->scene()->flags[mjRND_SKYBOX] = top ? 0 : 1;  // a top view never sees the sky
+  if (config_.text) font_ = BitmapFont::Capture(*renderer_, mjFONT_NORMAL);
 
   const int scene_width = config_.plots
                               ? static_cast<int>(std::lround((1.0 - kPlotPanelShare) * config_.width))
@@ -141,7 +146,7 @@ TeamRenderer::TeamRenderer(const TeamRendererConfig& config)
     camera_.fixedcamid = scene_.CameraId(config_.camera.name);
   }
 
-  trails_.assign(static_cast<size_t>(n), Trail(config_.trail_window_s, kTrailPoints));
+  trails_.assign(static_cast<size_t>(n), Trail(config_.trail_window_s, TrailPointsFor(n)));
 
   // Side lengths: every pair of a small team, else the graph's edges.
   if (n <= kMaxPairVehicles) {
@@ -206,7 +211,6 @@ void TeamRenderer::Render(const TeamFrame& frame, RgbImage& out) {
                   0.09f, 0.1f, 0.12f, 1.0f);
   }
   renderer_->DrawScene(scene_viewport_);
-  if (config_.text) DrawText(frame);
   // The two figures cost more than the 3-D view on llvmpipe (text and lines drawn by the CPU):
   // they are redrawn every plot_every_frames frames and copied from the last drawing between.
   const bool draw_plots = config_.plots && (panel_cache_.rgb.empty() || ++frames_since_plot_ >= config_.plot_every_frames);
@@ -216,7 +220,11 @@ void TeamRenderer::Render(const TeamFrame& frame, RgbImage& out) {
     frames_since_plot_ = 0;
   }
   renderer_->ReadPixels(out);
-  if (config_.plots) CopyPanel(out, /*to_cache=*/draw_plots);
+  if (config_.plots) {
+    CopyPanel(out, /*to_cache=*/draw_plots);
+    DrawLegends(out);
+  }
+  if (config_.text) DrawText(frame, out);
 }
 
 void TeamRenderer::CopyPanel(RgbImage& image, bool to_cache) {
@@ -293,12 +301,11 @@ void TeamRenderer::AddOverlayGeoms(const TeamFrame& frame) {
   for (int i = 0; i < n; ++i) trails_[static_cast<size_t>(i)].Draw(scn, colour(i), line_px, frame.t_s);
 }
 
-void TeamRenderer::DrawText(const TeamFrame& frame) {
+void TeamRenderer::DrawText(const TeamFrame& frame, RgbImage& image) {
   const int n = scene_.vehicle_count();
-  std::string left = "time", right;
   char buf[160];
   std::snprintf(buf, sizeof(buf), "%.1f s of %.0f s", frame.t_s, config_.duration_s);
-  right = buf;
+  TextTable table{{"time", buf}};
   bool axes_equal = true;
   for (int i = 0; i < n; ++i) {
     axes_equal = axes_equal && std::abs(frame.bias_estimates_ne_mps(i, 0) - frame.bias_estimates_ne_mps(i, 1)) < 5e-4;
@@ -306,28 +313,23 @@ void TeamRenderer::DrawText(const TeamFrame& frame) {
   for (int i = 0; i < std::min(n, kMaxTextRows); ++i) {
     const double bn = frame.bias_estimates_ne_mps(i, 0), be = frame.bias_estimates_ne_mps(i, 1);
     if (axes_equal) {
-      std::snprintf(buf, sizeof(buf), "%-12s  est. bias %+.3f m/s (N = E)",
-                    ToString(frame.phases[static_cast<size_t>(i)]), bn);
+      std::snprintf(buf, sizeof(buf), "est. bias %+.3f m/s (N = E)", bn);
     } else {
-      std::snprintf(buf, sizeof(buf), "%-12s  est. bias N %+.3f, E %+.3f m/s",
-                    ToString(frame.phases[static_cast<size_t>(i)]), bn, be);
+      std::snprintf(buf, sizeof(buf), "est. bias N %+.3f, E %+.3f m/s", bn, be);
     }
-    left += "\nQ" + std::to_string(i + 1);
-    right += "\n" + std::string(buf);
+    table.push_back({"Q" + std::to_string(i + 1), ToString(frame.phases[static_cast<size_t>(i)]), buf});
   }
-  if (n > kMaxTextRows) {
-    left += "\n...";
-    right += "\n" + std::to_string(n - kMaxTextRows) + " more";
-  }
-  mjrContext* con = renderer_->context();
-  mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, scene_viewport_, left.c_str(), right.c_str(), con);
+  if (n > kMaxTextRows) table.push_back({"...", std::to_string(n - kMaxTextRows) + " more"});
+  // MuJoCo's font, drawn on the CPU (bitmap_font.hpp: mjr_overlay costs a fifth of a frame).
+  const PixelRect area{0, 0, scene_viewport_.width, scene_viewport_.height};
+  DrawTextTable(image, *font_, TextCorner::kTopLeft, area, table);
   std::string caption = config_.caption;
   if (config_.camera.kind == CameraChoice::Kind::kTop) caption += (caption.empty() ? "" : "   ") + std::string("North up");
-  caption += "\nspheres: desired formation at the centroid";
+  std::string legend = "spheres: desired formation at the centroid";
   if (config_.ghost_count > 0 && !config_.ghost_label.empty()) {
-    caption += "   faint airframes: " + config_.ghost_label;
+    legend += "   faint airframes: " + config_.ghost_label;
   }
-  mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, scene_viewport_, caption.c_str(), nullptr, con);
+  DrawTextTable(image, *font_, TextCorner::kBottomLeft, area, {{caption}, {legend}});
 }
 
 void TeamRenderer::UpdatePlots(const TeamFrame& frame) {
@@ -367,15 +369,49 @@ void TeamRenderer::UpdatePlots(const TeamFrame& frame) {
   }
 }
 
-void TeamRenderer::DrawPlots() {
-  mjrContext* con = renderer_->context();
+std::vector<LegendEntry> TeamRenderer::LegendOf(const PlotSeries& series) {
+  std::vector<LegendEntry> entries;
+  for (const PlotSeries::Line& l : series.lines()) entries.push_back({l.name, l.rgb});
+  return entries;
+}
+
+TeamRenderer::PlotLayout TeamRenderer::Layout() const {
+  // Top-down pixel rows: the side lengths over the bias estimates, each figure with its legend
+  // below it (drawn on the CPU, off the data, when there is a font; else MuJoCo's legend).
+  PlotLayout l;
   const int x0 = scene_viewport_.width;
   const int w = config_.width - x0;
   const int h = config_.height / 2;
+  const int sides_legend = font_ ? LegendHeightPx(*font_, w, LegendOf(sides_)) : 0;
+  const int biases_legend = font_ ? LegendHeightPx(*font_, w, LegendOf(biases_)) : 0;
+  l.sides = PixelRect{x0, 0, w, h - sides_legend};
+  l.sides_legend = PixelRect{x0, h - sides_legend, w, sides_legend};
+  l.biases = PixelRect{x0, h, w, config_.height - h - biases_legend};
+  l.biases_legend = PixelRect{x0, config_.height - biases_legend, w, biases_legend};
+  return l;
+}
+
+void TeamRenderer::DrawPlots() {
+  mjrContext* con = renderer_->context();
+  const PlotLayout l = Layout();
+  auto gl_rect = [&](const PixelRect& r) {  // MuJoCo counts rows from the bottom
+    return mjrRect{r.x, config_.height - r.y - r.height, r.width, r.height};
+  };
+  for (mjvFigure* f : {sides_figure_.get(), biases_figure_.get()}) {
+    f->flg_legend = font_ ? 0 : 1;
+    f->gridsize[0] = l.sides.width < 320 ? 3 : 5;  // tick labels need room
+  }
   sides_.Fill(*sides_figure_);
   biases_.Fill(*biases_figure_);
-  mjr_figure(mjrRect{x0, config_.height - h, w, h}, sides_figure_.get(), con);
-  mjr_figure(mjrRect{x0, 0, w, config_.height - h}, biases_figure_.get(), con);
+  mjr_figure(gl_rect(l.sides), sides_figure_.get(), con);
+  mjr_figure(gl_rect(l.biases), biases_figure_.get(), con);
+}
+
+void TeamRenderer::DrawLegends(RgbImage& image) const {
+  if (!font_) return;
+  const PlotLayout l = Layout();
+  DrawLegend(image, *font_, l.sides_legend, LegendOf(sides_));
+  DrawLegend(image, *font_, l.biases_legend, LegendOf(biases_));
 }
 
 }  // namespace formsim

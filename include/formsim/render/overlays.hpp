@@ -65,6 +65,7 @@ class PlotSeries {
   /// to the data's (with 8% margin).
   void Fill(mjvFigure& figure) const;
   int line_count() const { return static_cast<int>(lines_.size()); }
+  const std::vector<Line>& lines() const { return lines_; }
   /// The y range never goes below @p y (e.g. 0 for distances).
   void set_floor(double y) { floor_ = static_cast<float>(y); }
   /// The y range spans at least @p span (so that a flat start does not magnify noise).

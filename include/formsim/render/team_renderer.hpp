@@ -15,6 +15,7 @@
 
 #include "formsim/core/graph.hpp"
 #include "formsim/flight/airframe.hpp"
+#include "formsim/render/bitmap_font.hpp"
 #include "formsim/render/cameras.hpp"
 #include "formsim/render/image.hpp"
 #include "formsim/render/offscreen.hpp"
@@ -97,14 +98,21 @@ class TeamRenderer {
 
  private:
   void AddOverlayGeoms(const TeamFrame& frame);
-  void DrawText(const TeamFrame& frame);
+  void DrawText(const TeamFrame& frame, RgbImage& image);
   void UpdatePlots(const TeamFrame& frame);
+  struct PlotLayout {
+    PixelRect sides, sides_legend, biases, biases_legend;
+  };
+  static std::vector<LegendEntry> LegendOf(const PlotSeries& series);
+  PlotLayout Layout() const;
   void DrawPlots();
+  void DrawLegends(RgbImage& image) const;
   void CopyPanel(RgbImage& image, bool to_cache);
 
   TeamRendererConfig config_;
   TeamScene scene_;
   std::unique_ptr<OffscreenRenderer> renderer_;
+  std::optional<BitmapFont> font_;  ///< the text overlay's font, when text is on
   mjrRect scene_viewport_{};
   mjvCamera top_camera_{};
   mjvCamera camera_{};
