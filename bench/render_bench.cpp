@@ -126,7 +126,7 @@ void BM_Pipeline(benchmark::State& state) { Pipeline(state, 3); }
 void BM_PipelineSync(benchmark::State& state) { Pipeline(state, 0); }
 
 BENCHMARK(BM_BareRender)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_RenderOverlays)->Args({640, 480, 3})->Args({1280, 720, 3})->Args({1280, 720, 2})->Args({1280, 720, 1})->Args({1280, 720, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderOverlays)->Args({640, 480, 3})->Args({640, 480, 2})->Args({640, 480, 1})->Args({640, 480, 0})->Args({1280, 720, 3})->Args({1280, 720, 2})->Args({1280, 720, 1})->Args({1280, 720, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Pipeline)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PipelineSync)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond)->UseRealTime();
 

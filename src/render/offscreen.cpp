@@ -1,11 +1,13 @@
 #include "formsim/render/offscreen.hpp"
 
 #include <dlfcn.h>
+#include <malloc.h>
 
 #include <GL/osmesa.h>
 
 #include <algorithm>
 #include <cstring>
+#include <mutex>
 
 namespace formsim {
 namespace {
@@ -133,8 +135,19 @@ int FontScaleFor(int height_px) {
   return mjFONTSCALE_100;
 }
 
+void KeepFreedMemoryForRendering() {
+  // llvmpipe allocates and frees buffers of a megabyte or more in every frame. With glibc's
+  // default trim threshold the freed top of each heap goes back to the kernel and the next frame
+  // takes it again as fresh pages: 450 page faults a frame at 640x480, measured with `perf stat
+  // -e page-faults` on render_bench, and a quarter of the process's CPU time. Keeping up to
+  // 1 GiB of freed memory in the process removes most of them. Process-wide and idempotent.
+  static std::once_flag once;
+  std::call_once(once, [] { mallopt(M_TRIM_THRESHOLD, 1 << 30); });
+}
+
 OffscreenRenderer::OffscreenRenderer(mjModel& model, int width, int height, int max_geoms)
     : model_(model), width_(width), height_(height) {
+  KeepFreedMemoryForRendering();
   const int max_w = std::min(model.vis.global.offwidth, kMaxSide);
   const int max_h = std::min(model.vis.global.offheight, kMaxSide);
   if (width < 16 || height < 16 || width > max_w || height > max_h) {

@@ -132,6 +132,10 @@ class OffscreenRenderer {
   std::vector<unsigned char> bottom_up_;
 };
 
+/// Sets glibc's trim threshold so that memory llvmpipe frees stays in the process (offscreen.cpp
+/// explains the measurement). Called by every OffscreenRenderer.
+void KeepFreedMemoryForRendering();
+
 /// Font scale for mjr_makeContext that keeps text readable at a frame height (mjFONTSCALE_*).
 int FontScaleFor(int height_px);
 
