@@ -62,15 +62,15 @@ struct DynamicPlantConfig {
 /// 90 deg), touching the ground after its take-off, non-finite state, or any MuJoCo warning.
 ///
 /// Shards. Without vehicle collisions a vehicle interacts with the ground only, so a team of more
-/// than vehicles_per_shard vehicles is split: vehicles s k .. s (k + 1) - 1 (s = vehicles_per_shard,
-/// 0-based) form shard k, a QuadrotorTeam of their own (all of one size share one compiled model).
-/// Memory and time then grow linearly with the team, where one model would grow with its square. Shards step
+/// than s = vehicles_per_shard vehicles is split: vehicles s k .. s (k + 1) - 1 (0-based) form
+/// shard k, a QuadrotorTeam of its own (shards of one size share one compiled model). Memory and
+/// time then grow linearly with the team, where one model would grow with its square. Shards step
 /// independently, on `threads` threads, each over the whole dt, so the result does not depend on
-/// the thread count. It differs from one model of the whole team only where vehicles touch the
-/// ground (MuJoCo solves all contacts of a model together, and its solver's iterations depend on
-/// all of them); in the air the two agree exactly. A fault names the team's vehicle number; if
-/// several shards fault within one Step(), the earliest physics step wins (the lowest shard on a
-/// tie), and the other shards may have run on to the end of dt.
+/// the thread count. In the air the result is that of one model of the whole team to the bit; in
+/// contact with the ground it differs by rounding (MuJoCo solves all contacts of a model as one
+/// problem). A fault names the team's vehicle; if several shards fault within one Step(), the
+/// earliest physics step wins (the lowest shard on a tie), and the other shards may have run on
+/// to the end of dt.
 class DynamicPlant final : public Plant {
  public:
   /// @throws std::invalid_argument for invalid parameters, or more than
