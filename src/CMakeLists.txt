@@ -27,9 +27,9 @@ add_library(formsim_sim
 )
 target_link_libraries(formsim_sim PUBLIC formsim_core)
 
+add_subdirectory(io)
 add_subdirectory(flight)
 add_subdirectory(mujoco)
 add_subdirectory(render)
-add_subdirectory(io)
 add_subdirectory(app)
 add_subdirectory(cli)

@@ -24,7 +24,7 @@ formsim_add_test(sim_test
   LIBS formsim_sim)
 
 formsim_add_test(io_test
-  SOURCES io/scenario_loader_test.cpp io/outputs_test.cpp
+  SOURCES io/scenario_loader_test.cpp io/outputs_test.cpp io/child_process_test.cpp
   LIBS formsim_io)
 
 formsim_add_test(cli_test

@@ -2,8 +2,6 @@
 
 #include <fcntl.h>
 #include <poll.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -12,8 +10,7 @@
 #include <stdexcept>
 
 #include "formsim/app/data_dir.hpp"
-
-extern char** environ;
+#include "formsim/io/child_process.hpp"
 
 namespace formsim {
 namespace {
@@ -22,61 +19,6 @@ namespace {
 constexpr const char* kPython = "/usr/bin/python3";
 
 std::string ErrnoText(int error) { return std::strerror(error); }
-
-/// A file descriptor closed on destruction.
-class UniqueFd {
- public:
-  explicit UniqueFd(int fd = -1) : fd_(fd) {}
-  UniqueFd(const UniqueFd&) = delete;
-  UniqueFd& operator=(const UniqueFd&) = delete;
-  ~UniqueFd() { Reset(); }
-  int get() const { return fd_; }
-  void Reset() {
-    if (fd_ >= 0) ::close(fd_);
-    fd_ = -1;
-  }
-
- private:
-  int fd_;
-};
-
-/// Both ends of a pipe, close-on-exec (the child gets only what the file actions dup2).
-struct Pipe {
-  UniqueFd read_end;
-  UniqueFd write_end;
-};
-
-Pipe MakePipe() {
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe2: " + ErrnoText(errno));
-  return Pipe{UniqueFd(fds[0]), UniqueFd(fds[1])};
-}
-
-/// posix_spawn_file_actions_t, destroyed on destruction.
-class SpawnFileActions {
- public:
-  SpawnFileActions() {
-    if (const int e = ::posix_spawn_file_actions_init(&actions_); e != 0) {
-      throw std::runtime_error("posix_spawn_file_actions_init: " + ErrnoText(e));
-    }
-  }
-  SpawnFileActions(const SpawnFileActions&) = delete;
-  SpawnFileActions& operator=(const SpawnFileActions&) = delete;
-  ~SpawnFileActions() { ::posix_spawn_file_actions_destroy(&actions_); }
-  void Dup2(int fd, int target) {
-    Check(::posix_spawn_file_actions_adddup2(&actions_, fd, target));
-  }
-  void OpenReadOnly(int target, const char* path) {
-    Check(::posix_spawn_file_actions_addopen(&actions_, target, path, O_RDONLY, 0));
-  }
-  const posix_spawn_file_actions_t* get() const { return &actions_; }
-
- private:
-  static void Check(int e) {
-    if (e != 0) throw std::runtime_error("posix_spawn_file_actions: " + ErrnoText(e));
-  }
-  posix_spawn_file_actions_t actions_;
-};
 
 /// Reads both pipes to their end (together, so a chatty child cannot block on a full pipe).
 void ReadBoth(int out_fd, std::string& out, int err_fd, std::string& err) {
@@ -126,24 +68,23 @@ std::vector<std::string> RunPlotScript(const std::string& script,
                              " (set FORMSIM_DATA_DIR to formsim's source folder)");
   }
 
-  std::vector<std::string> argv_text = {kPython, script_path};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
+  std::vector<std::string> argv = {kPython, script_path};
+  argv.insert(argv.end(), args.begin(), args.end());
 
+  // MakePipe and Wait throw std::system_error, "pipe2: ..." and "waitpid: ...".
   Pipe out = MakePipe();
   Pipe err = MakePipe();
-  SpawnFileActions actions;
-  actions.OpenReadOnly(STDIN_FILENO, "/dev/null");
-  actions.Dup2(out.write_end.get(), STDOUT_FILENO);
-  actions.Dup2(err.write_end.get(), STDERR_FILENO);
+  SpawnOptions options;
+  options.Open(STDIN_FILENO, "/dev/null", O_RDONLY);
+  options.Dup2(out.write_end.get(), STDOUT_FILENO);
+  options.Dup2(err.write_end.get(), STDERR_FILENO);
 
-  pid_t pid = 0;
-  if (const int e = ::posix_spawn(&pid, kPython, actions.get(), nullptr, argv.data(), environ);
-      e != 0) {
+  ChildProcess child;
+  try {
+    child = ChildProcess(kPython, argv, options);
+  } catch (const std::system_error& e) {
     throw std::runtime_error(std::string("formsim plot: cannot run ") + kPython + ": " +
-                             ErrnoText(e));
+                             e.code().message());
   }
   out.write_end.Reset();  // so that the reads end when the child exits
   err.write_end.Reset();
@@ -155,28 +96,26 @@ std::vector<std::string> RunPlotScript(const std::string& script,
   } catch (...) {
     out.read_end.Reset();  // a child still writing gets EPIPE instead of blocking the wait
     err.read_end.Reset();
-    int ignored = 0;
-    while (::waitpid(pid, &ignored, 0) < 0 && errno == EINTR) {
+    try {
+      child.Wait();
+    } catch (const std::system_error&) {
     }
     throw;
   }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw std::runtime_error("waitpid: " + ErrnoText(errno));
-  }
+  const ChildExit status = child.Wait();
 
   const std::vector<std::string> err_lines = Lines(err_text);
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+  if (status.succeeded()) {
     if (!err_text.empty()) std::cerr << err_text << (err_text.back() == '\n' ? "" : "\n");
     return Lines(out_text);
   }
   if (!err_lines.empty()) throw std::runtime_error(err_lines.back());
-  if (WIFSIGNALED(status)) {
+  if (status.term_signal != 0) {
     throw std::runtime_error("formsim plot: " + script + " killed by signal " +
-                             std::to_string(WTERMSIG(status)));
+                             std::to_string(status.term_signal));
   }
   throw std::runtime_error("formsim plot: " + script + " failed with exit status " +
-                           std::to_string(WEXITSTATUS(status)));
+                           std::to_string(status.exit_status.value_or(-1)));
 }
 
 }  // namespace

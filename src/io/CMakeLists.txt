@@ -6,5 +6,6 @@ add_library(formsim_io
   scenario_writer.cpp
   timeseries_recorder.cpp
   summary.cpp
+  child_process.cpp
 )
 target_link_libraries(formsim_io PUBLIC formsim_sim yaml-cpp nlohmann_json::nlohmann_json)

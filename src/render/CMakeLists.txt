@@ -15,4 +15,4 @@ add_library(formsim_render
   video_recorder.cpp
 )
 target_include_directories(formsim_render PRIVATE ${OSMESA_INCLUDE_DIR})
-target_link_libraries(formsim_render PUBLIC formsim_mujoco PRIVATE PNG::PNG Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(formsim_render PUBLIC formsim_mujoco formsim_io PRIVATE PNG::PNG Threads::Threads ${CMAKE_DL_LIBS})

@@ -2,9 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -14,8 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
-
-extern char** environ;
+#include <system_error>
 
 namespace formsim {
 namespace {
@@ -95,95 +92,65 @@ FfmpegEncoder::FfmpegEncoder(const VideoEncoderOptions& options) : options_(opti
 
   // ffmpeg's messages go to a private temporary file, read back if it fails.
   char log_template[] = "/tmp/formsim-ffmpeg-XXXXXX";
-  const int log_fd = ::mkstemp(log_template);
-  if (log_fd < 0) throw VideoError("cannot create a log file for ffmpeg: " + Errno(errno));
+  const UniqueFd log(::mkstemp(log_template));
+  if (!log.valid()) throw VideoError("cannot create a log file for ffmpeg: " + Errno(errno));
   log_path_ = log_template;
 
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) {
-    ::close(log_fd);
-    throw VideoError("cannot create a pipe to ffmpeg: " + Errno(errno));
+  Pipe input;
+  try {
+    input = MakePipe();
+  } catch (const std::system_error& e) {
+    std::remove(log_path_.c_str());
+    throw VideoError("cannot create a pipe to ffmpeg: " + e.code().message());
   }
   // A dead reader must be an error code, not a signal that ends formsim.
   ::signal(SIGPIPE, SIG_IGN);
 
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, log_fd, STDERR_FILENO);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  sigset_t defaults;
-  sigemptyset(&defaults);
-  sigaddset(&defaults, SIGPIPE);
-  sigaddset(&defaults, SIGINT);
-  sigaddset(&defaults, SIGTERM);
-  sigset_t none;
-  sigemptyset(&none);
-  posix_spawnattr_setsigdefault(&attr, &defaults);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setpgroup(&attr, 0);  // its own group: the terminal's Ctrl-C is for formsim
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETPGROUP);
-
-  const std::vector<std::string> args = options_.Arguments(partial_path_);
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const int rc = posix_spawn(&pid_, program->c_str(), &actions, &attr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attr);
-  ::close(fds[0]);
-  ::close(log_fd);
-  if (rc != 0) {
-    ::close(fds[1]);
-    pid_ = -1;
+  SpawnOptions spawn;
+  spawn.Dup2(input.read_end.get(), STDIN_FILENO);
+  spawn.Open(STDOUT_FILENO, "/dev/null", O_WRONLY);
+  spawn.Dup2(log.get(), STDERR_FILENO);
+  spawn.own_process_group = true;  // the terminal's Ctrl-C is for formsim
+  spawn.default_signals = true;    // not our ignored SIGPIPE
+  try {
+    ffmpeg_ = ChildProcess(*program, options_.Arguments(partial_path_), spawn);
+  } catch (const std::system_error& e) {
     std::remove(log_path_.c_str());
-    throw VideoError("cannot start " + *program + ": " + Errno(rc));
+    throw VideoError("cannot start " + *program + ": " + e.code().message());
   }
-  input_fd_ = fds[1];
+  input_ = std::move(input.write_end);  // ffmpeg holds the read end and the log now
 }
 
 FfmpegEncoder::~FfmpegEncoder() {
   if (finished_) return;
   CloseInput();
-  if (pid_ > 0) {
-    ::kill(pid_, SIGTERM);
-    int status = 0;
-    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-    }
-  }
+  ffmpeg_.Terminate();
   std::remove(partial_path_.c_str());
   std::remove(log_path_.c_str());
 }
 
-void FfmpegEncoder::CloseInput() {
-  if (input_fd_ >= 0) ::close(input_fd_);
-  input_fd_ = -1;
-}
+void FfmpegEncoder::CloseInput() { input_.Reset(); }
 
 std::string FfmpegEncoder::DescribeExit() {
   CloseInput();
-  int status = 0;
-  pid_t r;
-  while ((r = ::waitpid(pid_, &status, 0)) < 0 && errno == EINTR) {
-  }
-  pid_ = -1;
   std::string what;
-  if (r < 0) {
+  try {
+    const ChildExit exit = ffmpeg_.Wait();
+    if (exit.succeeded()) return "";
+    if (exit.exit_status) {
+      what = "exited with status " + std::to_string(*exit.exit_status);
+    } else if (exit.term_signal != 0) {
+      what = "was killed by signal " + std::to_string(exit.term_signal);
+    }
+  } catch (const std::system_error&) {
     what = "could not be waited for";
-  } else if (WIFEXITED(status)) {
-    if (WEXITSTATUS(status) == 0) return "";
-    what = "exited with status " + std::to_string(WEXITSTATUS(status));
-  } else if (WIFSIGNALED(status)) {
-    what = "was killed by signal " + std::to_string(WTERMSIG(status));
   }
   const std::string last = LastLine(log_path_);
   return what + (last.empty() ? "" : ": " + last);
 }
 
 void FfmpegEncoder::Write(const RgbImage& frame) {
-  if (input_fd_ < 0) throw VideoError("ffmpeg: the video is already closed");
+  if (!input_.valid()) throw VideoError("ffmpeg: the video is already closed");
   if (frame.width != options_.width || frame.height != options_.height) {
     throw VideoError("ffmpeg: frame of " + std::to_string(frame.width) + "x" +
                      std::to_string(frame.height) + " for a " + std::to_string(options_.width) + "x" +
@@ -192,7 +159,7 @@ void FfmpegEncoder::Write(const RgbImage& frame) {
   const std::uint8_t* p = frame.rgb.data();
   size_t left = frame.rgb.size();
   while (left > 0) {
-    const ssize_t n = ::write(input_fd_, p, left);
+    const ssize_t n = ::write(input_.get(), p, left);
     if (n < 0) {
       if (errno == EINTR) continue;
       const int e = errno;
@@ -209,7 +176,7 @@ void FfmpegEncoder::Write(const RgbImage& frame) {
 void FfmpegEncoder::Finish() {
   if (finished_) return;
   finished_ = true;
-  const std::string exit = pid_ > 0 ? DescribeExit() : "had already stopped";
+  const std::string exit = ffmpeg_.running() ? DescribeExit() : "had already stopped";
   std::remove(log_path_.c_str());
   if (!exit.empty()) {
     std::remove(partial_path_.c_str());

@@ -18,8 +18,7 @@
 #include <string>
 #include <vector>
 
-#include <sys/types.h>
-
+#include "formsim/io/child_process.hpp"
 #include "formsim/render/image.hpp"
 
 namespace formsim {
@@ -76,8 +75,8 @@ class FfmpegEncoder {
   VideoEncoderOptions options_;
   std::string partial_path_;
   std::string log_path_;
-  pid_t pid_ = -1;
-  int input_fd_ = -1;
+  ChildProcess ffmpeg_;
+  UniqueFd input_;  ///< the write end of ffmpeg's stdin
   long frames_ = 0;
   bool finished_ = false;
 };
