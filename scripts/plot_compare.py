@@ -12,8 +12,8 @@ Writes into OUT_DIR (created when missing), each exactly 1500 x 900 px like plot
 Line style says the plant (from each run's summary.json): kinematic dashed, lagged dotted,
 dynamic solid; colour says the vehicle (models/palette.json) or the pair, as in plot_run.py.
 The runs must have the same vehicle ids. Input is checked as plot_run.py checks it, and the
-output conventions (paths on stdout, exit status 2 with one line on stderr on bad input) are
-the same.
+output conventions (paths on stdout, exit status 2 with one line on stderr on bad input, each
+PNG written as NAME.png.partial and renamed) are the same.
 """
 
 import os

@@ -20,8 +20,9 @@ boxes, which would change the size). For a one-vehicle team only the first three
 Vehicle colours come from <script dir>/../models/palette.json (a JSON list of hex colours,
 cycled), which the video uses too. Columns are found by name; unknown columns are ignored.
 
-Each PNG is written to a hidden temporary name in RUN_DIR and renamed when complete. All input
-is read and checked before the first figure is drawn, so bad input leaves no PNG behind.
+Each PNG is written as NAME.png.partial in RUN_DIR and renamed when complete, like every other
+file formsim writes (so `formsim run --force` sweeps one left by a killed plot). All input is
+read and checked before the first figure is drawn, so bad input leaves no PNG behind.
 
 Output: the paths written, one per line, on stdout. Exit status 0 on success; 2 on bad input
 (one line on stderr naming the file and, for the CSV, the 1-based line number); 1 on any other
@@ -442,9 +443,9 @@ def new_figure(nrows=1, sharex=True):
 
 
 def save_figure(fig, out_dir, name):
-    """Writes fig to out_dir/name through a temporary file; returns the final path."""
+    """Writes fig to out_dir/name through out_dir/name.partial; returns the final path."""
     final = os.path.join(out_dir, name)
-    temporary = os.path.join(out_dir, f".{name}.{os.getpid()}.tmp")
+    temporary = final + ".partial"
     try:
         fig.savefig(temporary, format="png", dpi=FIG_DPI, metadata={"Software": None})
         os.replace(temporary, final)

@@ -75,13 +75,10 @@ bool EndsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-/// The temporary names a final file @p name may be written under: "<name>.partial" (formsim's
-/// AtomicFile) or ".<name>.<pid>.tmp" (the plot script's own atomic writes).
+/// The temporary name a final file @p name is written under: "<name>.partial", by formsim's
+/// AtomicFile, ffmpeg and the plot scripts alike (so that --force sweeps every leftover).
 bool IsTemporaryNameOf(const std::string& temp, const std::string& name) {
-  if (temp == name + ".partial") return true;
-  const std::string hidden = "." + name + ".";
-  return temp.rfind(hidden, 0) == 0 && EndsWith(temp, ".tmp") &&
-         temp.find_first_not_of("0123456789", hidden.size()) == temp.size() - 4;
+  return temp == name + ".partial";
 }
 
 /// The file rules every run folder must obey, whatever the run's outcome: nothing is created
@@ -90,7 +87,7 @@ void ExpectAtomicWrites(const std::vector<FileEvent>& events) {
   std::set<std::string> temporaries;
   for (const FileEvent& e : events) {
     if (e.kind == FileEvent::kCreate) {
-      EXPECT_TRUE(EndsWith(e.name, ".partial") || (e.name[0] == '.' && EndsWith(e.name, ".tmp")))
+      EXPECT_TRUE(EndsWith(e.name, ".partial"))
           << e.name << " was created under its final name; events:\n" << ToString(events);
       temporaries.insert(e.name);
     } else if (e.kind == FileEvent::kMovedTo) {
@@ -176,6 +173,7 @@ TEST_F(RunOutputsTest, ForceReplacesTheEarlierRunAndKeepsOtherFiles) {
             0);
   WriteText(out_ + "/notes.txt", "mine\n");
   WriteText(out_ + "/timeseries.csv.partial", "left by a killed run\n");
+  WriteText(out_ + "/trajectories.png.partial", "left by a killed plot script\n");
   FolderWatch watch(out_);
   const ProcessResult r = RunFormsim(
       {"run", "--out", out_, "--no-plots", "--force", "--set", "duration_s=7"}, capture_.path());
@@ -191,6 +189,7 @@ TEST_F(RunOutputsTest, ForceReplacesTheEarlierRunAndKeepsOtherFiles) {
   EXPECT_DOUBLE_EQ(summary["sim_time_s"].get<double>(), 7.0);
   EXPECT_EQ(ReadText(out_ + "/notes.txt"), "mine\n");
   EXPECT_FALSE(fs::exists(out_ + "/timeseries.csv.partial"));
+  EXPECT_FALSE(fs::exists(out_ + "/trajectories.png.partial"));
 }
 
 }  // namespace
