@@ -9,9 +9,10 @@
 # loop takes about 0.6 s here (2000 steps, about 100 ns per vehicle-step), loading, validating
 # and writing the outputs about 0.3 s more, all of it linear in the team size. bench/kinematic_bench
 # measures the same loop for 3 to 3000 vehicles.
-# The dynamic plant cannot fly this team: MuJoCo 2.2 sizes its constraint arrays by njmax^2, and
-# the generated model's njmax grows with the team (mujoco/scene_xml.cpp), so mjData cannot be
-# allocated above about 100 vehicles (try --set vehicles.count=100 --plant dynamic).
+# On the dynamic plant (--plant dynamic) the team flies as 750 MuJoCo models of 4 vehicles (the
+# shards of DynamicPlant; one model of 3000 would need a 74 GB constraint matrix in MuJoCo 2.2),
+# on two threads: /usr/bin/time -v formsim run scenarios/ring-3000.yaml --plant dynamic --no-plots
+# took 57 s here (wall_time_s 54 s, 9 us per vehicle-step) and 608 MB at most.
 # Look for: nothing in the figures (skip them with --no-plots); summary.json's wall_time_s.
 name: ring-3000
 description: Three thousand vehicles on a ring, made by the generators; a short run for timing.
