@@ -28,9 +28,16 @@ std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& na
     return std::make_unique<LaggedPlant>(p0, params);
   }
   if (name == "dynamic") {
+    scenario.ValidateForPlant(name);  // the loader checks it too when told the plant, with a line
     return MakeDynamicPlant(scenario, DataDir() + "/models");
   }
   throw std::invalid_argument("unknown plant '" + name + "' (choose kinematic, lagged or dynamic)");
+}
+
+ScenarioContext ScenarioContextFor(const std::vector<std::string>& plants) {
+  ScenarioContext context;
+  context.plants = plants;
+  return context;
 }
 
 }  // namespace formsim

@@ -43,10 +43,14 @@ void InstallSignalHandlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
+// The scenario at @p path (else the built-in one), checked also against the rules of the
+// @p plants it will run on, so that those errors point at a line too.
 formsim::Scenario LoadScenario(const std::optional<std::string>& path,
-                               const std::vector<std::string>& overrides) {
-  return path ? formsim::LoadScenarioFile(*path, overrides)
-              : formsim::LoadBuiltInScenario(overrides);
+                               const std::vector<std::string>& overrides,
+                               const std::vector<std::string>& plants) {
+  const formsim::ScenarioContext context = formsim::ScenarioContextFor(plants);
+  return path ? formsim::LoadScenarioFile(*path, overrides, context)
+              : formsim::LoadBuiltInScenario(overrides, context);
 }
 
 // "1280x720" -> 1280, 720 (each 1 .. 100000).
@@ -171,7 +175,7 @@ int main(int argc, char** argv) {
       if (!ParseResolution(resolution, video.width, video.height)) {
         return Fail(2, "--resolution " + resolution + ": expected WIDTHxHEIGHT, e.g. 1280x720");
       }
-      const formsim::Scenario scenario = LoadScenario(scenario_path, overrides);
+      const formsim::Scenario scenario = LoadScenario(scenario_path, overrides, {run_request.plant});
       InstallSignalHandlers();
       const formsim::RunResult result = formsim::RunScenario(scenario, run_request, &g_stop);
       const formsim::RunOutcome& o = result.outcome;
@@ -191,7 +195,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*export_model) {
-      const formsim::Scenario scenario = LoadScenario(export_scenario, overrides);
+      const formsim::Scenario scenario = LoadScenario(export_scenario, overrides, {});
       formsim::ExportModel(scenario, export_out);
       std::cout << export_out << "\n";
       return 0;
@@ -205,7 +209,8 @@ int main(int argc, char** argv) {
         return Fail(2, "--resolution " + compare_resolution + ": expected WIDTHxHEIGHT, e.g. 1280x720");
       }
       compare_request.progress = ::isatty(STDERR_FILENO) != 0;
-      const formsim::Scenario scenario = LoadScenario(compare_scenario, overrides);
+      const formsim::Scenario scenario =
+          LoadScenario(compare_scenario, overrides, compare_request.plants);
       InstallSignalHandlers();
       const formsim::CompareResult result =
           formsim::CompareScenario(scenario, compare_request, &g_stop);

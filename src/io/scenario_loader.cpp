@@ -401,7 +401,29 @@ void ReadEstimator(YamlReader& r, const YAML::Node& node, Scenario& s) {
   if (const YAML::Node n = node["compensate"]) s.team.compensate = r.Bool(n, "estimator.compensate");
 }
 
-Scenario ReadScenario(YamlReader& r, const YAML::Node& root) {
+// A plant's rule relates dt_s to dynamic.physics_timestep_s; the message goes to the key the
+// user chose last: either one set by --set, else the physics timestep if the text gives it,
+// else dt_s (the physics timestep being the default).
+void CheckPlants(const YamlReader& r, const Scenario& s, const std::vector<std::string>& plants) {
+  const std::string timestep_key = "dynamic.physics_timestep_s";
+  for (const std::string& plant : plants) {
+    try {
+      s.ValidateForPlant(plant);
+    } catch (const ScenarioError& e) {
+      const bool blame_dt =
+          e.key() == timestep_key && !r.IsOverridden(timestep_key) &&
+          (r.IsOverridden("dt_s") || (!r.IsRecorded(timestep_key) && r.IsRecorded("dt_s")));
+      if (blame_dt) {
+        r.FailKey("dt_s", "must be a whole multiple of " + timestep_key + " (" +
+                              FormatNumber(s.dynamic.physics_timestep_s) + ") on the " + plant +
+                              " plant, got " + FormatNumber(s.dt_s));
+      }
+      r.FailKey(e.key(), e.problem());
+    }
+  }
+}
+
+Scenario ReadScenario(YamlReader& r, const YAML::Node& root, const ScenarioContext& context) {
   r.ExpectMap(root, "",
               {"name", "description", "duration_s", "dt_s", "vehicles", "graph", "formation",
                "controller", "estimator", "engagement", "measurement", "output", "lagged",
@@ -465,13 +487,15 @@ Scenario ReadScenario(YamlReader& r, const YAML::Node& root) {
   } catch (const ScenarioError& e) {
     r.FailKey(e.key(), e.problem());
   }
+  CheckPlants(r, s, context.plants);
   return s;
 }
 
 }  // namespace
 
 Scenario LoadScenarioText(const std::string& text, const std::string& source,
-                          const std::vector<std::string>& overrides) {
+                          const std::vector<std::string>& overrides,
+                          const ScenarioContext& context) {
   YamlReader reader(source);
   YAML::Node root;
   try {
@@ -483,14 +507,15 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source,
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   for (const std::string& o : overrides) ApplyOverride(root, o, reader);
   try {
-    return ReadScenario(reader, root);
+    return ReadScenario(reader, root, context);
   } catch (const YAML::Exception& e) {
     throw ScenarioLoadError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
                             std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
 }
 
-Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides) {
+Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides,
+                          const ScenarioContext& context) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw ScenarioLoadError(path + ": is a folder, not a scenario file");
@@ -500,11 +525,13 @@ Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw ScenarioLoadError(path + ": cannot read the scenario file");
-  return LoadScenarioText(text.str(), path, overrides);
+  return LoadScenarioText(text.str(), path, overrides, context);
 }
 
-Scenario LoadBuiltInScenario(const std::vector<std::string>& overrides) {
-  return LoadScenarioText(ScenarioToYaml(ReportScenario()), kBuiltInScenarioSource, overrides);
+Scenario LoadBuiltInScenario(const std::vector<std::string>& overrides,
+                             const ScenarioContext& context) {
+  return LoadScenarioText(ScenarioToYaml(ReportScenario()), kBuiltInScenarioSource, overrides,
+                          context);
 }
 
 }  // namespace formsim

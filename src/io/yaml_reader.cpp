@@ -63,14 +63,18 @@ std::string IndexKey(const std::string& parent, size_t index) {
   return parent + "[" + std::to_string(index) + "]";
 }
 
-std::string YamlReader::Where(const YAML::Mark* mark, const std::string& key) const {
-  // The longest overridden prefix of key wins: its value came from the command line.
+const std::string* YamlReader::OverrideOf(const std::string& key) const {
   for (std::string k = key;;) {
-    if (auto it = overrides_.find(k); it != overrides_.end()) return "--set " + it->second;
+    if (auto it = overrides_.find(k); it != overrides_.end()) return &it->second;
     const size_t cut = k.find_last_of(".[");
-    if (cut == std::string::npos) break;
+    if (cut == std::string::npos) return nullptr;
     k = k.substr(0, cut);
   }
+}
+
+std::string YamlReader::Where(const YAML::Mark* mark, const std::string& key) const {
+  // The longest overridden prefix of key wins: its value came from the command line.
+  if (const std::string* option = OverrideOf(key)) return "--set " + *option;
   const bool located = mark != nullptr && mark->line >= 0;
   // A node that --set created has no place in the file: blame the option that created it
   // (`--set controler.gain=1` creates the misspelt section "controler").

@@ -119,17 +119,23 @@ void Scenario::Validate() const {
           "the timeseries would hold " + std::to_string(rows) + " rows x " +
               std::to_string(columns) + " columns; the limit (RunLimits::kMaxLogCells) is " +
               std::to_string(RunLimits::kMaxLogCells) + " cells (raise output.log_every)");
-  Require(std::isfinite(dynamic.physics_timestep_s) && dynamic.physics_timestep_s > 0.0 &&
-              dynamic.physics_timestep_s <= dt_s,
+  // Its relation to dt_s matters on the dynamic plant only (ValidateForPlant).
+  Require(std::isfinite(dynamic.physics_timestep_s) && dynamic.physics_timestep_s > 0.0,
           "dynamic.physics_timestep_s",
-          "must be > 0 and <= dt_s (" + Text(dt_s) + "), got " + Text(dynamic.physics_timestep_s));
-  const double ratio = dt_s / dynamic.physics_timestep_s;
-  Require(std::abs(ratio - std::round(ratio)) < 1e-9 * ratio, "dynamic.physics_timestep_s",
-          "dt_s (" + Text(dt_s) + ") must be a whole multiple of it (" +
-              Text(dynamic.physics_timestep_s) + ")");
+          "must be a finite number > 0, got " + Text(dynamic.physics_timestep_s));
   Require(std::isfinite(dynamic.takeoff_altitude_m) && dynamic.takeoff_altitude_m > 0.0,
           "dynamic.takeoff_altitude_m", "must be a finite number > 0");
   if (const auto bad = dynamic.FirstInvalidKey()) throw ScenarioError(bad->first, bad->second);
+}
+
+void Scenario::ValidateForPlant(const std::string& plant_name) const {
+  if (plant_name != "dynamic") return;
+  // One outer step is a whole number (>= 1) of MuJoCo steps.
+  const double ratio = dt_s / dynamic.physics_timestep_s;
+  Require(ratio >= 1.0 - 1e-9 && std::abs(ratio - std::round(ratio)) < 1e-9 * ratio,
+          "dynamic.physics_timestep_s",
+          "dt_s (" + Text(dt_s) + ") must be a whole multiple of it (" +
+              Text(dynamic.physics_timestep_s) + ") on the dynamic plant");
 }
 
 PositionSensorParams Scenario::SensorParamsFor(const std::string& plant_name) const {

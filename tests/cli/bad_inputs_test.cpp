@@ -236,6 +236,18 @@ std::vector<BadInput> Cases() {
        Edit("log_every: 10", "log_every: 1", Edit("duration_s: 2", "duration_s: 1.0e6")),
        "log_every: ^1", "output.log_every", "the limit (RunLimits::kMaxLogCells) is 200000000 cells");
 
+  // --- Rules that need more than the file: the plant's.
+  // The kinematic plant takes dt_s = 0.001 (cli_test); the dynamic plant steps MuJoCo in 2 ms.
+  const std::string fine_dt = Edit("dt_s: 0.01", "dt_s: 0.001");
+  c.push_back({"dt_not_a_multiple_of_the_physics_timestep", fine_dt, {"--plant", "dynamic"},
+               "{file}", "0.001", "dt_s",
+               "must be a whole multiple of dynamic.physics_timestep_s (0.002) on the dynamic "
+               "plant, got 0.001"});
+  c.push_back({"physics_timestep_not_dividing_dt",
+               Edit("output:", "dynamic:\n  physics_timestep_s: 0.002\noutput:", fine_dt),
+               {"--plant", "dynamic"}, "{file}", "0.002", "dynamic.physics_timestep_s",
+               "dt_s (0.001) must be a whole multiple of it (0.002) on the dynamic plant"});
+
   // --- Command line: options and overrides.
   auto cli = [&](std::string name, std::vector<std::string> args, std::string where,
                  std::string key, std::string problem) {
@@ -273,6 +285,9 @@ std::vector<BadInput> Cases() {
       "vehicles.count", "exceed the limit of 10000 vehicles per run");
   cli("set_trillion_steps", {"--set", "duration_s=1e10"}, "--set duration_s=1e10", "duration_s",
       "the limit (RunLimits::kMaxSteps) is 100000000 steps per run");
+  cli("set_dt_below_the_physics_timestep", {"--plant", "dynamic", "--set", "dt_s=0.001"},
+      "--set dt_s=0.001", "dt_s",
+      "must be a whole multiple of dynamic.physics_timestep_s (0.002) on the dynamic plant");
   // Any number of vehicles flies on the dynamic plant, but colliding vehicles share one MuJoCo
   // model, which holds at most 200.
   cli("dynamic_collisions_over_the_limit",

@@ -66,6 +66,35 @@ TEST(CliTest, ResolvedScenarioRepeatsTheRunExactly) {
   EXPECT_EQ(sa, sb);
 }
 
+// The kinematic plant has no physics timestep, so a step below dynamic.physics_timestep_s
+// (0.002 s) is fine on it, and its resolved scenario (which spells the timestep out) repeats it;
+// the same file on the dynamic plant is refused at the timestep's line, naming dt_s too.
+TEST(CliTest, KinematicRunTakesAStepBelowThePhysicsTimestep) {
+  const fs::path out = FreshDir("fine_dt"), again = FreshDir("fine_dt_again"),
+                 refused = FreshDir("fine_dt_dynamic");
+  const auto r = RunProcess({FORMSIM_BINARY, "run", "--out", out.string(), "--no-plots", "--set",
+                             "dt_s=0.001", "--set", "duration_s=2"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_DOUBLE_EQ(j["dt_s"].get<double>(), 0.001);
+  EXPECT_EQ(j["steps"], 2000);
+
+  const std::string resolved = (out / "scenario.resolved.yaml").string();
+  EXPECT_EQ(RunProcess({FORMSIM_BINARY, "run", resolved, "--out", again.string(), "--no-plots"})
+                .exit_status,
+            0);
+  const auto dynamic = RunProcess({FORMSIM_BINARY, "run", resolved, "--plant", "dynamic", "--out",
+                                   refused.string(), "--no-plots"});
+  EXPECT_EQ(dynamic.exit_status, 2);
+  EXPECT_EQ(dynamic.err.rfind("formsim: " + resolved + ":", 0), 0u) << dynamic.err;
+  EXPECT_NE(dynamic.err.find(": dynamic.physics_timestep_s: dt_s (0.001) must be a whole multiple "
+                             "of it (0.002) on the dynamic plant"),
+            std::string::npos)
+      << dynamic.err;
+  EXPECT_FALSE(fs::exists(refused)) << "nothing may be written";
+}
+
 TEST(CliTest, ValidatePrintsTheResolvedScenario) {
   const auto r = RunProcess({FORMSIM_BINARY, "validate",
                              std::string(FORMSIM_SOURCE_DIR) + "/scenarios/report-triangle.yaml"});

@@ -32,13 +32,26 @@ engagement: {min_time_s: 10, bias_rate_threshold: 1.0e-4}
 output: {log_every: 10}      # write one timeseries row every N steps
 )";
 
-std::string ErrorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
+std::string ErrorOf(const std::string& text, const std::vector<std::string>& overrides = {},
+                    const ScenarioContext& context = {}) {
   try {
-    LoadScenarioText(text, "s.yaml", overrides);
+    LoadScenarioText(text, "s.yaml", overrides, context);
   } catch (const ScenarioLoadError& e) {
     return e.what();
   }
   return "(no error)";
+}
+
+// kReportYaml with its first @p from replaced by @p to.
+std::string Edited(const std::string& from, const std::string& to) {
+  std::string text = kReportYaml;
+  return text.replace(text.find(from), from.size(), to);
+}
+
+ScenarioContext OnPlant(const std::string& plant) {
+  ScenarioContext context;
+  context.plants = {plant};
+  return context;
 }
 
 TEST(ScenarioLoaderTest, TheIssuesExampleIsTheBuiltInScenario) {
@@ -86,6 +99,47 @@ TEST(ScenarioLoaderTest, OverrideErrorsNameTheOption) {
   EXPECT_EQ(ErrorOf(kReportYaml, {"controller.gain=fast"}),
             "--set controller.gain=fast: controller.gain: expected a number, got 'fast'");
   EXPECT_EQ(ErrorOf(kReportYaml, {"controller"}).rfind("--set controller: expected KEY=VALUE", 0), 0u);
+}
+
+// The kinematic and lagged plants have no physics timestep: dt_s = 0.001 is fine on them, and
+// only the dynamic plant needs dt_s to be a whole multiple of dynamic.physics_timestep_s.
+TEST(ScenarioLoaderTest, PhysicsTimestepRuleHoldsOnTheDynamicPlantOnly) {
+  const std::string fine_dt = Edited("dt_s: 0.01", "dt_s: 0.001");
+  for (const char* plant : {"kinematic", "lagged"}) {
+    EXPECT_EQ(ErrorOf(fine_dt, {}, OnPlant(plant)), "(no error)") << plant;
+  }
+  EXPECT_EQ(ErrorOf(fine_dt), "(no error)") << "no plant named: plant-independent rules only";
+  EXPECT_DOUBLE_EQ(LoadScenarioText(fine_dt, "s.yaml", {}, OnPlant("kinematic")).dt_s, 0.001);
+
+  // dt_s given, the timestep a default: the message points at dt_s (line 3, column 7).
+  EXPECT_EQ(ErrorOf(fine_dt, {}, OnPlant("dynamic")),
+            "s.yaml:3:7: dt_s: must be a whole multiple of dynamic.physics_timestep_s (0.002) on "
+            "the dynamic plant, got 0.001");
+  // Both given: at the timestep (line 22, column 31).
+  const std::string both = fine_dt + "dynamic: {physics_timestep_s: 0.002}\n";
+  EXPECT_EQ(ErrorOf(both, {}, OnPlant("dynamic")),
+            "s.yaml:22:31: dynamic.physics_timestep_s: dt_s (0.001) must be a whole multiple of it "
+            "(0.002) on the dynamic plant");
+  EXPECT_EQ(ErrorOf(both, {}, OnPlant("kinematic")), "(no error)");
+  // Not a multiple although larger than the timestep: 0.01 / 0.003.
+  EXPECT_EQ(ErrorOf(kReportYaml, {"dynamic.physics_timestep_s=0.003"}, OnPlant("dynamic")),
+            "--set dynamic.physics_timestep_s=0.003: dynamic.physics_timestep_s: dt_s (0.01) must "
+            "be a whole multiple of it (0.003) on the dynamic plant");
+  // From the command line, the option that set dt_s is blamed, also on the built-in scenario
+  // (whose text gives every key).
+  try {
+    LoadBuiltInScenario({"dt_s=0.001"}, OnPlant("dynamic"));
+    ADD_FAILURE() << "dt_s = 0.001 accepted on the dynamic plant";
+  } catch (const ScenarioLoadError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--set dt_s=0.001: dt_s: must be a whole multiple of dynamic.physics_timestep_s "
+              "(0.002) on the dynamic plant, got 0.001");
+  }
+  EXPECT_NO_THROW(LoadBuiltInScenario({"dt_s=0.004"}, OnPlant("dynamic")));
+  // The timestep itself must be positive whatever the plant.
+  EXPECT_EQ(ErrorOf(kReportYaml, {"dynamic.physics_timestep_s=0"}),
+            "--set dynamic.physics_timestep_s=0: dynamic.physics_timestep_s: must be a finite "
+            "number > 0, got 0");
 }
 
 TEST(ScenarioLoaderTest, GeneratorsExpandToExplicitLists) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "formsim/io/scenario_loader.hpp"
 #include "formsim/sim/plant.hpp"
 #include "formsim/sim/scenario.hpp"
 
@@ -15,8 +16,12 @@ namespace formsim {
 std::vector<std::string> PlantNames();
 
 /// The plant called @p name ("kinematic", "lagged", "dynamic") for @p scenario, at its initial
-/// positions. @throws std::invalid_argument for an unknown name or a plant that cannot be built.
+/// positions. @throws std::invalid_argument for an unknown name, a scenario that breaks the
+/// plant's rules (Scenario::ValidateForPlant) or a plant that cannot be built.
 std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& name);
+
+/// What the scenario loader should check for a run on @p plants: those plants' rules.
+ScenarioContext ScenarioContextFor(const std::vector<std::string>& plants);
 
 /// The lagged plant's time constant for this scenario: lagged.velocity_time_constant_s when given,
 /// else the horizontal time constant of the dynamic inner-loop preset.

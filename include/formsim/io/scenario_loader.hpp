@@ -16,17 +16,27 @@ namespace formsim {
 /// Name used in messages for the built-in scenario.
 inline constexpr const char* kBuiltInScenarioSource = "<built-in report scenario>";
 
+/// What the loader checks beyond the text itself, so that these errors too point at the line:
+/// the plants the scenario is about to run on. The default checks none.
+struct ScenarioContext {
+  /// The plants the scenario will run on: their rules (Scenario::ValidateForPlant) are checked.
+  std::vector<std::string> plants;
+};
+
 /// Reads and validates a scenario file, after applying `KEY=VALUE` overrides (dotted keys, list
 /// entries as `vehicles[0].bias_ne_mps` or `vehicles.0.bias_ne_mps`, values in YAML syntax).
 /// @throws ScenarioLoadError with a one-line "file:line:col: key: problem" message.
-Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides = {});
+Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides = {},
+                          const ScenarioContext& context = {});
 
 /// The same for YAML text; @p source names it in messages.
 Scenario LoadScenarioText(const std::string& text, const std::string& source,
-                          const std::vector<std::string>& overrides = {});
+                          const std::vector<std::string>& overrides = {},
+                          const ScenarioContext& context = {});
 
 /// The report's scenario (the default of `formsim run`), with overrides.
-Scenario LoadBuiltInScenario(const std::vector<std::string>& overrides = {});
+Scenario LoadBuiltInScenario(const std::vector<std::string>& overrides = {},
+                             const ScenarioContext& context = {});
 
 /// The scenario as YAML with every key explicit: reading it back gives the same scenario.
 std::string ScenarioToYaml(const Scenario& scenario);

@@ -61,11 +61,17 @@ class YamlReader {
 
   /// Records where @p key is, for FailKey().
   void Remember(const YAML::Node& node, const std::string& key);
+  /// Whether @p key, or a key above it, was set by `--set`.
+  bool IsOverridden(const std::string& key) const { return OverrideOf(key) != nullptr; }
+  /// Whether @p key itself was read from the text (its place is recorded).
+  bool IsRecorded(const std::string& key) const { return marks_.count(key) != 0; }
 
   const std::string& source() const { return source_; }
 
  private:
   std::string Where(const YAML::Mark* mark, const std::string& key) const;
+  /// The `--set` option of the longest overridden prefix of @p key, or null.
+  const std::string* OverrideOf(const std::string& key) const;
 
   std::string source_;
   std::map<std::string, YAML::Mark> marks_;

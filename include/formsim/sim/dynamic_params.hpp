@@ -18,7 +18,7 @@ namespace formsim {
 struct DynamicParams {
   std::string airframe = "report-quad";  ///< preset file models/airframes/<name>.yaml
   std::string inner_loop = "report";     ///< inner-loop preset: "report" or "tuned"
-  double physics_timestep_s = 0.002;     ///< MuJoCo timestep, s (> 0, divides dt_s)
+  double physics_timestep_s = 0.002;     ///< MuJoCo timestep, s (> 0; divides dt_s when flown)
   double takeoff_altitude_m = 4.0;       ///< altitude set-point, m (> 0)
   bool vehicle_collisions = false;       ///< whether airframes collide with each other
 

@@ -80,8 +80,12 @@ struct Scenario {
   Graph MakeGraph() const;
 
   /// Checks every value and cross-reference (ids, edges, connectivity, cycle consistency,
-  /// covariances, limits). @throws ScenarioError naming the key.
+  /// covariances, limits) that must hold whatever the plant. @throws ScenarioError naming the key.
   void Validate() const;
+  /// Checks the rules of one plant, after Validate(): on "dynamic", dt_s must be a whole multiple
+  /// of dynamic.physics_timestep_s (the kinematic and lagged plants have no physics timestep).
+  /// @throws ScenarioError naming dynamic.physics_timestep_s, with dt_s in the problem.
+  void ValidateForPlant(const std::string& plant_name) const;
 };
 
 /// The report's scenario (section III, Table I, eqs. 14, 26, 27): the built-in default.
