@@ -4,6 +4,7 @@
 
 #include "formsim/app/data_dir.hpp"
 #include "formsim/flight/inner_loop.hpp"
+#include "formsim/mujoco/airframe_loader.hpp"
 #include "formsim/mujoco/dynamic_plant.hpp"
 #include "formsim/plants/kinematic_plant.hpp"
 
@@ -36,6 +37,7 @@ std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& na
 
 ScenarioContext ScenarioContextFor(const std::vector<std::string>& plants) {
   ScenarioContext context;
+  context.airframes = AirframeNames(DataDir() + "/models");
   context.plants = plants;
   return context;
 }

@@ -43,8 +43,8 @@ void InstallSignalHandlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
-// The scenario at @p path (else the built-in one), checked also against the rules of the
-// @p plants it will run on, so that those errors point at a line too.
+// The scenario at @p path (else the built-in one), checked also against the airframes installed
+// and the rules of the @p plants it will run on, so that those errors point at a line too.
 formsim::Scenario LoadScenario(const std::optional<std::string>& path,
                                const std::vector<std::string>& overrides,
                                const std::vector<std::string>& plants) {
@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
       return status == 0 && result.warning ? 1 : status;
     }
     if (*validate) {
-      const formsim::Scenario scenario = formsim::LoadScenarioFile(validate_path, overrides);
+      const formsim::Scenario scenario = LoadScenario(validate_path, overrides, {});
       std::cout << formsim::ScenarioToYaml(scenario);
       return 0;
     }

@@ -1,5 +1,6 @@
 #include "formsim/io/scenario_loader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -401,6 +402,18 @@ void ReadEstimator(YamlReader& r, const YAML::Node& node, Scenario& s) {
   if (const YAML::Node n = node["compensate"]) s.team.compensate = r.Bool(n, "estimator.compensate");
 }
 
+void CheckAirframe(const YamlReader& r, const std::string& airframe,
+                   const std::vector<std::string>& available) {
+  if (available.empty() ||
+      std::find(available.begin(), available.end(), airframe) != available.end()) {
+    return;
+  }
+  std::string list;
+  for (const std::string& name : available) list += (list.empty() ? "" : ", ") + name;
+  r.FailKey("dynamic.airframe",
+            "unknown airframe '" + airframe + "' (available in models/airframes: " + list + ")");
+}
+
 // A plant's rule relates dt_s to dynamic.physics_timestep_s; the message goes to the key the
 // user chose last: either one set by --set, else the physics timestep if the text gives it,
 // else dt_s (the physics timestep being the default).
@@ -481,6 +494,7 @@ Scenario ReadScenario(YamlReader& r, const YAML::Node& root, const ScenarioConte
     }
   }
   if (const YAML::Node d = root["dynamic"]) ReadDynamicKeys(r, d, "dynamic", s.dynamic);
+  CheckAirframe(r, s.dynamic.airframe, context.airframes);
 
   try {
     s.Validate();

@@ -81,6 +81,20 @@ std::string Line(const std::string& text, const std::string& needle) {
   return at.substr(0, at.find(':'));
 }
 
+// "crazyflie2, report-quad": the airframe files formsim finds (it reads the source tree's
+// models/ as the tests run it).
+std::string InstalledAirframes() {
+  std::vector<std::string> names;
+  const std::string dir = std::string(FORMSIM_SOURCE_DIR) + "/models/airframes";
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
 struct BadInput {
   std::string name;
   /// Scenario text written to "<tmp>/scenario.yaml" (empty: no file, the built-in scenario).
@@ -98,7 +112,7 @@ struct BadInput {
   std::string problem;
   /// --out is given this folder instead of "<tmp>/out" ("{tmp}" replaced), when not empty.
   std::string out = {};
-  /// Runs `validate` instead of `run` (for command-line errors of that subcommand).
+  /// Runs `validate` (without --out and --no-plots) instead of `run`.
   bool validate = false;
 };
 
@@ -236,7 +250,13 @@ std::vector<BadInput> Cases() {
        Edit("log_every: 10", "log_every: 1", Edit("duration_s: 2", "duration_s: 1.0e6")),
        "log_every: ^1", "output.log_every", "the limit (RunLimits::kMaxLogCells) is 200000000 cells");
 
-  // --- Rules that need more than the file: the plant's.
+  // --- Names and rules that need more than the file: the airframes installed, the plant.
+  const std::string airframe = Edit("output:", "dynamic:\n  airframe: jumbo-jet\noutput:");
+  const std::string airframe_problem =
+      "unknown airframe 'jumbo-jet' (available in models/airframes: " + InstalledAirframes() + ")";
+  file("unknown_airframe", airframe, "jumbo-jet", "dynamic.airframe", airframe_problem);
+  c.push_back({"unknown_airframe_validate", airframe, {}, "{file}", "jumbo-jet",
+               "dynamic.airframe", airframe_problem, {}, /*validate=*/true});
   // The kinematic plant takes dt_s = 0.001 (cli_test); the dynamic plant steps MuJoCo in 2 ms.
   const std::string fine_dt = Edit("dt_s: 0.01", "dt_s: 0.001");
   c.push_back({"dt_not_a_multiple_of_the_physics_timestep", fine_dt, {"--plant", "dynamic"},
@@ -332,7 +352,7 @@ TEST_P(BadInputTest, ExitsTwoWithOneLocatedLineAndWritesNothing) {
   std::vector<std::string> args = {b.validate ? "validate" : "run"};
   if (has_file) args.push_back(scenario);
   for (const std::string& a : b.args) args.push_back(Substitute(a, tmp.path().string()));
-  args.insert(args.end(), {"--out", out_dir, "--no-plots"});
+  if (!b.validate) args.insert(args.end(), {"--out", out_dir, "--no-plots"});
   const bool out_existed = fs::exists(out_dir);
 
   TempDir capture("bad-input-capture");

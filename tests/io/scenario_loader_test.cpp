@@ -142,6 +142,20 @@ TEST(ScenarioLoaderTest, PhysicsTimestepRuleHoldsOnTheDynamicPlantOnly) {
             "number > 0, got 0");
 }
 
+TEST(ScenarioLoaderTest, UnknownAirframeIsLocatedWhenTheAirframesAreKnown) {
+  const std::string text = std::string(kReportYaml) + "dynamic:\n  airframe: jumbo-jet\n";
+  ScenarioContext context;
+  context.airframes = {"crazyflie2", "report-quad"};
+  EXPECT_EQ(ErrorOf(text, {}, context),
+            "s.yaml:23:13: dynamic.airframe: unknown airframe 'jumbo-jet' (available in "
+            "models/airframes: crazyflie2, report-quad)");
+  EXPECT_EQ(ErrorOf(kReportYaml, {"dynamic.airframe=jumbo-jet"}, context),
+            "--set dynamic.airframe=jumbo-jet: dynamic.airframe: unknown airframe 'jumbo-jet' "
+            "(available in models/airframes: crazyflie2, report-quad)");
+  EXPECT_EQ(ErrorOf(kReportYaml, {"dynamic.airframe=crazyflie2"}, context), "(no error)");
+  EXPECT_EQ(ErrorOf(text), "(no error)") << "without a list the plant checks the name";
+}
+
 TEST(ScenarioLoaderTest, GeneratorsExpandToExplicitLists) {
   const Scenario s = LoadScenarioText(R"(
 name: ring

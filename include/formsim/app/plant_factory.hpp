@@ -20,7 +20,8 @@ std::vector<std::string> PlantNames();
 /// plant's rules (Scenario::ValidateForPlant) or a plant that cannot be built.
 std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& name);
 
-/// What the scenario loader should check for a run on @p plants: those plants' rules.
+/// What the scenario loader should check for a run on @p plants (none: `formsim validate`): the
+/// airframes installed in <DataDir()>/models/airframes, and those plants' rules.
 ScenarioContext ScenarioContextFor(const std::vector<std::string>& plants);
 
 /// The lagged plant's time constant for this scenario: lagged.velocity_time_constant_s when given,

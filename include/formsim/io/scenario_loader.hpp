@@ -17,8 +17,12 @@ namespace formsim {
 inline constexpr const char* kBuiltInScenarioSource = "<built-in report scenario>";
 
 /// What the loader checks beyond the text itself, so that these errors too point at the line:
-/// the plants the scenario is about to run on. The default checks none.
+/// the airframes installed (io does not read the models folder; app lists it) and the plants the
+/// scenario is about to run on. The default checks neither.
 struct ScenarioContext {
+  /// Airframe presets available (stems of models/airframes/*.yaml). When not empty,
+  /// dynamic.airframe must be one of them.
+  std::vector<std::string> airframes;
   /// The plants the scenario will run on: their rules (Scenario::ValidateForPlant) are checked.
   std::vector<std::string> plants;
 };

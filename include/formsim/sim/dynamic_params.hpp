@@ -5,7 +5,8 @@
 /// `airframe` picks models/airframes/<name>.yaml; `inner_loop` picks a gain preset ("report" or
 /// "tuned", flight/inner_loop.hpp); each gain key below, when present, overrides that preset's
 /// value. Ranges are checked where the plant is built (InnerLoopParams::Validate, which names the
-/// key) and the airframe name against the files found.
+/// key) and the airframe name against the files found (also by the scenario loader, with the
+/// line, when it is given their names: ScenarioContext).
 
 #include <cmath>
 #include <cstdint>
