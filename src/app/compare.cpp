@@ -8,6 +8,7 @@
 
 #include "formsim/app/plant_factory.hpp"
 #include "formsim/app/plot.hpp"
+#include "formsim/app/video.hpp"
 #include "formsim/io/atomic_file.hpp"
 #include "formsim/io/json_util.hpp"
 #include "formsim/sim/comparison.hpp"
@@ -26,13 +27,6 @@ std::vector<std::string> Labels(const std::vector<std::string>& plants) {
     labels.push_back(count == 1 ? p : p + "-" + std::to_string(count));
   }
   return labels;
-}
-
-std::string DefaultFolder(const Scenario& scenario) {
-  const std::string base = "runs/compare-" + scenario.name + "-" + LocalTimestamp();
-  std::string dir = base;
-  for (int i = 2; fs::exists(dir); ++i) dir = base + "-" + std::to_string(i);
-  return dir;
 }
 
 std::string Cell(const nlohmann::json& v, int decimals) {
@@ -55,10 +49,23 @@ CompareResult CompareScenario(const Scenario& scenario, const CompareRequest& re
       throw UsageError("--plants: unknown plant '" + p + "' (choose from kinematic, lagged, dynamic)");
     }
   }
+  // Checked before the first run writes anything, rather than when the run that needs them
+  // starts: each plant's rules, and the video's options, paths and ffmpeg.
+  for (const std::string& p : request.plants) {
+    try {
+      scenario.ValidateForPlant(p);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError("--plants " + p + ": " + e.what());
+    }
+  }
+  if (request.run_template.video.enabled()) CheckVideoRequest(scenario, request.run_template.video);
+
   CompareResult result;
   // The comparison folder follows the same rules as a run folder (no silent overwrite).
-  result.out_dir = PrepareRunFolder(request.out_dir ? request.out_dir : DefaultFolder(scenario),
-                                    scenario, "compare", request.force);
+  result.out_dir = PrepareRunFolder(
+      request.out_dir ? request.out_dir
+                      : UnusedFolderName("runs/compare-" + scenario.name + "-" + LocalTimestamp()),
+      scenario, "compare", request.force);
   const fs::path dir(result.out_dir);
   fs::remove(dir / "comparison.json");  // --force: the old result must not pass for the new one
 

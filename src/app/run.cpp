@@ -81,16 +81,17 @@ std::string LocalTimestamp() {
   return buf;
 }
 
+std::string UnusedFolderName(const std::string& base) {
+  std::string dir = base;
+  for (int i = 2; fs::exists(dir); ++i) dir = base + "-" + std::to_string(i);
+  return dir;
+}
+
 std::string PrepareRunFolder(const std::optional<std::string>& requested, const Scenario& scenario,
                              const std::string& plant, bool force) {
-  std::string dir;
-  if (requested) {
-    dir = *requested;
-  } else {
-    const std::string base = "runs/" + scenario.name + "-" + plant + "-" + LocalTimestamp();
-    dir = base;
-    for (int i = 2; fs::exists(dir); ++i) dir = base + "-" + std::to_string(i);
-  }
+  const std::string dir =
+      requested ? *requested
+                : UnusedFolderName("runs/" + scenario.name + "-" + plant + "-" + LocalTimestamp());
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw UsageError("--out " + dir + ": exists and is not a folder");

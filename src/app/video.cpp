@@ -46,14 +46,22 @@ void CheckWritableFolder(const std::string& option, const std::string& dir) {
   }
 }
 
+VideoEncoderOptions EncoderOptions(const VideoRequest& request) {
+  VideoEncoderOptions video;
+  video.output_path = request.video_path.value_or("");
+  video.width = request.width;
+  video.height = request.height;
+  video.fps = request.fps;
+  return video;
+}
+
 }  // namespace
 
 double VideoSpeed(const Scenario& scenario, const VideoRequest& request) {
   return request.speed.value_or(scenario.duration_s / 30.0);
 }
 
-std::unique_ptr<VideoRecorder> PrepareVideo(const Scenario& scenario, const std::string& plant_name,
-                                            const VideoRequest& request) {
+void CheckVideoRequest(const Scenario& scenario, const VideoRequest& request) {
   const double speed = VideoSpeed(scenario, request);
   if (!(std::isfinite(request.fps) && request.fps > 0.0 && request.fps <= 240.0)) {
     throw UsageError("--fps " + std::to_string(request.fps) + ": must be in (0, 240]");
@@ -70,14 +78,8 @@ std::unique_ptr<VideoRecorder> PrepareVideo(const Scenario& scenario, const std:
   if (request.ghost && *request.ghost != "kinematic") {
     throw UsageError("--ghost " + *request.ghost + ": the only ghost is 'kinematic'");
   }
-
-  std::vector<std::unique_ptr<FrameSink>> sinks;
   if (request.video_path) {
-    VideoEncoderOptions video;
-    video.output_path = *request.video_path;
-    video.width = request.width;
-    video.height = request.height;
-    video.fps = request.fps;
+    const VideoEncoderOptions video = EncoderOptions(request);
     try {
       video.Validate();
     } catch (const std::invalid_argument& e) {
@@ -87,16 +89,19 @@ std::unique_ptr<VideoRecorder> PrepareVideo(const Scenario& scenario, const std:
       throw UsageError("--video: the ffmpeg program is not on PATH (install ffmpeg, or use --frames)");
     }
     CheckWritableFile("--video", *request.video_path);
-    sinks.push_back(std::make_unique<VideoSink>(video));
   }
-  if (request.frames_dir) {
-    CheckWritableFolder("--frames", *request.frames_dir);
-    sinks.push_back(std::make_unique<PngSequenceSink>(*request.frames_dir));
-  }
-  if (request.still_path) {
-    CheckWritableFile("--still", *request.still_path);
-    sinks.push_back(std::make_unique<StillSink>(*request.still_path));
-  }
+  if (request.frames_dir) CheckWritableFolder("--frames", *request.frames_dir);
+  if (request.still_path) CheckWritableFile("--still", *request.still_path);
+}
+
+std::unique_ptr<VideoRecorder> PrepareVideo(const Scenario& scenario, const std::string& plant_name,
+                                            const VideoRequest& request) {
+  CheckVideoRequest(scenario, request);
+  const double interval_s = VideoSpeed(scenario, request) / request.fps;
+  std::vector<std::unique_ptr<FrameSink>> sinks;
+  if (request.video_path) sinks.push_back(std::make_unique<VideoSink>(EncoderOptions(request)));
+  if (request.frames_dir) sinks.push_back(std::make_unique<PngSequenceSink>(*request.frames_dir));
+  if (request.still_path) sinks.push_back(std::make_unique<StillSink>(*request.still_path));
 
   const std::string models_dir = DataDir() + "/models";
   TeamRendererConfig config;

@@ -122,6 +122,26 @@ TEST(VideoCliTest, MissingFfmpegIsAnErrorBeforeTheRun) {
   EXPECT_FALSE(fs::exists(tmp / "run.mp4"));
 }
 
+// compare makes the same check before its first (kinematic) run, not when the dynamic run that
+// records the video starts: nothing of the comparison may be written.
+TEST(VideoCliTest, CompareWithMissingFfmpegIsAnErrorBeforeTheFirstRun) {
+  TempDir tmp("video-compare-noffmpeg");
+  fs::create_directories(tmp / "empty-bin");
+  ProcessResult r;
+  {
+    ScopedEnv path("PATH", tmp / "empty-bin");
+    r = RunFormsim({"compare", "--no-plots", "--set", "duration_s=1", "--out", tmp / "out",
+                    "--video", tmp / "compare.mp4"},
+                   tmp.path().string());
+  }
+  EXPECT_EQ(r.exit_status, 2) << Describe(r);
+  EXPECT_EQ(r.err, "formsim: --video: the ffmpeg program is not on PATH (install ffmpeg, or use "
+                   "--frames)\n");
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(tmp / "out")) << "the comparison folder (or its kinematic run) was written";
+  EXPECT_FALSE(fs::exists(tmp / "compare.mp4"));
+}
+
 TEST(VideoCliTest, UnwritableVideoPathIsAnErrorBeforeTheRun) {
   TempDir tmp("video-unwritable");
   const ProcessResult r = RunFormsim(

@@ -61,6 +61,10 @@ struct RunResult {
 /// Local time as YYYYmmdd-HHMMSS, for default folder names.
 std::string LocalTimestamp();
 
+/// @p base if nothing of that name exists, else the first of "<base>-2", "<base>-3", ... that
+/// does not: a default folder name that never reuses an earlier run's folder.
+std::string UnusedFolderName(const std::string& base);
+
 /// The folder a run writes to: @p requested, or a new one under runs/ named after the scenario,
 /// plant and local time. @throws UsageError if it exists and is not empty (unless @p force), or
 /// cannot be created.

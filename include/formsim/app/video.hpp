@@ -27,6 +27,11 @@ inline constexpr int kVideoQueueFrames = 3;
 std::unique_ptr<VideoRecorder> PrepareVideo(const Scenario& scenario, const std::string& plant_name,
                                             const VideoRequest& request);
 
+/// The checks of PrepareVideo that need neither a renderer nor the run: the options' ranges, ffmpeg
+/// on PATH (for --video) and that the output paths can be written. `formsim compare` makes them
+/// before its first run. @throws UsageError naming the option.
+void CheckVideoRequest(const Scenario& scenario, const VideoRequest& request);
+
 /// The simulated seconds per video second the request asks for (its default: duration / 30).
 double VideoSpeed(const Scenario& scenario, const VideoRequest& request);
 
