@@ -54,12 +54,58 @@ void Trail::Add(double t_s, const Eigen::Vector3d& p_W) {
   while (!points_.empty() && t_s - points_.front().t_s > window_s_) points_.pop_front();
 }
 
-void Trail::Draw(mjvScene& scene, const Eigen::Vector3f& rgb, double width_px, double now_s) const {
-  for (size_t k = 1; k < points_.size(); ++k) {
-    const double age = now_s - points_[k].t_s;
+namespace {
+
+// Distance of p from the segment a-b.
+double DistanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double u = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + u * ab - p).norm();
+}
+
+}  // namespace
+
+std::vector<size_t> Trail::Simplified(double tolerance_m) const {
+  // Greedy: from each kept point, reach as far as the tolerance and the span allow.
+  std::vector<size_t> keep;
+  if (points_.empty()) return keep;
+  const double max_span_s = 0.15 * window_s_;
+  size_t i = 0;
+  keep.push_back(0);
+  while (i + 1 < points_.size()) {
+    size_t j = i + 1;
+    while (j + 1 < points_.size() && tolerance_m > 0.0 &&
+           points_[j + 1].t_s - points_[i].t_s <= max_span_s) {
+      bool straight = true;
+      for (size_t k = i + 1; k <= j && straight; ++k) {
+        straight = DistanceToSegment(points_[k].p_W, points_[i].p_W, points_[j + 1].p_W) <= tolerance_m;
+      }
+      if (!straight) break;
+      ++j;
+    }
+    keep.push_back(j);
+    i = j;
+  }
+  return keep;
+}
+
+std::vector<Eigen::Vector3d> Trail::DrawnPoints(double tolerance_m) const {
+  std::vector<Eigen::Vector3d> out;
+  for (size_t k : Simplified(tolerance_m)) out.push_back(points_[k].p_W);
+  return out;
+}
+
+void Trail::Draw(mjvScene& scene, const Eigen::Vector3f& rgb, double width_px, double now_s,
+                 double tolerance_m) const {
+  const std::vector<size_t> keep = Simplified(tolerance_m);
+  for (size_t k = 1; k < keep.size(); ++k) {
+    const Point& a = points_[keep[k - 1]];
+    const Point& b = points_[keep[k]];
+    const double age = now_s - b.t_s;
     const float alpha = static_cast<float>(std::clamp(1.0 - age / window_s_, 0.0, 1.0));
     if (alpha <= 0.02f) continue;
-    AppendConnector(scene, mjGEOM_LINE, width_px, points_[k - 1].p_W, points_[k].p_W,
+    AppendConnector(scene, mjGEOM_LINE, width_px, a.p_W, b.p_W,
                     Eigen::Vector4f(rgb[0], rgb[1], rgb[2], 0.9f * alpha));
   }
 }

@@ -298,7 +298,12 @@ void TeamRenderer::AddOverlayGeoms(const TeamFrame& frame) {
     }
   }
   const double line_px = std::max(2.0, 4.0 * config_.height / 720.0);
-  for (int i = 0; i < n; ++i) trails_[static_cast<size_t>(i)].Draw(scn, colour(i), line_px, frame.t_s);
+  // Straight runs become one line when they stay within about a third of a pixel of the top
+  // view (the top camera sees some 2.2 half extents across the frame's height).
+  const double tolerance_m = 0.35 * 2.2 * extent_m / config_.height;
+  for (int i = 0; i < n; ++i) {
+    trails_[static_cast<size_t>(i)].Draw(scn, colour(i), line_px, frame.t_s, tolerance_m);
+  }
 }
 
 void TeamRenderer::DrawText(const TeamFrame& frame, RgbImage& image) {

@@ -32,8 +32,14 @@ class Trail {
   Trail(double window_s, int max_points);
   void Add(double t_s, const Eigen::Vector3d& p_W);
   /// Lines (mjGEOM_LINE, @p width_px wide: far cheaper than capsules on a software rasteriser)
-  /// between consecutive points, opacity falling linearly from 1 (newest) to 0 at the window's end.
-  void Draw(mjvScene& scene, const Eigen::Vector3f& rgb, double width_px, double now_s) const;
+  /// along the points, opacity falling linearly from 1 (newest) to 0 at the window's end.
+  /// Each line is a draw call, so runs of points that stay within @p tolerance_m of the line
+  /// joining their ends are drawn as one line, as long as it spans at most 15% of the window
+  /// (so the fade keeps its steps small). tolerance_m = 0 draws every segment.
+  void Draw(mjvScene& scene, const Eigen::Vector3f& rgb, double width_px, double now_s,
+            double tolerance_m = 0.0) const;
+  /// The points Draw() would join with lines (the simplified path, oldest first).
+  std::vector<Eigen::Vector3d> DrawnPoints(double tolerance_m) const;
   size_t size() const { return points_.size(); }
 
  private:
@@ -41,6 +47,8 @@ class Trail {
     double t_s;
     Eigen::Vector3d p_W;
   };
+  /// Indices of the points joined by lines (first and last always).
+  std::vector<size_t> Simplified(double tolerance_m) const;
   double window_s_;
   double min_spacing_s_;
   std::deque<Point> points_;
