@@ -147,8 +147,10 @@ std::string BuildSceneXml(const Airframe& airframe, const SceneOptions& o) {
   // leave as much again for vehicle-vehicle contacts. Each contact (condim 3, pyramidal cone)
   // takes 4 constraint rows. MuJoCo 2.2 allocates dense njmax x njmax matrices in mjData, so the
   // sizes must stay proportionate: DynamicPlant splits a large team into models of a few vehicles
-  // each, and limits the team size when vehicles collide with each other.
-  const int nconmax = 20 + 8 * n;
+  // each, and limits the team size when vehicles collide with each other. Mocap bodies (the
+  // renderer's scene) are welded to the world and never collide: they need no room at all, and
+  // a 3000-vehicle scene could not allocate it.
+  const int nconmax = free_bodies ? 20 + 8 * n : 20;
 
   std::ostringstream x;
   x << "<mujoco model=\"" << o.model_name << "\">\n";
@@ -156,7 +158,14 @@ std::string BuildSceneXml(const Airframe& airframe, const SceneOptions& o) {
     << "\". World frame ENU: x East, y North, z Up. -->\n";
   x << "  <compiler angle=\"radian\" inertiafromgeom=\"auto\"/>\n";
   x << "  <option timestep=\"" << Num(o.timestep_s) << "\" gravity=\"0 0 " << Num(-o.gravity_mps2)
-    << "\" integrator=\"Euler\"/>\n";
+    << "\" integrator=\"Euler\"";
+  // A mocap scene is only drawn: no collision detection, whose broad phase would need stack
+  // room growing with the square of the bodies (3000 vehicles overflowed MuJoCo's default).
+  if (free_bodies) {
+    x << "/>\n";
+  } else {
+    x << ">\n    <flag contact=\"disable\"/>\n  </option>\n";
+  }
   x << "  <size nconmax=\"" << nconmax << "\" njmax=\"" << 4 * nconmax << "\"/>\n";
   x << "  <statistic center=\"" << Vec(centre_W + Eigen::Vector3d(0, 0, 1)) << "\" extent=\""
     << Num(2.0 * extent) << "\"/>\n";
