@@ -170,7 +170,7 @@ TeamRenderer::TeamRenderer(const TeamRendererConfig& config)
                                   [&](double t) { return std::abs(t - target) < 1e-3; });
     if (!seen) targets.push_back(target);
   }
-  for (double target : targets) {
+  for (double target : targets) {  // after the data: see UpdatePlots
     if (sides_.line_count() >= mjMAXLINE) break;
     char name[64];
     std::snprintf(name, sizeof(name), "target %.3g m", target);
@@ -348,7 +348,6 @@ void TeamRenderer::UpdatePlots(const TeamFrame& frame) {
     // The true bias as a grey reference when the whole team shares it (the report's case).
     bool shared_truth = true;
     for (int i = 1; i < n; ++i) shared_truth = shared_truth && frame.true_biases_ne_mps.row(i) == frame.true_biases_ne_mps.row(0);
-    if (shared_truth) truth_line_ = biases_.AddLine("true b", Eigen::Vector3f(0.75f, 0.75f, 0.75f));
     biases_.set_min_span(0.05);
     const int per_vehicle = bias_axes_equal_ ? 1 : 2;
     for (int i = 0; i < n && biases_.line_count() + per_vehicle <= mjMAXLINE - 1; ++i) {
@@ -358,6 +357,8 @@ void TeamRenderer::UpdatePlots(const TeamFrame& frame) {
         biases_.AddLine(id + " E", 0.55f * colour(i) + 0.45f * Eigen::Vector3f::Ones());
       }
     }
+    // Last: mjr_figure draws line 0 on top, so references lie under the data they are met by.
+    if (shared_truth) truth_line_ = biases_.AddLine("true b", Eigen::Vector3f(0.75f, 0.75f, 0.75f));
   }
   if (frame.t_s <= last_plot_t_s_) return;
   last_plot_t_s_ = frame.t_s;
