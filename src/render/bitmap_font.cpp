@@ -16,6 +16,15 @@ std::uint8_t Mix(std::uint8_t dst, int src, int a) {
   return static_cast<std::uint8_t>(dst + (d >= 0 ? (d + 127) / 255 : -((127 - d) / 255)));
 }
 
+// Space between a box's edge and its text, px.
+int PaddingPx(const BitmapFont& font) { return std::max(2, font.line_height_px() / 3); }
+
+// Baseline of the first line of text whose line box starts at row @p top: the ink centred in
+// the line height.
+int FirstBaseline(const BitmapFont& font, int top) {
+  return top + (font.line_height_px() - font.ascent_px() - font.descent_px() - 1) / 2 + font.ascent_px();
+}
+
 int Byte(float unit) { return static_cast<int>(std::lround(255.0f * std::clamp(unit, 0.0f, 1.0f))); }
 
 }  // namespace
@@ -167,7 +176,7 @@ PixelRect DrawTextTable(RgbImage& image, const BitmapFont& font, TextCorner corn
     for (size_t c = 0; c < row.size(); ++c) widths[c] = std::max(widths[c], font.width_px(row[c]));
   }
   const int lh = font.line_height_px();
-  const int pad = std::max(2, lh / 3);
+  const int pad = PaddingPx(font);
   const int gap = std::max(4, (2 * lh) / 3);
   int box_w = 2 * pad;
   for (size_t c = 0; c < widths.size(); ++c) box_w += widths[c] + (c > 0 ? gap : 0);
@@ -176,8 +185,7 @@ PixelRect DrawTextTable(RgbImage& image, const BitmapFont& font, TextCorner corn
   const int x = area.x + margin;
   const int y = corner == TextCorner::kTopLeft ? area.y + margin : area.y + area.height - margin - box_h;
   BlendRect(image, x, y, box_w, box_h, Eigen::Vector3f(0.05f, 0.06f, 0.08f), 0.6f);
-  const int first_baseline =
-      y + pad + (lh - font.ascent_px() - font.descent_px() - 1) / 2 + font.ascent_px();
+  const int first_baseline = FirstBaseline(font, y + pad);
   const Eigen::Vector3f dim(0.72f, 0.76f, 0.82f), bright(1.0f, 1.0f, 1.0f);
   for (size_t r = 0; r < rows.size(); ++r) {
     const int baseline = first_baseline + static_cast<int>(r) * lh;
@@ -197,7 +205,7 @@ template <typename Place>
 int LayOutLegend(const BitmapFont& font, int width, const std::vector<LegendEntry>& entries,
                  Place place) {
   const int lh = font.line_height_px();
-  const int pad = std::max(2, lh / 3);
+  const int pad = PaddingPx(font);
   const int stroke = lh;
   int x = pad, row = 0;
   for (size_t k = 0; k < entries.size(); ++k) {
@@ -216,16 +224,15 @@ int LayOutLegend(const BitmapFont& font, int width, const std::vector<LegendEntr
 
 int LegendHeightPx(const BitmapFont& font, int width, const std::vector<LegendEntry>& entries) {
   const int rows = LayOutLegend(font, width, entries, [](const LegendEntry&, int, int) {});
-  const int lh = font.line_height_px();
-  return rows == 0 ? 0 : rows * lh + 2 * std::max(2, lh / 3);
+  return rows == 0 ? 0 : rows * font.line_height_px() + 2 * PaddingPx(font);
 }
 
 void DrawLegend(RgbImage& image, const BitmapFont& font, const PixelRect& area,
                 const std::vector<LegendEntry>& entries) {
   const int lh = font.line_height_px();
-  const int pad = std::max(2, lh / 3);
+  const int pad = PaddingPx(font);
   const int thickness = std::max(2, lh / 7);
-  const int first_baseline = area.y + pad + (lh - font.ascent_px() - font.descent_px() - 1) / 2 + font.ascent_px();
+  const int first_baseline = FirstBaseline(font, area.y + pad);
   LayOutLegend(font, area.width, entries, [&](const LegendEntry& e, int x, int row) {
     const int baseline = first_baseline + row * lh;
     const int mid = baseline - font.ascent_px() / 2;
