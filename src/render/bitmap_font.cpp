@@ -157,12 +157,21 @@ void BlendRect(RgbImage& image, int x, int y, int width, int height, const Eigen
                float alpha) {
   const int x0 = std::max(0, x), x1 = std::min(image.width, x + width);
   const int y0 = std::max(0, y), y1 = std::min(image.height, y + height);
-  const int src[3] = {Byte(rgb[0]), Byte(rgb[1]), Byte(rgb[2])};
+  if (x0 >= x1 || y0 >= y1) return;
+  // One alpha for the whole box: each channel's result is a function of its old value only,
+  // tabulated once (Mix per pixel made the text boxes a few per cent of a 1280x720 frame).
   const int a = Byte(alpha);
+  std::uint8_t mixed[3][256];
+  for (int ch = 0; ch < 3; ++ch) {
+    const int src = Byte(rgb[ch]);
+    for (int d = 0; d < 256; ++d) mixed[ch][d] = Mix(static_cast<std::uint8_t>(d), src, a);
+  }
   for (int yy = y0; yy < y1; ++yy) {
     std::uint8_t* p = image.rgb.data() + (static_cast<size_t>(yy) * static_cast<size_t>(image.width) + static_cast<size_t>(x0)) * 3;
     for (int xx = x0; xx < x1; ++xx, p += 3) {
-      for (int ch = 0; ch < 3; ++ch) p[ch] = Mix(p[ch], src[ch], a);
+      p[0] = mixed[0][p[0]];
+      p[1] = mixed[1][p[1]];
+      p[2] = mixed[2][p[2]];
     }
   }
 }

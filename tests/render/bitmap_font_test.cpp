@@ -107,6 +107,40 @@ TEST(BitmapFontLayoutTest, TableDrawsInsideItsBox) {
   }
 }
 
+// A box blended at one alpha: every pixel inside is old + (colour - old) * alpha, rounded to the
+// nearest integer (each channel on its own), over all 256 old values; outside, nothing changes.
+TEST(BitmapFontLayoutTest, BlendRectMixesEveryChannelValueByTheClosedForm) {
+  RgbImage image;
+  image.Resize(256, 3);
+  for (int x = 0; x < 256; ++x) {
+    for (int y = 0; y < 3; ++y) {
+      for (int ch = 0; ch < 3; ++ch) image.rgb[(static_cast<size_t>(y) * 256 + static_cast<size_t>(x)) * 3 + static_cast<size_t>(ch)] = static_cast<std::uint8_t>((x + 85 * ch) % 256);
+    }
+  }
+  const RgbImage before = image;
+  const Eigen::Vector3f colour(0.05f, 0.5f, 1.0f);
+  const float alpha = 0.6f;
+  BlendRect(image, 0, 1, 256, 1, colour, alpha);
+  const int a = static_cast<int>(std::lround(255.0f * alpha));
+  for (int x = 0; x < 256; ++x) {
+    for (int ch = 0; ch < 3; ++ch) {
+      const int old = before.at(x, 1)[ch];
+      const int src = static_cast<int>(std::lround(255.0f * colour[ch]));
+      const double exact = old + (src - old) * a / 255.0;
+      EXPECT_EQ(image.at(x, 1)[ch], static_cast<int>(std::lround(exact))) << "old " << old << ", channel " << ch;
+      EXPECT_EQ(image.at(x, 0)[ch], before.at(x, 0)[ch]);
+      EXPECT_EQ(image.at(x, 2)[ch], before.at(x, 2)[ch]);
+    }
+  }
+  // Boxes reaching out of the image are clipped, empty ones draw nothing.
+  RgbImage clipped = before;
+  BlendRect(clipped, -10, -10, 5, 5, colour, alpha);
+  BlendRect(clipped, 250, 2, 20, 20, colour, 1.0f);
+  EXPECT_EQ(clipped.at(255, 2), Eigen::Vector3i(13, 128, 255));
+  EXPECT_EQ(clipped.at(249, 2), before.at(249, 2));
+  EXPECT_EQ(clipped.at(0, 0), before.at(0, 0));
+}
+
 }  // namespace
 }  // namespace formsim
 
