@@ -125,9 +125,18 @@ TeamRenderer::TeamRenderer(const TeamRendererConfig& config)
   // ground's reflection adds a second pass, and a 4096^2 shadow map more again. A top view needs
   // none of them; perspective views keep shadows, which show the altitude.
   scene_.model().vis.quality.offsamples = config_.multisamples;
+  // Spheres, capsules and cylinders are tessellated when the context is made; llvmpipe shades
+  // their vertices on the render thread. MuJoCo's 28 slices and 16 stacks cost the top view half
+  // of its draw time (render_bench: 3.9 ms against 2.0 ms a frame at 640x480); seen from above,
+  // 20 slices keep the discs round and the stacks only shade, so 8 do. Perspective views, which
+  // come close to the airframes, keep MuJoCo's.
+  const bool top = config_.camera.kind == CameraChoice::Kind::kTop;
+  if (top) {
+    scene_.model().vis.quality.numslices = 20;
+    scene_.model().vis.quality.numstacks = 8;
+  }
   renderer_ = std::make_unique<OffscreenRenderer>(scene_.model(), config_.width, config_.height, max_geoms);
   renderer_->scene()->flags[mjRND_REFLECTION] = 0;
-  const bool top = config_.camera.kind == CameraChoice::Kind::kTop;
   renderer_->scene()->flags[mjRND_SHADOW] = top ? 0 : 1;
   renderer_->scene()->flags[mjRND_SKYBOX] = top ? 0 : 1;  // a top view never sees the sky
   if (config_.text) font_ = BitmapFont::Capture(*renderer_, mjFONT_NORMAL);
@@ -206,14 +215,14 @@ void TeamRenderer::Render(const TeamFrame& frame, RgbImage& out) {
 
   renderer_->BeginFrame(scene_.data(), camera_);
   AddOverlayGeoms(frame);
-  if (config_.plots) {
+  // The two figures cost more than the 3-D view on llvmpipe (text and lines drawn by the CPU):
+  // they are redrawn every plot_every_frames frames and copied from the last drawing between.
+  const bool draw_plots = config_.plots && (panel_cache_.rgb.empty() || ++frames_since_plot_ >= config_.plot_every_frames);
+  if (draw_plots) {  // the panel's background; between redraws the copy covers all of it
     mjr_rectangle(mjrRect{scene_viewport_.width, 0, config_.width - scene_viewport_.width, config_.height},
                   0.09f, 0.1f, 0.12f, 1.0f);
   }
   renderer_->DrawScene(scene_viewport_);
-  // The two figures cost more than the 3-D view on llvmpipe (text and lines drawn by the CPU):
-  // they are redrawn every plot_every_frames frames and copied from the last drawing between.
-  const bool draw_plots = config_.plots && (panel_cache_.rgb.empty() || ++frames_since_plot_ >= config_.plot_every_frames);
   if (config_.plots) UpdatePlots(frame);
   if (draw_plots) {
     DrawPlots();
