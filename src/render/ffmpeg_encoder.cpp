@@ -2,9 +2,11 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -66,6 +68,7 @@ void VideoEncoderOptions::Validate() const {
     throw std::invalid_argument("fps: must be in (0, 240]");
   }
   if (crf < 0 || crf > 51) throw std::invalid_argument("crf: must be in [0, 51]");
+  if (nice < 0 || nice > 19) throw std::invalid_argument("nice: must be in [0, 19]");
 }
 
 std::vector<std::string> VideoEncoderOptions::Arguments(const std::string& target) const {
@@ -117,6 +120,15 @@ FfmpegEncoder::FfmpegEncoder(const VideoEncoderOptions& options) : options_(opti
   } catch (const std::system_error& e) {
     std::remove(log_path_.c_str());
     throw VideoError("cannot start " + *program + ": " + e.code().message());
+  }
+  // Below the renderer: llvmpipe's rasteriser threads wait for each other, so an encoder that
+  // takes one of them a core stalls the whole frame. Niced, x264 runs in the gaps, and when it
+  // falls behind the frame queue fills, the renderer blocks and x264 gets the cores. ffmpeg
+  // has not started a thread yet (it waits for its first frame); the group covers its threads.
+  if (options_.nice > 0) {
+    errno = 0;
+    const int own = ::getpriority(PRIO_PROCESS, 0);
+    if (errno == 0) ::setpriority(PRIO_PGRP, ffmpeg_.pid(), std::min(19, own + options_.nice));
   }
   input_ = std::move(input.write_end);  // ffmpeg holds the read end and the log now
 }

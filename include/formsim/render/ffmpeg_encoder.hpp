@@ -41,6 +41,7 @@ struct VideoEncoderOptions {
   double fps = 30.0;               ///< frames per second of the video (> 0)
   int crf = 20;                    ///< x264 constant rate factor (lower: better, larger)
   int threads = 0;                 ///< x264 threads; 0: ffmpeg's choice (about 1.5 per core)
+  int nice = 19;                   ///< ffmpeg runs this much nicer than formsim (0..19, capped at 19)
 
   /// @throws std::invalid_argument naming the bad field (odd sizes: yuv420p needs even ones).
   void Validate() const;
@@ -66,6 +67,7 @@ class FfmpegEncoder {
   void Finish();
 
   long frames_written() const { return frames_; }
+  pid_t pid() const { return ffmpeg_.pid(); }  ///< ffmpeg's process (and process group) id
   const std::string& partial_path() const { return partial_path_; }
 
  private:
