@@ -9,7 +9,11 @@
 //                      writer thread's queue, as `formsim run --video` does;
 //   BM_PipelineSync    the same with the frame written to ffmpeg's pipe on the render thread.
 //
-// Run on an idle machine:  build/bench/render_bench --benchmark_min_time=5
+//   BM_PipelineShare   bare and pipeline frames alternating in blocks: the ratio of the two
+//                      rates, which the machine's drift in speed does not move.
+//
+// Run on an idle machine:  build/bench/render_bench --benchmark_filter=Share   (about 2 min)
+//                          build/bench/render_bench --benchmark_min_time=5
 // llvmpipe starts one rasteriser thread per core (LP_NUM_THREADS overrides it).
 
 #include <benchmark/benchmark.h>
@@ -17,6 +21,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <chrono>
+#include <thread>
 
 #include "formsim/core/formation.hpp"
 #include "formsim/mujoco/airframe_loader.hpp"
@@ -30,7 +36,7 @@ namespace {
 
 const std::string kModels = std::string(FORMSIM_SOURCE_DIR) + "/models";
 
-TeamRendererConfig ReportConfig(int width, int height) {
+TeamRendererConfig ReportConfig(int width, int height, int ghosts = 3) {
   const Scenario s = ReportScenario();
   TeamRendererConfig c;
   c.airframe = LoadAirframe(kModels, s.dynamic.airframe);
@@ -42,7 +48,7 @@ TeamRendererConfig ReportConfig(int width, int height) {
   c.framing = GroundBox::Around(c.initial_positions_ne_m, 6.0);
   c.width = width;
   c.height = height;
-  c.ghost_count = 3;
+  c.ghost_count = ghosts;
   return c;
 }
 
@@ -55,7 +61,7 @@ TeamFrame MovingFrame(const TeamRendererConfig& c, long k) {
   p.col(0).array() += 2.0 * std::sin(a);
   p.col(1).array() += 2.0 * (1.0 - std::cos(a));
   f.poses_W = LevelPoses(p, c.nominal_altitude_m);
-  f.ghost_poses_W = LevelPoses(p.array() + 0.5, c.nominal_altitude_m);
+  if (c.ghost_count > 0) f.ghost_poses_W = LevelPoses(p.array() + 0.5, c.nominal_altitude_m);
   f.bias_estimates_ne_mps = TeamMatrix::Constant(3, 2, 0.1 * (1.0 - std::exp(-a)));
   f.true_biases_ne_mps = TeamMatrix::Constant(3, 2, 0.1);
   f.edge_errors_ne_m = TeamMatrix::Constant(2, 2, std::exp(-a));
@@ -93,9 +99,15 @@ void Pipeline(benchmark::State& state, int queue) {
   std::vector<std::unique_ptr<FrameSink>> sinks;
   sinks.push_back(std::make_unique<VideoSink>(video));
   FramePipeline pipeline(std::move(sinks), queue);
+  // Warm-up through the whole pipeline: the trails fill, ffmpeg starts (loads its libraries and
+  // opens x264, some 0.2 s) and x264's lookahead fills. A run pays that once per video.
   long k = 0;
-  RgbImage image;
-  for (; k < 200; ++k) team.Render(MovingFrame(c, k), image);  // fill the trails first
+  for (; k < 200; ++k) {
+    RgbImage frame = pipeline.TakeBuffer();
+    team.Render(MovingFrame(c, k), frame);
+    pipeline.Push(std::move(frame));
+  }
+  const double warm_up_blocked_s = pipeline.blocked_s();
   for (auto _ : state) {
     RgbImage frame = pipeline.TakeBuffer();
     team.Render(MovingFrame(c, k++), frame);
@@ -106,7 +118,8 @@ void Pipeline(benchmark::State& state, int queue) {
   std::remove(video.output_path.c_str());
   state.SetItemsProcessed(state.iterations());
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["blocked_ms_per_frame"] = 1000.0 * pipeline.blocked_s() / static_cast<double>(state.iterations());
+  state.counters["blocked_ms_per_frame"] =
+      1000.0 * (pipeline.blocked_s() - warm_up_blocked_s) / static_cast<double>(state.iterations());
 }
 
 // TeamRenderer::Render alone: the overlays' and the read-back's share, without the encoder.
@@ -122,12 +135,80 @@ void BM_RenderOverlays(benchmark::State& state) {
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// Bare and pipeline frames in alternating blocks within one process: this machine's speed drifts
+// by a third within minutes, so rates measured minutes apart do not compare; blocks a few
+// seconds apart do. One iteration is a block of bare frames, then a block of pipeline frames,
+// then a pause in which ffmpeg finishes what it was given (at most the queue and the pipe, a
+// few frames, so a bare block never runs beside the encoder). Arguments: width, height, ghost
+// airframes (0: `formsim run --video`; 3: `formsim compare --video`), encode (0: frames are
+// rendered and dropped, which shows the overlays' share alone). share_pct is the pipeline's
+// rate as a percentage of the bare rate.
+void BM_PipelineShare(benchmark::State& state) {
+  const TeamRendererConfig c = ReportConfig(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)),
+                                            static_cast<int>(state.range(2)));
+  constexpr int kBlock = 150;
+  TeamRenderer team(c);
+  OffscreenRenderer& r = team.offscreen();
+  const mjrRect viewport = r.full_viewport();
+  std::vector<unsigned char> rgb(static_cast<size_t>(viewport.width) * viewport.height * 3);
+  VideoEncoderOptions video;
+  video.output_path = "/tmp/formsim_render_bench_share.mp4";
+  video.width = c.width;
+  video.height = c.height;
+  std::vector<std::unique_ptr<FrameSink>> sinks;
+  if (const char* t = std::getenv("FORMSIM_BENCH_X264_THREADS")) video.threads = std::atoi(t);
+  if (state.range(3) != 0) sinks.push_back(std::make_unique<VideoSink>(video));
+  FramePipeline pipeline(std::move(sinks), 3);
+  long k = 0;
+  auto pipeline_frame = [&] {
+    RgbImage frame = pipeline.TakeBuffer();
+    team.Render(MovingFrame(c, k++), frame);
+    pipeline.Push(std::move(frame));
+  };
+  for (int i = 0; i < 200; ++i) pipeline_frame();  // trails fill, ffmpeg starts
+  using Clock = std::chrono::steady_clock;
+  double bare_s = 0.0, pipeline_s = 0.0;
+  long frames = 0;
+  for (auto _ : state) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    mjvCamera camera = team.top_camera();
+    team.scene().SetPoses(MovingFrame(c, k).poses_W, {});
+    const Clock::time_point t0 = Clock::now();
+    for (int i = 0; i < kBlock; ++i) {
+      r.BeginFrame(team.scene().data(), camera);
+      r.DrawScene(viewport);
+      mjr_readPixels(rgb.data(), nullptr, viewport, r.context());
+      benchmark::DoNotOptimize(rgb.data());
+    }
+    const Clock::time_point t1 = Clock::now();
+    for (int i = 0; i < kBlock; ++i) pipeline_frame();
+    const Clock::time_point t2 = Clock::now();
+    bare_s += std::chrono::duration<double>(t1 - t0).count();
+    pipeline_s += std::chrono::duration<double>(t2 - t1).count();
+    frames += kBlock;
+  }
+  pipeline.Finish();
+  for (const std::string& e : pipeline.errors()) state.SkipWithError(e.c_str());
+  std::remove(video.output_path.c_str());
+  const double bare_fps = static_cast<double>(frames) / bare_s;
+  const double pipeline_fps = static_cast<double>(frames) / pipeline_s;
+  state.counters["bare_fps"] = bare_fps;
+  state.counters["pipeline_fps"] = pipeline_fps;
+  state.counters["share_pct"] = 100.0 * pipeline_fps / bare_fps;
+}
+
 void BM_Pipeline(benchmark::State& state) { Pipeline(state, 3); }
 void BM_PipelineSync(benchmark::State& state) { Pipeline(state, 0); }
 
 BENCHMARK(BM_BareRender)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderOverlays)->Args({640, 480, 3})->Args({640, 480, 2})->Args({640, 480, 1})->Args({640, 480, 0})->Args({1280, 720, 3})->Args({1280, 720, 2})->Args({1280, 720, 1})->Args({1280, 720, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Pipeline)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PipelineShare)
+    ->ArgsProduct({{640}, {480}, {0, 3}, {1, 0}})
+    ->ArgsProduct({{1280}, {720}, {0, 3}, {1, 0}})
+    ->Iterations(8)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_PipelineSync)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
