@@ -69,21 +69,24 @@ TeamFrame MovingFrame(const TeamRendererConfig& c, long k) {
   return f;
 }
 
+// One bare frame: the team's scene drawn over the whole frame and read back, nothing of ours.
+void BareFrame(TeamRenderer& team, mjvCamera& camera, std::vector<unsigned char>& rgb) {
+  OffscreenRenderer& r = team.offscreen();
+  const mjrRect viewport = r.full_viewport();
+  r.BeginFrame(team.scene().data(), camera);
+  r.DrawScene(viewport);
+  mjr_readPixels(rgb.data(), nullptr, viewport, r.context());
+  benchmark::DoNotOptimize(rgb.data());
+}
+
 void BM_BareRender(benchmark::State& state) {
   const TeamRendererConfig c = ReportConfig(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   // The same scene, options and camera as the pipeline's, drawn without anything of ours.
   TeamRenderer team(c);
-  OffscreenRenderer& r = team.offscreen();
   mjvCamera camera = team.top_camera();
-  const mjrRect viewport = r.full_viewport();
-  std::vector<unsigned char> rgb(static_cast<size_t>(viewport.width) * viewport.height * 3);
+  std::vector<unsigned char> rgb(static_cast<size_t>(c.width) * c.height * 3);
   team.scene().SetPoses(MovingFrame(c, 0).poses_W, {});
-  for (auto _ : state) {
-    r.BeginFrame(team.scene().data(), camera);
-    r.DrawScene(viewport);
-    mjr_readPixels(rgb.data(), nullptr, viewport, r.context());
-    benchmark::DoNotOptimize(rgb.data());
-  }
+  for (auto _ : state) BareFrame(team, camera, rgb);
   state.SetItemsProcessed(state.iterations());
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
@@ -148,9 +151,7 @@ void BM_PipelineShare(benchmark::State& state) {
                                             static_cast<int>(state.range(2)));
   constexpr int kBlock = 150;
   TeamRenderer team(c);
-  OffscreenRenderer& r = team.offscreen();
-  const mjrRect viewport = r.full_viewport();
-  std::vector<unsigned char> rgb(static_cast<size_t>(viewport.width) * viewport.height * 3);
+  std::vector<unsigned char> rgb(static_cast<size_t>(c.width) * c.height * 3);
   VideoEncoderOptions video;
   video.output_path = "/tmp/formsim_render_bench_share.mp4";
   video.width = c.width;
@@ -174,12 +175,7 @@ void BM_PipelineShare(benchmark::State& state) {
     mjvCamera camera = team.top_camera();
     team.scene().SetPoses(MovingFrame(c, k).poses_W, {});
     const Clock::time_point t0 = Clock::now();
-    for (int i = 0; i < kBlock; ++i) {
-      r.BeginFrame(team.scene().data(), camera);
-      r.DrawScene(viewport);
-      mjr_readPixels(rgb.data(), nullptr, viewport, r.context());
-      benchmark::DoNotOptimize(rgb.data());
-    }
+    for (int i = 0; i < kBlock; ++i) BareFrame(team, camera, rgb);
     const Clock::time_point t1 = Clock::now();
     for (int i = 0; i < kBlock; ++i) pipeline_frame();
     const Clock::time_point t2 = Clock::now();
