@@ -38,6 +38,7 @@ std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& na
 ScenarioContext ScenarioContextFor(const std::vector<std::string>& plants) {
   ScenarioContext context;
   context.airframes = AirframeNames(DataDir() + "/models");
+  context.inner_loops = InnerLoopPresetNames();
   context.plants = plants;
   return context;
 }

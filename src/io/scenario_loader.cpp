@@ -402,16 +402,17 @@ void ReadEstimator(YamlReader& r, const YAML::Node& node, Scenario& s) {
   if (const YAML::Node n = node["compensate"]) s.team.compensate = r.Bool(n, "estimator.compensate");
 }
 
-void CheckAirframe(const YamlReader& r, const std::string& airframe,
-                   const std::vector<std::string>& available) {
-  if (available.empty() ||
-      std::find(available.begin(), available.end(), airframe) != available.end()) {
+// A preset named by @p key (dynamic.airframe, dynamic.inner_loop) must be one of @p available
+// (no check when the caller gave no list): "unknown <what> 'x' (available<where>: a, b)".
+void CheckPreset(const YamlReader& r, const char* key, const std::string& name,
+                 const std::vector<std::string>& available, const std::string& what,
+                 const std::string& where) {
+  if (available.empty() || std::find(available.begin(), available.end(), name) != available.end()) {
     return;
   }
   std::string list;
-  for (const std::string& name : available) list += (list.empty() ? "" : ", ") + name;
-  r.FailKey("dynamic.airframe",
-            "unknown airframe '" + airframe + "' (available in models/airframes: " + list + ")");
+  for (const std::string& a : available) list += (list.empty() ? "" : ", ") + a;
+  r.FailKey(key, "unknown " + what + " '" + name + "' (available" + where + ": " + list + ")");
 }
 
 // A plant's rule relates dt_s to dynamic.physics_timestep_s; the message goes to the key the
@@ -494,7 +495,8 @@ Scenario ReadScenario(YamlReader& r, const YAML::Node& root, const ScenarioConte
     }
   }
   if (const YAML::Node d = root["dynamic"]) ReadDynamicKeys(r, d, "dynamic", s.dynamic);
-  CheckAirframe(r, s.dynamic.airframe, context.airframes);
+  CheckPreset(r, "dynamic.airframe", s.dynamic.airframe, context.airframes, "airframe", " in models/airframes");
+  CheckPreset(r, "dynamic.inner_loop", s.dynamic.inner_loop, context.inner_loops, "inner-loop preset", "");
 
   try {
     s.Validate();

@@ -257,6 +257,11 @@ std::vector<BadInput> Cases() {
   file("unknown_airframe", airframe, "jumbo-jet", "dynamic.airframe", airframe_problem);
   c.push_back({"unknown_airframe_validate", airframe, {}, "{file}", "jumbo-jet",
                "dynamic.airframe", airframe_problem, {}, /*validate=*/true});
+  const std::string inner_loop = Edit("output:", "dynamic:\n  inner_loop: aggressive\noutput:");
+  const std::string inner_loop_problem = "unknown inner-loop preset 'aggressive' (available: report, tuned)";
+  file("unknown_inner_loop", inner_loop, "aggressive", "dynamic.inner_loop", inner_loop_problem);
+  c.push_back({"unknown_inner_loop_validate", inner_loop, {}, "{file}", "aggressive",
+               "dynamic.inner_loop", inner_loop_problem, {}, /*validate=*/true});
   // The kinematic plant takes dt_s = 0.001 (cli_test); the dynamic plant steps MuJoCo in 2 ms.
   const std::string fine_dt = Edit("dt_s: 0.01", "dt_s: 0.001");
   c.push_back({"dt_not_a_multiple_of_the_physics_timestep", fine_dt, {"--plant", "dynamic"},

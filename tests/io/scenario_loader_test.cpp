@@ -156,6 +156,17 @@ TEST(ScenarioLoaderTest, UnknownAirframeIsLocatedWhenTheAirframesAreKnown) {
   EXPECT_EQ(ErrorOf(text), "(no error)") << "without a list the plant checks the name";
 }
 
+TEST(ScenarioLoaderTest, UnknownInnerLoopPresetIsLocatedWhenThePresetsAreKnown) {
+  const std::string text = std::string(kReportYaml) + "dynamic:\n  inner_loop: aggressive\n";
+  ScenarioContext context;
+  context.inner_loops = {"report", "tuned"};
+  EXPECT_EQ(ErrorOf(text, {}, context),
+            "s.yaml:23:15: dynamic.inner_loop: unknown inner-loop preset 'aggressive' (available: "
+            "report, tuned)");
+  EXPECT_EQ(ErrorOf(kReportYaml, {"dynamic.inner_loop=tuned"}, context), "(no error)");
+  EXPECT_EQ(ErrorOf(text), "(no error)") << "without a list the plant checks the name";
+}
+
 TEST(ScenarioLoaderTest, GeneratorsExpandToExplicitLists) {
   const Scenario s = LoadScenarioText(R"(
 name: ring

@@ -23,6 +23,8 @@ struct ScenarioContext {
   /// Airframe presets available (stems of models/airframes/*.yaml). When not empty,
   /// dynamic.airframe must be one of them.
   std::vector<std::string> airframes;
+  /// Inner-loop presets (InnerLoopPresetNames()). When not empty, dynamic.inner_loop must be one.
+  std::vector<std::string> inner_loops;
   /// The plants the scenario will run on: their rules (Scenario::ValidateForPlant) are checked.
   std::vector<std::string> plants;
 };
