@@ -53,10 +53,12 @@ RgbImage GreyFrame(int width, int height, int k) {
   return f;
 }
 
-// Writes frames until x264 has started its threads (or 5 s pass); returns every thread's nice.
+// Writes frames until x264 has started its threads (or 120 s pass: at nice 19 beside a
+// parallel test suite ffmpeg gets a small share of the cores, and it took 12 s to start in one
+// CI run); returns every thread's nice.
 std::vector<int> NicenessWhileEncoding(FfmpegEncoder& encoder, const VideoEncoderOptions& o) {
   std::vector<int> nice;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   for (int k = 0; std::chrono::steady_clock::now() < deadline; ++k) {
     encoder.Write(GreyFrame(o.width, o.height, k % 20));
     nice = ThreadNiceness(encoder.pid());
@@ -78,7 +80,7 @@ TEST(FfmpegEncoderTest, FfmpegAndItsThreadsRunNicerThanTheRenderer) {
   FfmpegEncoder encoder(o);
   ASSERT_GT(encoder.pid(), 0);
   const std::vector<int> nice = NicenessWhileEncoding(encoder, o);
-  ASSERT_GT(nice.size(), 1u) << "x264 started no thread within 5 s";
+  ASSERT_GT(nice.size(), 1u) << "x264 started no thread within 120 s";
   const int expected = std::min(19, OwnNiceness() + 19);
   for (int n : nice) EXPECT_EQ(n, expected);
   encoder.Finish();
