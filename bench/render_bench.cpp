@@ -12,7 +12,7 @@
 //   BM_PipelineShare   bare and pipeline frames alternating in blocks: the ratio of the two
 //                      rates, which the machine's drift in speed does not move.
 //
-// Run on an idle machine:  build/bench/render_bench --benchmark_filter=Share   (about 2 min)
+// Run on an idle machine:  build/bench/render_bench --benchmark_filter=Share   (about 4.5 min)
 //                          build/bench/render_bench --benchmark_min_time=5
 // llvmpipe starts one rasteriser thread per core (LP_NUM_THREADS overrides it).
 
@@ -79,6 +79,23 @@ void BareFrame(TeamRenderer& team, mjvCamera& camera, std::vector<unsigned char>
   benchmark::DoNotOptimize(rgb.data());
 }
 
+// The video the pipeline benchmarks encode (FORMSIM_BENCH_X264_THREADS sets x264's threads).
+VideoEncoderOptions BenchVideo(const TeamRendererConfig& c, const std::string& path) {
+  VideoEncoderOptions video;
+  video.output_path = path;
+  video.width = c.width;
+  video.height = c.height;
+  if (const char* t = std::getenv("FORMSIM_BENCH_X264_THREADS")) video.threads = std::atoi(t);
+  return video;
+}
+
+// Frame k rendered into a buffer of the pipeline and handed to it, as VideoRecorder does.
+void PushFrame(TeamRenderer& team, const TeamRendererConfig& c, long k, FramePipeline& pipeline) {
+  RgbImage frame = pipeline.TakeBuffer();
+  team.Render(MovingFrame(c, k), frame);
+  pipeline.Push(std::move(frame));
+}
+
 void BM_BareRender(benchmark::State& state) {
   const TeamRendererConfig c = ReportConfig(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   // The same scene, options and camera as the pipeline's, drawn without anything of ours.
@@ -94,28 +111,16 @@ void BM_BareRender(benchmark::State& state) {
 void Pipeline(benchmark::State& state, int queue) {
   const TeamRendererConfig c = ReportConfig(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   TeamRenderer team(c);
-  VideoEncoderOptions video;
-  video.output_path = "/tmp/formsim_render_bench.mp4";
-  video.width = c.width;
-  video.height = c.height;
-  if (const char* t = std::getenv("FORMSIM_BENCH_X264_THREADS")) video.threads = std::atoi(t);
+  const VideoEncoderOptions video = BenchVideo(c, "/tmp/formsim_render_bench.mp4");
   std::vector<std::unique_ptr<FrameSink>> sinks;
   sinks.push_back(std::make_unique<VideoSink>(video));
   FramePipeline pipeline(std::move(sinks), queue);
   // Warm-up through the whole pipeline: the trails fill, ffmpeg starts (loads its libraries and
   // opens x264, some 0.2 s) and x264's lookahead fills. A run pays that once per video.
   long k = 0;
-  for (; k < 200; ++k) {
-    RgbImage frame = pipeline.TakeBuffer();
-    team.Render(MovingFrame(c, k), frame);
-    pipeline.Push(std::move(frame));
-  }
+  for (; k < 200; ++k) PushFrame(team, c, k, pipeline);
   const double warm_up_blocked_s = pipeline.blocked_s();
-  for (auto _ : state) {
-    RgbImage frame = pipeline.TakeBuffer();
-    team.Render(MovingFrame(c, k++), frame);
-    pipeline.Push(std::move(frame));
-  }
+  for (auto _ : state) PushFrame(team, c, k++, pipeline);
   pipeline.Finish();  // after the timed loop: the encoder's tail is not a frame's cost
   for (const std::string& e : pipeline.errors()) state.SkipWithError(e.c_str());
   std::remove(video.output_path.c_str());
@@ -152,32 +157,23 @@ void BM_PipelineShare(benchmark::State& state) {
   constexpr int kBlock = 150;
   TeamRenderer team(c);
   std::vector<unsigned char> rgb(static_cast<size_t>(c.width) * c.height * 3);
-  VideoEncoderOptions video;
-  video.output_path = "/tmp/formsim_render_bench_share.mp4";
-  video.width = c.width;
-  video.height = c.height;
+  const VideoEncoderOptions video = BenchVideo(c, "/tmp/formsim_render_bench_share.mp4");
   std::vector<std::unique_ptr<FrameSink>> sinks;
-  if (const char* t = std::getenv("FORMSIM_BENCH_X264_THREADS")) video.threads = std::atoi(t);
   if (state.range(3) != 0) sinks.push_back(std::make_unique<VideoSink>(video));
   FramePipeline pipeline(std::move(sinks), 3);
   long k = 0;
-  auto pipeline_frame = [&] {
-    RgbImage frame = pipeline.TakeBuffer();
-    team.Render(MovingFrame(c, k++), frame);
-    pipeline.Push(std::move(frame));
-  };
-  for (int i = 0; i < 200; ++i) pipeline_frame();  // trails fill, ffmpeg starts
+  for (; k < 200; ++k) PushFrame(team, c, k, pipeline);  // trails fill, ffmpeg starts
   using Clock = std::chrono::steady_clock;
+  mjvCamera camera = team.top_camera();
   double bare_s = 0.0, pipeline_s = 0.0;
   long frames = 0;
   for (auto _ : state) {
     std::this_thread::sleep_for(std::chrono::milliseconds(150));
-    mjvCamera camera = team.top_camera();
     team.scene().SetPoses(MovingFrame(c, k).poses_W, {});
     const Clock::time_point t0 = Clock::now();
     for (int i = 0; i < kBlock; ++i) BareFrame(team, camera, rgb);
     const Clock::time_point t1 = Clock::now();
-    for (int i = 0; i < kBlock; ++i) pipeline_frame();
+    for (int i = 0; i < kBlock; ++i) PushFrame(team, c, k++, pipeline);
     const Clock::time_point t2 = Clock::now();
     bare_s += std::chrono::duration<double>(t1 - t0).count();
     pipeline_s += std::chrono::duration<double>(t2 - t1).count();
