@@ -53,6 +53,15 @@ RgbImage GreyFrame(int width, int height, int k) {
   return f;
 }
 
+// A 64x48 video in @p tmp, with the defaults otherwise.
+VideoEncoderOptions SmallVideo(const TempDir& tmp, const std::string& name) {
+  VideoEncoderOptions o;
+  o.output_path = (fs::path(tmp.path()) / name).string();
+  o.width = 64;
+  o.height = 48;
+  return o;
+}
+
 // Writes frames until x264 has started its threads (or 120 s pass: at nice 19 beside a
 // parallel test suite ffmpeg gets a small share of the cores, and it took 12 s to start in one
 // CI run); returns every thread's nice.
@@ -72,10 +81,7 @@ std::vector<int> NicenessWhileEncoding(FfmpegEncoder& encoder, const VideoEncode
 // (capped at 19), and the video is still written whole.
 TEST(FfmpegEncoderTest, FfmpegAndItsThreadsRunNicerThanTheRenderer) {
   const TempDir tmp("encoder_nice");
-  VideoEncoderOptions o;
-  o.output_path = (fs::path(tmp.path()) / "nice.mp4").string();
-  o.width = 64;
-  o.height = 48;
+  const VideoEncoderOptions o = SmallVideo(tmp, "nice.mp4");
   ASSERT_EQ(o.nice, 19);
   FfmpegEncoder encoder(o);
   ASSERT_GT(encoder.pid(), 0);
@@ -89,10 +95,7 @@ TEST(FfmpegEncoderTest, FfmpegAndItsThreadsRunNicerThanTheRenderer) {
 
 TEST(FfmpegEncoderTest, NiceZeroLeavesFfmpegAtTheRenderersNiceness) {
   const TempDir tmp("encoder_nice0");
-  VideoEncoderOptions o;
-  o.output_path = (fs::path(tmp.path()) / "plain.mp4").string();
-  o.width = 64;
-  o.height = 48;
+  VideoEncoderOptions o = SmallVideo(tmp, "plain.mp4");
   o.nice = 0;
   FfmpegEncoder encoder(o);
   const std::vector<int> nice = NicenessWhileEncoding(encoder, o);
