@@ -54,6 +54,24 @@ Eigen::Vector2d ProjectTopView(const mjvCamera& c, const Eigen::Vector3d& p_W, i
   return Eigen::Vector2d(0.5 * width * (1.0 + x_ndc), 0.5 * height * (1.0 - y_ndc));
 }
 
+std::optional<Eigen::Vector2d> ProjectToPixel(const mjvGLCamera& c, const mjrRect& viewport, int frame_height,
+                                              const Eigen::Vector3d& p_W) {
+  const Eigen::Vector3d pos(c.pos[0], c.pos[1], c.pos[2]);
+  const Eigen::Vector3d forward(c.forward[0], c.forward[1], c.forward[2]);
+  const Eigen::Vector3d up(c.up[0], c.up[1], c.up[2]);
+  const Eigen::Vector3d right = forward.cross(up);
+  const Eigen::Vector3d v = p_W - pos;
+  const double z = v.dot(forward);
+  if (!(z > c.frustum_near) || viewport.width <= 0 || viewport.height <= 0) return std::nullopt;
+  const double x_near = v.dot(right) * c.frustum_near / z;
+  const double y_near = v.dot(up) * c.frustum_near / z;
+  const double span = static_cast<double>(c.frustum_top) - c.frustum_bottom;
+  const double half_width = 0.5 * span * viewport.width / viewport.height;
+  const double column = viewport.left + viewport.width * (x_near - (c.frustum_center - half_width)) / (2.0 * half_width);
+  const double row_up = viewport.bottom + viewport.height * (y_near - c.frustum_bottom) / span;
+  return Eigen::Vector2d(column, frame_height - row_up);
+}
+
 ChaseCamera::ChaseCamera(double azimuth_deg, double elevation_deg) {
   mjv_defaultCamera(&camera_);
   camera_.type = mjCAMERA_FREE;

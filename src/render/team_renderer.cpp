@@ -214,6 +214,7 @@ void TeamRenderer::Render(const TeamFrame& frame, RgbImage& out) {
   }
 
   renderer_->BeginFrame(scene_.data(), camera_);
+  gl_camera_ = mjv_averageCamera(&renderer_->scene()->camera[0], &renderer_->scene()->camera[1]);
   AddOverlayGeoms(frame);
   // The two figures cost more than the 3-D view on llvmpipe (text and lines drawn by the CPU):
   // they are redrawn every plot_every_frames frames and copied from the last drawing between.
@@ -258,7 +259,10 @@ void TeamRenderer::AddOverlayGeoms(const TeamFrame& frame) {
   const double trail_radius_m = std::max(0.02, 0.0035 * extent_m);
   auto colour = [&](int i) { return Rgb(config_.palette[static_cast<size_t>(i) % config_.palette.size()]); };
 
-  // Edges first: they matter most when the scene runs short of room.
+  // Edges first: they matter most when the scene runs short of room. Lines, not capsules: on
+  // llvmpipe a capsule's triangles cost the render thread as much as a tenth of the bare scene
+  // each (render_bench, BM_PipelineShare), and seen from above the two look alike.
+  const double line_px = std::max(2.0, 4.0 * config_.height / 720.0);
   const TeamMatrix& ref = config_.reference_positions_ne_m;
   for (size_t j = 0; j < config_.edges.size(); ++j) {
     const Edge& e = config_.edges[j];
@@ -269,8 +273,7 @@ void TeamRenderer::AddOverlayGeoms(const TeamFrame& frame) {
     const Eigen::Vector3f c = ErrorColour(error_m, std::max(0.5 * length_m, 0.1));
     // Just below the airframes, which then hide the edges' ends.
     const Eigen::Vector3d down(0.0, 0.0, 2.0 * RestingHeightM(config_.airframe) + 1.6 * trail_radius_m);
-    AppendConnector(scn, mjGEOM_CAPSULE, 1.6 * trail_radius_m,
-                    frame.poses_W[static_cast<size_t>(e.tail)].p_W - down,
+    AppendConnector(scn, mjGEOM_LINE, line_px, frame.poses_W[static_cast<size_t>(e.tail)].p_W - down,
                     frame.poses_W[static_cast<size_t>(e.head)].p_W - down, Eigen::Vector4f(c[0], c[1], c[2], 0.95f));
   }
 
@@ -286,27 +289,18 @@ void TeamRenderer::AddOverlayGeoms(const TeamFrame& frame) {
                desired[static_cast<size_t>(i)], Eigen::Vector4f(c[0], c[1], c[2], 0.22f));
   }
   for (const Edge& e : config_.edges) {
-    AppendConnector(scn, mjGEOM_CAPSULE, 0.6 * trail_radius_m, desired[static_cast<size_t>(e.tail)],
+    AppendConnector(scn, mjGEOM_LINE, 0.4 * line_px, desired[static_cast<size_t>(e.tail)],
                     desired[static_cast<size_t>(e.head)], Eigen::Vector4f(1.0f, 1.0f, 1.0f, 0.3f));
   }
 
-  // A disc in the vehicle's colour under each airframe (small at a whole-run framing), labels
-  // above them, then the trails (the most geoms).
+  // A disc in the vehicle's colour under each airframe (small at a whole-run framing), then the
+  // trails (the most geoms). The vehicles' numbers are drawn on the read-back frame (DrawLabels).
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3f c = colour(i);
     const Eigen::Vector3d below = frame.poses_W[static_cast<size_t>(i)].p_W - Eigen::Vector3d(0.0, 0.0, 0.05);
     AppendGeom(scn, mjGEOM_CYLINDER, Eigen::Vector3d(0.7 * config_.airframe.span_m(), 0.0, 0.005), below,
                Eigen::Vector4f(c[0], c[1], c[2], 0.55f));
   }
-  for (int i = 0; i < n && config_.text; ++i) {
-    const Eigen::Vector3d above = frame.poses_W[static_cast<size_t>(i)].p_W +
-                                  Eigen::Vector3d(0.0, 0.0, 0.6 * config_.airframe.span_m());
-    if (mjvGeom* g = AppendGeom(scn, mjGEOM_LABEL, Eigen::Vector3d::Constant(0.1), above,
-                                Eigen::Vector4f(1, 1, 1, 1))) {
-      std::snprintf(g->label, sizeof(g->label), "%d", i + 1);
-    }
-  }
-  const double line_px = std::max(2.0, 4.0 * config_.height / 720.0);
   // Straight runs become one line when they stay within about a third of a pixel of the top
   // view (the top camera sees some 2.2 half extents across the frame's height).
   const double tolerance_m = 0.35 * 2.2 * extent_m / config_.height;
@@ -315,8 +309,36 @@ void TeamRenderer::AddOverlayGeoms(const TeamFrame& frame) {
   }
 }
 
+void TeamRenderer::DrawLabels(const TeamFrame& frame, RgbImage& image) const {
+  // Each vehicle's number, white on a dark outline, centred over its airframe where the camera
+  // of the 3-D view sees that point, when all of it falls inside the view. (MuJoCo's 3-D labels
+  // cost a twentieth of a frame on llvmpipe; these cost a few hundred pixels each.)
+  const int top_row = config_.height - scene_viewport_.bottom - scene_viewport_.height;
+  const Eigen::Vector3f white(1.0f, 1.0f, 1.0f), dark(0.05f, 0.05f, 0.06f);
+  for (int i = 0; i < scene_.vehicle_count(); ++i) {
+    const Eigen::Vector3d above = frame.poses_W[static_cast<size_t>(i)].p_W +
+                                  Eigen::Vector3d(0.0, 0.0, 0.6 * config_.airframe.span_m());
+    const std::optional<Eigen::Vector2d> px = ProjectToPixel(gl_camera_, scene_viewport_, config_.height, above);
+    if (!px) continue;
+    const std::string text = std::to_string(i + 1);
+    const int x = static_cast<int>(std::lround(px->x() - 0.5 * font_->width_px(text)));
+    const int baseline = static_cast<int>(std::lround(px->y() + 0.5 * (font_->ascent_px() - font_->descent_px())));
+    if (x - 1 < scene_viewport_.left || x + font_->width_px(text) + 1 > scene_viewport_.left + scene_viewport_.width ||
+        baseline - font_->ascent_px() - 1 < top_row || baseline + font_->descent_px() + 1 > top_row + scene_viewport_.height) {
+      continue;
+    }
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx != 0 || dy != 0) font_->DrawLine(image, x + dx, baseline + dy, text, dark);
+      }
+    }
+    font_->DrawLine(image, x, baseline, text, white);
+  }
+}
+
 void TeamRenderer::DrawText(const TeamFrame& frame, RgbImage& image) {
   const int n = scene_.vehicle_count();
+  DrawLabels(frame, image);
   char buf[160];
   std::snprintf(buf, sizeof(buf), "%.1f s of %.0f s", frame.t_s, config_.duration_s);
   TextTable table{{"time", buf}};

@@ -170,6 +170,82 @@ TEST(TeamRendererTest, OverlaysChangeTheFrameAndTrailsFollowTheVehicles) {
   EXPECT_GT(trail_pixels, 0) << "no pixel of vehicle 1's colour on its path";
 }
 
+TEST(TeamRendererTest, SceneCameraProjectionAgreesWithTheTopViewsClosedForm) {
+  const TeamRendererConfig c = KnownConfig();
+  TeamRenderer renderer(c);
+  RgbImage image;
+  renderer.Render(FrameAt(c, 0.0), image);
+  const mjrRect vp = renderer.scene_viewport();
+  for (const Eigen::Vector3d& p_W : {Eigen::Vector3d(0.0, 0.0, 4.0), Eigen::Vector3d(-3.0, 2.0, 4.2),
+                                     Eigen::Vector3d(4.5, -3.5, 0.0), Eigen::Vector3d(1.0, 1.0, 7.5)}) {
+    const std::optional<Eigen::Vector2d> px = ProjectToPixel(renderer.gl_camera(), vp, c.height, p_W);
+    ASSERT_TRUE(px.has_value());
+    const Eigen::Vector2d closed = ProjectTopView(renderer.top_camera(), p_W, vp.width, vp.height, renderer.fovy_deg());
+    // The GL camera is single precision: some 1e-6 of the camera's height of 9 m.
+    EXPECT_NEAR(px->x(), closed.x(), 1e-3) << p_W.transpose();
+    EXPECT_NEAR(px->y(), closed.y(), 1e-3) << p_W.transpose();
+  }
+  // Above the camera is behind it.
+  const mjvGLCamera& gl = renderer.gl_camera();
+  EXPECT_FALSE(ProjectToPixel(gl, vp, c.height, Eigen::Vector3d(gl.pos[0], gl.pos[1], gl.pos[2] + 1.0)).has_value());
+}
+
+TEST(TeamRendererTest, ChaseViewShowsEachVehiclesColourWhereTheSceneCameraProjectsIt) {
+  TeamRendererConfig c = KnownConfig(480, 360);
+  c.camera = CameraChoice::Parse("chase");
+  TeamRenderer renderer(c);
+  RgbImage image;
+  const TeamFrame f = FrameAt(c, 0.0);
+  renderer.Render(f, image);
+  const mjrRect vp = renderer.scene_viewport();
+  // The chase camera looks at the team's centroid: the middle of the view.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const VehiclePose& p : f.poses_W) centroid += p.p_W / 3.0;
+  const std::optional<Eigen::Vector2d> mid = ProjectToPixel(renderer.gl_camera(), vp, c.height, centroid);
+  ASSERT_TRUE(mid.has_value());
+  EXPECT_NEAR(mid->x(), 0.5 * vp.width, 1e-2);
+  EXPECT_NEAR(mid->y(), 0.5 * vp.height, 1e-2);
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d hull_top = f.poses_W[static_cast<size_t>(i)].p_W + Eigen::Vector3d(0.0, 0.0, RestingHeightM(c.airframe));
+    const std::optional<Eigen::Vector2d> px = ProjectToPixel(renderer.gl_camera(), vp, c.height, hull_top);
+    ASSERT_TRUE(px.has_value());
+    const Eigen::Vector3i pixel = image.at(static_cast<int>(px->x()), static_cast<int>(px->y()));
+    EXPECT_EQ(ClosestPaletteColour(c.palette, 3, pixel), i)
+        << "vehicle " << i + 1 << " at pixel " << px->transpose() << " shows RGB " << pixel.transpose();
+  }
+}
+
+TEST(TeamRendererTest, EachVehiclesNumberIsDrawnOverItInWhite) {
+  TeamRendererConfig c = KnownConfig(480, 360);
+  c.text = true;
+  TeamRenderer renderer(c);
+  RgbImage image;
+  const TeamFrame f = FrameAt(c, 0.0);
+  renderer.Render(f, image);
+  c.text = false;
+  TeamRenderer plain(c);
+  RgbImage without;
+  plain.Render(f, without);
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d above = f.poses_W[static_cast<size_t>(i)].p_W + Eigen::Vector3d(0.0, 0.0, 0.6 * c.airframe.span_m());
+    const std::optional<Eigen::Vector2d> px = ProjectToPixel(renderer.gl_camera(), renderer.scene_viewport(), c.height, above);
+    ASSERT_TRUE(px.has_value());
+    // White ink (and its dark outline) within the glyph's box around that point, only with text on.
+    int white = 0, white_without = 0, dark = 0;
+    for (int dy = -8; dy <= 8; ++dy) {
+      for (int dx = -6; dx <= 6; ++dx) {
+        const int x = static_cast<int>(px->x()) + dx, y = static_cast<int>(px->y()) + dy;
+        white += image.at(x, y).minCoeff() > 235;
+        white_without += without.at(x, y).minCoeff() > 235;
+        dark += image.at(x, y).maxCoeff() < 40;
+      }
+    }
+    EXPECT_GT(white, 6) << "vehicle " << i + 1;
+    EXPECT_GT(dark, 6) << "vehicle " << i + 1;
+    EXPECT_EQ(white_without, 0) << "vehicle " << i + 1;
+  }
+}
+
 TEST(TeamRendererTest, UnknownCameraIsAnErrorListingTheCameras) {
   TeamRendererConfig c = KnownConfig();
   c.camera = CameraChoice::Parse("nadir");

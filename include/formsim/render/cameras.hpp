@@ -8,6 +8,7 @@
 /// from lookat - distance f; at e = -90 deg its image "up" is (cos a, sin a, 0), so a = 90 deg
 /// puts North (W +y) up and East (W +x) to the right.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,15 @@ mjvCamera TopCamera(const GroundBox& box, double plane_up_m, double aspect, doub
 ///   y_px = H/2 - (H/2) (y - y_c) / (depth tan(fovy/2)),  z_cam = lookat_z + distance.
 Eigen::Vector2d ProjectTopView(const mjvCamera& camera, const Eigen::Vector3d& p_W, int width,
                                int height, double fovy_deg);
+
+/// Pixel (column, row from the top of a frame @p frame_height rows tall; continuous, pixel centres
+/// at +0.5) at which the GL camera @p camera, as mjv_updateScene leaves it in mjvScene::camera,
+/// sees @p p_W inside @p viewport (MuJoCo's rectangle, rows from the bottom). Empty for a point
+/// not in front of the near plane. The projection is mjr_render's: with r = forward x up and
+/// v = p - pos at depth z = v . forward, the near-plane point (v . r, v . up) near / z maps
+/// [center - w/2, center + w/2] x [bottom, top] onto the viewport, w = aspect (top - bottom).
+std::optional<Eigen::Vector2d> ProjectToPixel(const mjvGLCamera& camera, const mjrRect& viewport,
+                                              int frame_height, const Eigen::Vector3d& p_W);
 
 /// A chase camera that follows a point smoothly: each Update() moves its look-at point and
 /// distance a fraction of the way to the new target (first call: all the way).

@@ -89,6 +89,8 @@ class TeamRenderer {
   const TeamRendererConfig& config() const { return config_; }
   /// The free camera of the top view (for tests projecting positions).
   const mjvCamera& top_camera() const { return top_camera_; }
+  /// The GL camera the last frame's 3-D view was drawn with (for ProjectToPixel).
+  const mjvGLCamera& gl_camera() const { return gl_camera_; }
   /// Viewport of the 3-D view (MuJoCo's: from the bottom left).
   mjrRect scene_viewport() const { return scene_viewport_; }
   double fovy_deg() const;
@@ -99,6 +101,7 @@ class TeamRenderer {
  private:
   void AddOverlayGeoms(const TeamFrame& frame);
   void DrawText(const TeamFrame& frame, RgbImage& image);
+  void DrawLabels(const TeamFrame& frame, RgbImage& image) const;
   void UpdatePlots(const TeamFrame& frame);
   struct PlotLayout {
     PixelRect sides, sides_legend, biases, biases_legend;
@@ -116,6 +119,7 @@ class TeamRenderer {
   mjrRect scene_viewport_{};
   mjvCamera top_camera_{};
   mjvCamera camera_{};
+  mjvGLCamera gl_camera_{};
   ChaseCamera chase_;
   std::vector<Trail> trails_;
   std::vector<std::pair<int, int>> pairs_;  ///< vehicle pairs of the side-length plot
