@@ -7,7 +7,8 @@
 //   BM_Pipeline        TeamRenderer::Render (scene, trails, edges, formation ghost, text, plots,
 //                      read-back, row flip) and the frame handed to ffmpeg (libx264) through the
 //                      writer thread's queue, as `formsim run --video` does;
-//   BM_PipelineSync    the same with the frame written to ffmpeg's pipe on the render thread.
+//   BM_PipelineSync    the same with the frame written to ffmpeg's pipe on the render thread;
+//   BM_RgbToYuv420     the writer thread's colour conversion of one frame.
 //
 //   BM_PipelineShare   bare and pipeline frames alternating in blocks: the ratio of the two
 //                      rates, which the machine's drift in speed does not move.
@@ -29,6 +30,7 @@
 #include "formsim/mujoco/palette.hpp"
 #include "formsim/render/frame_sinks.hpp"
 #include "formsim/render/team_renderer.hpp"
+#include "formsim/render/yuv.hpp"
 #include "formsim/sim/scenario.hpp"
 
 namespace formsim {
@@ -189,6 +191,19 @@ void BM_PipelineShare(benchmark::State& state) {
   state.counters["share_pct"] = 100.0 * pipeline_fps / bare_fps;
 }
 
+// The writer thread's colour conversion of one frame (yuv.hpp), which ffmpeg's swscale did before.
+void BM_RgbToYuv420(benchmark::State& state) {
+  RgbImage frame;
+  frame.Resize(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  for (size_t k = 0; k < frame.rgb.size(); ++k) frame.rgb[k] = static_cast<std::uint8_t>((k * 7919) >> 5);
+  std::vector<std::uint8_t> i420;
+  for (auto _ : state) {
+    RgbToYuv420(frame, i420);
+    benchmark::DoNotOptimize(i420.data());
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 void BM_Pipeline(benchmark::State& state) { Pipeline(state, 3); }
 void BM_PipelineSync(benchmark::State& state) { Pipeline(state, 0); }
 
@@ -201,6 +216,7 @@ BENCHMARK(BM_PipelineShare)
     ->Iterations(8)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(BM_RgbToYuv420)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PipelineSync)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -29,7 +29,8 @@ common=(run --plant dynamic --ghost kinematic --no-plots --resolution 1280x720)
   --still "$out/report-dynamic-chase.png" >/dev/null
 
 ffmpeg -v error -y -i "$tmp/top.mp4" -vf scale=854:480:flags=lanczos -c:v libx264 -preset slow \
-  -crf 26 -pix_fmt yuv420p -movflags +faststart "$out/report-dynamic.mp4"
+  -crf 26 -pix_fmt yuv420p -colorspace bt709 -color_primaries bt709 -color_trc bt709 -color_range tv \
+  -movflags +faststart "$out/report-dynamic.mp4"
 ffmpeg -v error -y -i "$tmp/top.mp4" \
   -vf "fps=8,scale=480:-2:flags=lanczos,split[a][b];[a]palettegen=max_colors=96[p];[b][p]paletteuse=dither=bayer" \
   "$out/report-dynamic.gif"

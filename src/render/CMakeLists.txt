@@ -10,6 +10,7 @@ add_library(formsim_render
   cameras.cpp
   overlays.cpp
   team_renderer.cpp
+  yuv.cpp
   ffmpeg_encoder.cpp
   frame_sinks.cpp
   video_recorder.cpp

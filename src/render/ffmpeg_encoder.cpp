@@ -1,5 +1,7 @@
 #include "formsim/render/ffmpeg_encoder.hpp"
 
+#include "formsim/render/yuv.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -72,12 +74,14 @@ void VideoEncoderOptions::Validate() const {
 }
 
 std::vector<std::string> VideoEncoderOptions::Arguments(const std::string& target) const {
+  // The frames come converted (yuv.hpp): ffmpeg only encodes, and tags the colours as they are.
   std::vector<std::string> args = {
       program, "-hide_banner", "-loglevel", "error", "-y",
-      "-f", "rawvideo", "-pix_fmt", "rgb24",
+      "-f", "rawvideo", "-pix_fmt", "yuv420p",
       "-s", std::to_string(width) + "x" + std::to_string(height), "-r", FormatNumber(fps),
       "-i", "-", "-an", "-c:v", "libx264", "-preset", "veryfast", "-crf", std::to_string(crf),
-      "-pix_fmt", "yuv420p"};
+      "-pix_fmt", "yuv420p", "-colorspace", "bt709", "-color_primaries", "bt709",
+      "-color_trc", "bt709", "-color_range", "tv"};
   if (threads > 0) {
     args.push_back("-threads");
     args.push_back(std::to_string(threads));
@@ -168,8 +172,9 @@ void FfmpegEncoder::Write(const RgbImage& frame) {
                      std::to_string(frame.height) + " for a " + std::to_string(options_.width) + "x" +
                      std::to_string(options_.height) + " video");
   }
-  const std::uint8_t* p = frame.rgb.data();
-  size_t left = frame.rgb.size();
+  RgbToYuv420(frame, yuv_);
+  const std::uint8_t* p = yuv_.data();
+  size_t left = yuv_.size();
   while (left > 0) {
     const ssize_t n = ::write(input_.get(), p, left);
     if (n < 0) {

@@ -104,6 +104,68 @@ TEST(FfmpegEncoderTest, NiceZeroLeavesFfmpegAtTheRenderersNiceness) {
   encoder.Finish();
 }
 
+// Four flat quadrants: saturated colours show a wrong matrix or range by tens of levels.
+RgbImage Quadrants(int width, int height) {
+  const std::uint8_t colours[4][3] = {{230, 40, 30}, {20, 200, 60}, {40, 60, 220}, {250, 250, 250}};
+  RgbImage f;
+  f.Resize(width, height);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const std::uint8_t* c = colours[(y < height / 2 ? 0 : 2) + (x < width / 2 ? 0 : 1)];
+      std::copy(c, c + 3, f.rgb.begin() + (static_cast<std::ptrdiff_t>(y) * width + x) * 3);
+    }
+  }
+  return f;
+}
+
+// The video is tagged BT.709, limited range, and a player that reads the tags gets back the
+// colours formsim rendered: ffmpeg decodes the lossless (crf 0) video to RGB by the tags.
+TEST(FfmpegEncoderTest, ColoursSurviveTheRoundTripThroughTheTaggedVideo) {
+  const TempDir tmp("encoder_colour");
+  VideoEncoderOptions o = SmallVideo(tmp, "colour.mp4");
+  o.crf = 0;
+  const RgbImage frame = Quadrants(o.width, o.height);
+  {
+    FfmpegEncoder encoder(o);
+    for (int k = 0; k < 5; ++k) encoder.Write(frame);
+    encoder.Finish();
+  }
+  const std::optional<std::string> ffprobe = FindExecutable("ffprobe");
+  const std::optional<std::string> ffmpeg = FindExecutable("ffmpeg");
+  ASSERT_TRUE(ffprobe && ffmpeg) << "ffmpeg and ffprobe are needed (scripts/install-deps.sh)";
+  reliability::Subprocess probe({*ffprobe, "-v", "error", "-select_streams", "v:0", "-show_entries",
+                                 "stream=color_space,color_range,color_primaries,color_transfer",
+                                 "-of", "default=noprint_wrappers=1", o.output_path},
+                                tmp.path().string());
+  const reliability::ProcessResult tags = probe.Wait();
+  ASSERT_EQ(tags.exit_status, 0) << tags.err;
+  for (const char* tag : {"color_space=bt709", "color_range=tv", "color_primaries=bt709", "color_transfer=bt709"}) {
+    EXPECT_NE(tags.out.find(tag), std::string::npos) << tag << " not in:\n" << tags.out;
+  }
+  const std::string raw = (fs::path(tmp.path()) / "first.rgb").string();
+  reliability::Subprocess decode({*ffmpeg, "-v", "error", "-i", o.output_path, "-frames:v", "1", "-f", "rawvideo",
+                                  "-pix_fmt", "rgb24", raw},
+                                 tmp.path().string());
+  const reliability::ProcessResult decoded = decode.Wait();
+  ASSERT_EQ(decoded.exit_status, 0) << decoded.err;
+  std::ifstream in(raw, std::ios::binary);
+  const std::string back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(back.size(), frame.rgb.size());
+  // Away from the quadrants' borders (where chroma is shared between colours), every channel is
+  // back within 3 levels: 8-bit Y'CbCr rounding and ffmpeg's own conversion back.
+  int worst = 0;
+  for (int y = 2; y < o.height - 2; ++y) {
+    for (int x = 2; x < o.width - 2; ++x) {
+      if (std::abs(2 * y + 1 - o.height) < 6 || std::abs(2 * x + 1 - o.width) < 6) continue;
+      for (int c = 0; c < 3; ++c) {
+        const size_t i = (static_cast<size_t>(y) * o.width + x) * 3 + c;
+        worst = std::max(worst, std::abs(static_cast<int>(static_cast<std::uint8_t>(back[i])) - frame.rgb[i]));
+      }
+    }
+  }
+  EXPECT_LE(worst, 3) << "largest channel difference after the round trip";
+}
+
 TEST(FfmpegEncoderTest, NicenessOutsideZeroToNineteenIsRefused) {
   VideoEncoderOptions o;
   o.output_path = "unused.mp4";

@@ -75,7 +75,7 @@ std::vector<std::string> With(std::vector<std::string> base, const std::vector<s
 }
 
 TEST(VideoCliTest, ShortRunGivesAnH264VideoOfTheRequestedSizeAndFrameCount) {
-  if (!FindExecutable("ffmpeg") || !FindExecutable("ffprobe")) GTEST_SKIP() << "no ffmpeg/ffprobe";
+  ASSERT_TRUE(FindExecutable("ffmpeg") && FindExecutable("ffprobe")) << "ffmpeg and ffprobe are needed (scripts/install-deps.sh)";
   TempDir tmp("video");
   const std::string video = tmp / "run.mp4", still = tmp / "last.png", frames = tmp / "frames";
   const ProcessResult r = RunFormsim(
@@ -184,7 +184,7 @@ TEST(VideoCliTest, FfmpegDyingMidRunIsReportedAndTheRunsOutputsStay) {
 }
 
 TEST(VideoCliTest, InterruptedRunLeavesAPlayableVideo) {
-  if (!FindExecutable("ffmpeg") || !FindExecutable("ffprobe")) GTEST_SKIP() << "no ffmpeg/ffprobe";
+  ASSERT_TRUE(FindExecutable("ffmpeg") && FindExecutable("ffprobe")) << "ffmpeg and ffprobe are needed (scripts/install-deps.sh)";
   TempDir tmp("video-sigint");
   const std::string video = tmp / "run.mp4";
   Subprocess child({FORMSIM_BINARY, "run", "--no-plots", "--resolution", "160x120", "--fps", "10",

@@ -1,11 +1,13 @@
 #pragma once
 /// @file
-/// H.264 video through the `ffmpeg` program: raw RGB frames are written to its stdin through a
-/// pipe while it encodes in its own process (so encoding runs beside the simulation, on the other
-/// core). No shell is involved: the program is found on PATH and started with posix_spawn.
+/// H.264 video through the `ffmpeg` program: frames, converted to BT.709 yuv420p in formsim
+/// (yuv.hpp), are written to its stdin through a pipe while it encodes in its own process (so
+/// encoding runs beside the simulation, on the other core). No shell is involved: the program is
+/// found on PATH and started with posix_spawn.
 ///
-///   ffmpeg -hide_banner -loglevel error -y -f rawvideo -pix_fmt rgb24 -s WxH -r FPS -i -
-///          -an -c:v libx264 -preset veryfast -crf 20 -pix_fmt yuv420p -movflags +faststart
+///   ffmpeg -hide_banner -loglevel error -y -f rawvideo -pix_fmt yuv420p -s WxH -r FPS -i -
+///          -an -c:v libx264 -preset veryfast -crf 20 -pix_fmt yuv420p -colorspace bt709
+///          -color_primaries bt709 -color_trc bt709 -color_range tv -movflags +faststart
 ///          -f mp4 OUT.partial
 ///
 /// The file appears under its own name only when ffmpeg exits with status 0 (rename). ffmpeg runs
@@ -13,6 +15,7 @@
 /// the video properly. SIGPIPE is ignored process-wide once an encoder starts: a dead ffmpeg shows
 /// up as EPIPE from write(), reported as a VideoError.
 
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -59,7 +62,7 @@ class FfmpegEncoder {
   FfmpegEncoder(const FfmpegEncoder&) = delete;
   FfmpegEncoder& operator=(const FfmpegEncoder&) = delete;
 
-  /// Writes one width x height frame (blocks while the pipe is full).
+  /// Converts one width x height frame and writes it (blocks while the pipe is full).
   /// @throws VideoError if ffmpeg has stopped reading (its exit status and last message).
   void Write(const RgbImage& frame);
   /// Closes ffmpeg's input, waits for it, and renames the file into place.
@@ -79,6 +82,7 @@ class FfmpegEncoder {
   std::string log_path_;
   ChildProcess ffmpeg_;
   UniqueFd input_;  ///< the write end of ffmpeg's stdin
+  std::vector<std::uint8_t> yuv_;  ///< the frame being written, as I420
   long frames_ = 0;
   bool finished_ = false;
 };
