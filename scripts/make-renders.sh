@@ -11,7 +11,7 @@
 #   renders/report-dynamic.gif         the same, 480 px wide, 8 frames per second
 #   renders/compare-bias-estimates.png the bias estimates on the kinematic, lagged and dynamic
 #                                      plants (formsim compare), 1500x900
-# Needs ffmpeg. Takes about two minutes on a 2-core machine.
+# Needs ffmpeg. Takes about 30 s on a 2-core machine (29 s measured).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
