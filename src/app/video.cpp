@@ -52,6 +52,7 @@ VideoEncoderOptions EncoderOptions(const VideoRequest& request) {
   video.width = request.width;
   video.height = request.height;
   video.fps = request.fps;
+  video.nice = request.encoder_nice;
   return video;
 }
 
@@ -74,6 +75,10 @@ void CheckVideoRequest(const Scenario& scenario, const VideoRequest& request) {
   if (frames > 1'000'000) {
     throw UsageError("--speed/--fps: the run would make " + std::to_string(frames) +
                      " frames (at most 1000000)");
+  }
+  if (request.encoder_nice < 0 || request.encoder_nice > 19) {
+    throw UsageError("--encoder-nice " + std::to_string(request.encoder_nice) +
+                     ": must be in 0..19 (how much nicer than formsim ffmpeg runs)");
   }
   if (request.ghost && *request.ghost != "kinematic") {
     throw UsageError("--ghost " + *request.ghost + ": the only ghost is 'kinematic'");

@@ -106,6 +106,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   run->add_option("--ghost", video.ghost,
                   "'kinematic': draw the kinematic plant's run as translucent ghosts");
+  run->add_option("--encoder-nice", video.encoder_nice,
+                  "How much nicer than formsim ffmpeg runs, 0..19 (lower it when other busy "
+                  "processes share the machine)")
+      ->capture_default_str();
 
   // validate
   std::string validate_path;
@@ -153,6 +157,9 @@ int main(int argc, char** argv) {
   compare->add_option("--fps", compare_video.fps, "Video frames per second")->capture_default_str();
   compare->add_option("--speed", compare_video.speed, "Simulated seconds per video second");
   compare->add_option("--camera", compare_video.camera, "View: top, chase or a camera of the scene")
+      ->capture_default_str();
+  compare->add_option("--encoder-nice", compare_video.encoder_nice,
+                      "How much nicer than formsim ffmpeg runs, 0..19")
       ->capture_default_str();
 
   try {

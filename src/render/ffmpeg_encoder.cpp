@@ -1,7 +1,5 @@
 #include "formsim/render/ffmpeg_encoder.hpp"
 
-#include "formsim/render/yuv.hpp"
-
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -17,6 +15,8 @@
 #include <fstream>
 #include <sstream>
 #include <system_error>
+
+#include "formsim/render/yuv.hpp"
 
 namespace formsim {
 namespace {

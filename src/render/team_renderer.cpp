@@ -260,8 +260,9 @@ void TeamRenderer::AddOverlayGeoms(const TeamFrame& frame) {
   auto colour = [&](int i) { return Rgb(config_.palette[static_cast<size_t>(i) % config_.palette.size()]); };
 
   // Edges first: they matter most when the scene runs short of room. Lines, not capsules: on
-  // llvmpipe a capsule's triangles cost the render thread as much as a tenth of the bare scene
-  // each (render_bench, BM_PipelineShare), and seen from above the two look alike.
+  // llvmpipe the report's four capsules (edges and the desired formation's) cost the render
+  // thread about 6% of a 640x480 frame (render_bench, BM_PipelineShare without the encoder),
+  // lines next to nothing, and seen from above the two look alike.
   const double line_px = std::max(2.0, 4.0 * config_.height / 720.0);
   const TeamMatrix& ref = config_.reference_positions_ne_m;
   for (size_t j = 0; j < config_.edges.size(); ++j) {
@@ -312,7 +313,7 @@ void TeamRenderer::AddOverlayGeoms(const TeamFrame& frame) {
 void TeamRenderer::DrawLabels(const TeamFrame& frame, RgbImage& image) const {
   // Each vehicle's number, white on a dark outline, centred over its airframe where the camera
   // of the 3-D view sees that point, when all of it falls inside the view. (MuJoCo's 3-D labels
-  // cost a twentieth of a frame on llvmpipe; these cost a few hundred pixels each.)
+  // cost about a twentieth of a 640x480 frame on llvmpipe; these, a few hundred pixels each.)
   const int top_row = config_.height - scene_viewport_.bottom - scene_viewport_.height;
   const Eigen::Vector3f white(1.0f, 1.0f, 1.0f), dark(0.05f, 0.05f, 0.06f);
   for (int i = 0; i < scene_.vehicle_count(); ++i) {

@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -161,9 +164,42 @@ TEST(VideoCliTest, UnknownCameraIsAnErrorBeforeTheRun) {
   EXPECT_FALSE(fs::exists(tmp / "out"));
 }
 
+TEST(VideoCliTest, EncoderNiceOutsideZeroToNineteenIsAnErrorBeforeTheRun) {
+  TempDir tmp("video-nice-bad");
+  const ProcessResult r = RunFormsim(
+      With(kShortRun, {"--out", tmp / "out", "--video", tmp / "v.mp4", "--encoder-nice", "20"}), tmp.path().string());
+  EXPECT_EQ(r.exit_status, 2) << Describe(r);
+  EXPECT_NE(r.err.find("--encoder-nice 20: must be in 0..19"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+}
+
+TEST(VideoCliTest, EncoderNiceReachesTheEncodersProcess) {
+  TempDir tmp("video-nice");
+  // An "ffmpeg" that takes every frame, then notes its own niceness (field 19 of its stat; it is
+  // set right after the spawn, long before the input ends) and writes an empty video.
+  fs::create_directories(tmp / "bin");
+  reliability::WriteText(tmp / "bin/ffmpeg",
+                         "#!/bin/sh\n/bin/cat > /dev/null\n"
+                         "/usr/bin/cut -d' ' -f19 /proc/$$/stat > " + (tmp / "nice.txt") + "\n"
+                         "for a; do last=$a; done\n: > \"$last\"\n");
+  ::chmod((tmp / "bin/ffmpeg").c_str(), 0755);
+  errno = 0;
+  const int own = ::getpriority(PRIO_PROCESS, 0);
+  ASSERT_EQ(errno, 0);
+  ProcessResult r;
+  {
+    ScopedEnv path("PATH", tmp / "bin");
+    r = RunFormsim(With(kShortRun, {"--out", tmp / "out", "--video", tmp / "run.mp4", "--encoder-nice", "7"}),
+                   tmp.path().string());
+  }
+  ASSERT_EQ(r.exit_status, 0) << Describe(r);
+  EXPECT_EQ(reliability::ReadText(tmp / "nice.txt"), std::to_string(std::min(19, own + 7)) + "\n");
+  EXPECT_TRUE(fs::exists(tmp / "run.mp4"));
+}
+
 TEST(VideoCliTest, FfmpegDyingMidRunIsReportedAndTheRunsOutputsStay) {
   TempDir tmp("video-epipe");
-  // An "ffmpeg" that reads three frames' worth of bytes and quits with a message.
+  // An "ffmpeg" that reads six frames' worth of bytes (320x240 yuv420p) and quits with a message.
   fs::create_directories(tmp / "bin");
   reliability::WriteText(tmp / "bin/ffmpeg",
                          "#!/bin/sh\n/usr/bin/head -c 700000 > /dev/null\n"

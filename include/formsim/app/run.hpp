@@ -34,6 +34,7 @@ struct VideoRequest {
   std::optional<double> speed;            ///< --speed: simulated s per video s; default duration / 30
   std::string camera = "top";             ///< --camera top|chase|NAME
   std::optional<std::string> ghost;       ///< --ghost kinematic
+  int encoder_nice = 19;                  ///< --encoder-nice: ffmpeg runs this much nicer (0..19)
   /// True if any output is asked for.
   bool enabled() const { return video_path || frames_dir || still_path; }
 };
