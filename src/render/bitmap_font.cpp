@@ -218,7 +218,7 @@ int LayOutLegend(const BitmapFont& font, int width, const std::vector<LegendEntr
   const int stroke = lh;
   int x = pad, row = 0;
   for (size_t k = 0; k < entries.size(); ++k) {
-    const int w = stroke + pad + font.width_px(entries[k].name);
+    const int w = (entries[k].stroke ? stroke + pad : 0) + font.width_px(entries[k].name);
     if (x > pad && x + w > width - pad) {
       x = pad;
       ++row;
@@ -236,6 +236,22 @@ int LegendHeightPx(const BitmapFont& font, int width, const std::vector<LegendEn
   return rows == 0 ? 0 : rows * font.line_height_px() + 2 * PaddingPx(font);
 }
 
+std::vector<LegendEntry> FitLegend(const BitmapFont& font, int width, std::vector<LegendEntry> entries,
+                                   int max_rows) {
+  auto rows = [&](const std::vector<LegendEntry>& e) {
+    return LayOutLegend(font, width, e, [](const LegendEntry&, int, int) {});
+  };
+  if (rows(entries) <= max_rows) return entries;
+  const size_t all = entries.size();
+  while (!entries.empty()) {
+    entries.pop_back();
+    std::vector<LegendEntry> trial = entries;
+    trial.push_back({"+" + std::to_string(all - entries.size()) + " more", Eigen::Vector3f::Zero(), false});
+    if (rows(trial) <= max_rows) return trial;
+  }
+  return {{"+" + std::to_string(all) + " more", Eigen::Vector3f::Zero(), false}};
+}
+
 void DrawLegend(RgbImage& image, const BitmapFont& font, const PixelRect& area,
                 const std::vector<LegendEntry>& entries) {
   const int lh = font.line_height_px();
@@ -245,8 +261,8 @@ void DrawLegend(RgbImage& image, const BitmapFont& font, const PixelRect& area,
   LayOutLegend(font, area.width, entries, [&](const LegendEntry& e, int x, int row) {
     const int baseline = first_baseline + row * lh;
     const int mid = baseline - font.ascent_px() / 2;
-    BlendRect(image, area.x + x, mid - thickness / 2, lh, thickness, e.rgb, 1.0f);
-    font.DrawLine(image, area.x + x + lh + pad, baseline, e.name, Eigen::Vector3f(0.93f, 0.93f, 0.93f));
+    if (e.stroke) BlendRect(image, area.x + x, mid - thickness / 2, lh, thickness, e.rgb, 1.0f);
+    font.DrawLine(image, area.x + x + (e.stroke ? lh + pad : 0), baseline, e.name, Eigen::Vector3f(0.93f, 0.93f, 0.93f));
   });
 }
 

@@ -18,6 +18,7 @@ namespace {
 int TrailPointsFor(int vehicles) { return std::clamp(6000 / std::max(1, vehicles), 8, 120); }
 constexpr int kMaxTextRows = 12;    // vehicles listed in the text overlay
 constexpr int kMaxPairVehicles = 5; // all pairs in the side-length plot up to this team size
+constexpr int kMaxLegendRows = 3;   // the rest of a large team's legend is "+N more"
 constexpr double kPlotPanelShare = 0.34;
 
 Eigen::Vector3f Rgb(const Eigen::Vector3d& c) { return c.cast<float>(); }
@@ -191,6 +192,7 @@ TeamRenderer::TeamRenderer(const TeamRendererConfig& config)
   StyleFigure(*sides_figure_, "Side lengths [m]", config_.duration_s, "%.1f");
   sides_.set_floor(0.0);  // a distance
   StyleFigure(*biases_figure_, "Bias estimates [m/s]", config_.duration_s, "%.2f");
+  sides_legend_ = FittedLegend(sides_);
 }
 
 TeamRenderer::~TeamRenderer() = default;
@@ -312,10 +314,12 @@ void TeamRenderer::AddOverlayGeoms(const TeamFrame& frame) {
 
 void TeamRenderer::DrawLabels(const TeamFrame& frame, RgbImage& image) const {
   // Each vehicle's number, white on a dark outline, centred over its airframe where the camera
-  // of the 3-D view sees that point, when all of it falls inside the view. (MuJoCo's 3-D labels
+  // of the 3-D view sees that point, when all of it falls inside the view and it overlaps no
+  // number drawn before it (a large team shows what can be read). (MuJoCo's 3-D labels
   // cost about a twentieth of a 640x480 frame on llvmpipe; these, a few hundred pixels each.)
   const int top_row = config_.height - scene_viewport_.bottom - scene_viewport_.height;
   const Eigen::Vector3f white(1.0f, 1.0f, 1.0f), dark(0.05f, 0.05f, 0.06f);
+  std::vector<PixelRect> drawn;
   for (int i = 0; i < scene_.vehicle_count(); ++i) {
     const Eigen::Vector3d above = frame.poses_W[static_cast<size_t>(i)].p_W +
                                   Eigen::Vector3d(0.0, 0.0, 0.6 * config_.airframe.span_m());
@@ -328,6 +332,13 @@ void TeamRenderer::DrawLabels(const TeamFrame& frame, RgbImage& image) const {
         baseline - font_->ascent_px() - 1 < top_row || baseline + font_->descent_px() + 1 > top_row + scene_viewport_.height) {
       continue;
     }
+    const PixelRect box{x - 1, baseline - font_->ascent_px() - 1, font_->width_px(text) + 2,
+                        font_->ascent_px() + font_->descent_px() + 2};
+    const bool overlaps = std::any_of(drawn.begin(), drawn.end(), [&](const PixelRect& d) {
+      return box.x < d.x + d.width && d.x < box.x + box.width && box.y < d.y + d.height && d.y < box.y + box.height;
+    });
+    if (overlaps) continue;
+    drawn.push_back(box);
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         if (dx != 0 || dy != 0) font_->DrawLine(image, x + dx, baseline + dy, text, dark);
@@ -391,6 +402,7 @@ void TeamRenderer::UpdatePlots(const TeamFrame& frame) {
     }
     // Last: mjr_figure draws line 0 on top, so references lie under the data they are met by.
     if (shared_truth) truth_line_ = biases_.AddLine("true b", Eigen::Vector3f(0.75f, 0.75f, 0.75f));
+    biases_legend_ = FittedLegend(biases_);
   }
   if (frame.t_s <= last_plot_t_s_) return;
   last_plot_t_s_ = frame.t_s;
@@ -407,10 +419,11 @@ void TeamRenderer::UpdatePlots(const TeamFrame& frame) {
   }
 }
 
-std::vector<LegendEntry> TeamRenderer::LegendOf(const PlotSeries& series) {
+std::vector<LegendEntry> TeamRenderer::FittedLegend(const PlotSeries& series) const {
+  if (!font_) return {};
   std::vector<LegendEntry> entries;
   for (const PlotSeries::Line& l : series.lines()) entries.push_back({l.name, l.rgb});
-  return entries;
+  return FitLegend(*font_, config_.width - scene_viewport_.width, std::move(entries), kMaxLegendRows);
 }
 
 TeamRenderer::PlotLayout TeamRenderer::Layout() const {
@@ -420,8 +433,8 @@ TeamRenderer::PlotLayout TeamRenderer::Layout() const {
   const int x0 = scene_viewport_.width;
   const int w = config_.width - x0;
   const int h = config_.height / 2;
-  const int sides_legend = font_ ? LegendHeightPx(*font_, w, LegendOf(sides_)) : 0;
-  const int biases_legend = font_ ? LegendHeightPx(*font_, w, LegendOf(biases_)) : 0;
+  const int sides_legend = font_ ? LegendHeightPx(*font_, w, sides_legend_) : 0;
+  const int biases_legend = font_ ? LegendHeightPx(*font_, w, biases_legend_) : 0;
   l.sides = PixelRect{x0, 0, w, h - sides_legend};
   l.sides_legend = PixelRect{x0, h - sides_legend, w, sides_legend};
   l.biases = PixelRect{x0, h, w, config_.height - h - biases_legend};
@@ -448,8 +461,8 @@ void TeamRenderer::DrawPlots() {
 void TeamRenderer::DrawLegends(RgbImage& image) const {
   if (!font_) return;
   const PlotLayout l = Layout();
-  DrawLegend(image, *font_, l.sides_legend, LegendOf(sides_));
-  DrawLegend(image, *font_, l.biases_legend, LegendOf(biases_));
+  DrawLegend(image, *font_, l.sides_legend, sides_legend_);
+  DrawLegend(image, *font_, l.biases_legend, biases_legend_);
 }
 
 }  // namespace formsim

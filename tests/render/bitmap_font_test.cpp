@@ -107,6 +107,37 @@ TEST(BitmapFontLayoutTest, TableDrawsInsideItsBox) {
   }
 }
 
+// A large team's legend keeps its first entries and says how many it left out, in the rows
+// allowed; one that fits comes back whole.
+TEST(BitmapFontLayoutTest, LegendThatDoesNotFitEndsWithHowManyWereLeftOut) {
+  MjModelPtr model = EmptyModel();
+  OffscreenRenderer renderer(*model, 320, 240, 10);
+  const BitmapFont f = BitmapFont::Capture(renderer, mjFONT_NORMAL);
+  std::vector<LegendEntry> all;
+  for (int i = 1; i <= 100; ++i) all.push_back({std::to_string(i) + " N", Eigen::Vector3f(0.2f, 0.5f, 0.8f)});
+  const int width = 300;
+  const std::vector<LegendEntry> fitted = FitLegend(f, width, all, 3);
+  ASSERT_GE(fitted.size(), 2u);
+  ASSERT_LT(fitted.size(), all.size());
+  const int padding = (LegendHeightPx(f, width, {all[0]}) - f.line_height_px()) / 2;
+  EXPECT_LE(LegendHeightPx(f, width, fitted), 3 * f.line_height_px() + 2 * padding);
+  for (size_t k = 0; k + 1 < fitted.size(); ++k) {
+    EXPECT_EQ(fitted[k].name, all[k].name);
+    EXPECT_TRUE(fitted[k].stroke);
+  }
+  EXPECT_EQ(fitted.back().name, "+" + std::to_string(all.size() - (fitted.size() - 1)) + " more");
+  EXPECT_FALSE(fitted.back().stroke);
+  // One entry more would not have fitted beside the note.
+  std::vector<LegendEntry> longer(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(fitted.size()));
+  longer.push_back({"+" + std::to_string(all.size() - fitted.size()) + " more", Eigen::Vector3f::Zero(), false});
+  EXPECT_GT(LegendHeightPx(f, width, longer), 3 * f.line_height_px() + 2 * padding);
+
+  const std::vector<LegendEntry> few(all.begin(), all.begin() + 3);
+  const std::vector<LegendEntry> same = FitLegend(f, width, few, 3);
+  ASSERT_EQ(same.size(), few.size());
+  for (size_t k = 0; k < few.size(); ++k) EXPECT_EQ(same[k].name, few[k].name);
+}
+
 // A box blended at one alpha: every pixel inside is old + (colour - old) * alpha, rounded to the
 // nearest integer (each channel on its own), over all 256 old values; outside, nothing changes.
 TEST(BitmapFontLayoutTest, BlendRectMixesEveryChannelValueByTheClosedForm) {

@@ -220,7 +220,9 @@ TEST(TeamRendererTest, EachVehiclesNumberIsDrawnOverItInWhite) {
   c.text = true;
   TeamRenderer renderer(c);
   RgbImage image;
-  const TeamFrame f = FrameAt(c, 0.0);
+  TeamFrame f = FrameAt(c, 0.0);
+  // Vehicle 1 would sit under the text box at the top left: below it, the box covers no number.
+  f.poses_W[0].p_W = EnuFromNe(Vector2d(-1.0, -3.0), c.nominal_altitude_m);
   renderer.Render(f, image);
   c.text = false;
   TeamRenderer plain(c);
@@ -244,6 +246,35 @@ TEST(TeamRendererTest, EachVehiclesNumberIsDrawnOverItInWhite) {
     EXPECT_GT(dark, 6) << "vehicle " << i + 1;
     EXPECT_EQ(white_without, 0) << "vehicle " << i + 1;
   }
+}
+
+// Two vehicles at one spot: the later number is not printed over the earlier one. Vehicle 1
+// flies to vehicle 3's spot (clear of the text box); the white ink there must be what vehicle 1's
+// number leaves when vehicle 3 is elsewhere.
+TEST(TeamRendererTest, NumbersThatWouldOverlapAreLeftOut) {
+  TeamRendererConfig c = KnownConfig(480, 360);
+  c.text = true;
+  auto white_near_vehicle_1 = [&](const TeamFrame& f) {
+    TeamRenderer renderer(c);
+    RgbImage image;
+    renderer.Render(f, image);
+    const Eigen::Vector3d above = f.poses_W[0].p_W + Eigen::Vector3d(0.0, 0.0, 0.6 * c.airframe.span_m());
+    const Eigen::Vector2d px = *ProjectToPixel(renderer.gl_camera(), renderer.scene_viewport(), c.height, above);
+    int white = 0;
+    for (int dy = -10; dy <= 10; ++dy) {
+      for (int dx = -10; dx <= 10; ++dx) {
+        white += image.at(static_cast<int>(px.x()) + dx, static_cast<int>(px.y()) + dy).minCoeff() > 235;
+      }
+    }
+    return white;
+  };
+  TeamFrame alone = FrameAt(c, 0.0);
+  std::swap(alone.poses_W[0], alone.poses_W[2]);
+  TeamFrame together = alone;
+  together.poses_W[2] = together.poses_W[0];
+  const int one = white_near_vehicle_1(alone);
+  EXPECT_GT(one, 6);
+  EXPECT_EQ(white_near_vehicle_1(together), one);
 }
 
 TEST(TeamRendererTest, UnknownCameraIsAnErrorListingTheCameras) {

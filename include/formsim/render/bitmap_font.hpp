@@ -87,15 +87,20 @@ using TextTable = std::vector<std::vector<std::string>>;
 PixelRect DrawTextTable(RgbImage& image, const BitmapFont& font, TextCorner corner,
                         const PixelRect& area, const TextTable& rows);
 
-/// One entry of a plot legend: a line's name and colour.
+/// One entry of a plot legend: a line's name and colour (no stroke: a note, "+40 more").
 struct LegendEntry {
   std::string name;
   Eigen::Vector3f rgb;
+  bool stroke = true;
 };
 
 /// Rows a legend needs at @p width px: entries (a short stroke in the colour, then the name)
 /// flow left to right and wrap.
 int LegendHeightPx(const BitmapFont& font, int width, const std::vector<LegendEntry>& entries);
+/// @p entries as they fit in @p max_rows rows at @p width px: all of them if they fit, else the
+/// first ones and a last entry without stroke naming how many were left out ("+97 more").
+std::vector<LegendEntry> FitLegend(const BitmapFont& font, int width, std::vector<LegendEntry> entries,
+                                   int max_rows);
 /// Draws the legend into @p area (its background is left as it is).
 void DrawLegend(RgbImage& image, const BitmapFont& font, const PixelRect& area,
                 const std::vector<LegendEntry>& entries);

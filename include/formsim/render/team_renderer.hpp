@@ -106,7 +106,8 @@ class TeamRenderer {
   struct PlotLayout {
     PixelRect sides, sides_legend, biases, biases_legend;
   };
-  static std::vector<LegendEntry> LegendOf(const PlotSeries& series);
+  /// The series' legend, cut to what fits below its figure (empty without a font).
+  std::vector<LegendEntry> FittedLegend(const PlotSeries& series) const;
   PlotLayout Layout() const;
   void DrawPlots();
   void DrawLegends(RgbImage& image) const;
@@ -129,6 +130,8 @@ class TeamRenderer {
   std::vector<int> bias_lines_;  ///< first line of vehicle i in biases_
   int truth_line_ = -1;          ///< the shared true bias, if the team shares one
   bool bias_axes_equal_ = true;
+  std::vector<LegendEntry> sides_legend_;   ///< as drawn (FittedLegend), set once the lines are
+  std::vector<LegendEntry> biases_legend_;
   std::unique_ptr<mjvFigure> sides_figure_;
   std::unique_ptr<mjvFigure> biases_figure_;
   double last_plot_t_s_ = -1.0;
