@@ -16,7 +16,16 @@ void ExportModel(const Scenario& scenario, const std::string& out_path) {
     // The same scene the dynamic plant simulates: free bodies at the initial positions.
     const DynamicPlantConfig config = DynamicPlantConfigFor(scenario, DataDir() + "/models");
     const std::string xml = BuildSceneXml(config.airframe, SceneOptionsFor(scenario, config));
-    CompileMjcf(xml);  // what we write must load in MuJoCo, without warnings
+    const int n = static_cast<int>(scenario.vehicles.size());
+    try {
+      CompileMjcf(xml);  // what we write must load in MuJoCo, without warnings
+    } catch (const std::exception& e) {
+      if (n <= kMaxDynamicVehiclesWithCollisions) throw;
+      // MuJoCo 2.2 sizes one model's constraint buffers for the whole team.
+      throw std::runtime_error(std::string(e.what()) + " (one model of the team's " + std::to_string(n) +
+                               " vehicles; the dynamic plant flies a team this large as several "
+                               "models of 4, which export-model does not write)");
+    }
     WriteFileAtomically(out_path, xml);  // "<out>.partial", then rename
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("export-model: ") + e.what());

@@ -2,7 +2,10 @@
 
 #include <array>
 #include <cstdlib>
+#include <sys/wait.h>
+
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -31,6 +34,27 @@ TEST(ExportModelTest, MujocoLoadsTheExportedSceneWithoutWarnings) {
   for (int w = 0; w < mjNWARNING; ++w) EXPECT_EQ(d->warning[w].number, 0) << "warning " << w;
   mj_deleteData(d);
   mj_deleteModel(m);
+  EXPECT_FALSE(fs::exists(xml.string() + ".partial"));
+}
+
+// ring-3000 as one model is too large for MuJoCo 2.2: the error says so and names the team's
+// size, and no file (nor a partial one) is left behind.
+TEST(ExportModelTest, ATeamTooLargeForOneModelIsAClearErrorAndWritesNothing) {
+  const fs::path dir = fs::temp_directory_path() / "formsim_export_model_large_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path xml = dir / "scene.xml", err = dir / "stderr.txt";
+  const std::string cmd = std::string("'") + FORMSIM_BINARY + "' export-model '" + FORMSIM_SOURCE_DIR +
+                          "/scenarios/ring-3000.yaml' --out '" + xml.string() + "' > /dev/null 2> '" +
+                          err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_NE(WEXITSTATUS(status), 0);
+  std::ifstream in(err);
+  const std::string message((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(message.find("export-model"), std::string::npos) << message;
+  EXPECT_NE(message.find("3000 vehicles"), std::string::npos) << message;
+  EXPECT_FALSE(fs::exists(xml));
   EXPECT_FALSE(fs::exists(xml.string() + ".partial"));
 }
 
