@@ -1,15 +1,25 @@
 include(GoogleTest)
 
-# One test binary per area; every TEST is registered with CTest by gtest_discover_tests.
+# One test binary per area; every TEST is registered with CTest by gtest_discover_tests, except
+# the suites named in WHOLE_SUITES: each of those is one CTest test that runs the whole suite in
+# one process, so that a run its tests share (a static cache) is flown once, not once a test.
 function(formsim_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;WHOLE_SUITES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     FORMSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FORMSIM_BINARY="$<TARGET_FILE:formsim>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  set(filter "*")
+  foreach(suite IN LISTS ARG_WHOLE_SUITES)
+    string(APPEND filter ":-${suite}.*")
+    add_test(NAME ${name}.${suite} COMMAND ${name} --gtest_filter=${suite}.*)
+    set_tests_properties(${name}.${suite} PROPERTIES TIMEOUT 900)
+  endforeach()
+  string(REPLACE "*:-" "*-" filter "${filter}")  # gtest: positive patterns, then -negative:...
+  string(REPLACE ":-" ":" filter "${filter}")
+  gtest_discover_tests(${name} TEST_FILTER "${filter}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 formsim_add_test(core_test
@@ -45,7 +55,8 @@ formsim_add_test(mujoco_test
   SOURCES mujoco/airframe_loader_test.cpp mujoco/scene_xml_test.cpp mujoco/rotor_test.cpp
           mujoco/dynamic_plant_test.cpp mujoco/report_scenario_test.cpp mujoco/determinism_test.cpp
           mujoco/export_model_test.cpp mujoco/sharded_plant_test.cpp mujoco/worker_pool_test.cpp
-  LIBS formsim_mujoco)
+  LIBS formsim_mujoco
+  WHOLE_SUITES ReportScenarioTest)  # ten tests of the same three 400 s runs
 add_dependencies(mujoco_test formsim)  # the export-model test runs the binary
 
 formsim_add_test(compare_test SOURCES app/compare_test.cpp LIBS formsim_app)
