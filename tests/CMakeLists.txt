@@ -11,15 +11,14 @@ function(formsim_add_test name)
   target_compile_definitions(${name} PRIVATE
     FORMSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FORMSIM_BINARY="$<TARGET_FILE:formsim>")
-  set(filter "*")
+  set(whole "")
   foreach(suite IN LISTS ARG_WHOLE_SUITES)
-    string(APPEND filter ":-${suite}.*")
     add_test(NAME ${name}.${suite} COMMAND ${name} --gtest_filter=${suite}.*)
     set_tests_properties(${name}.${suite} PROPERTIES TIMEOUT 900)
+    list(APPEND whole "${suite}.*")
   endforeach()
-  string(REPLACE "*:-" "*-" filter "${filter}")  # gtest: positive patterns, then -negative:...
-  string(REPLACE ":-" ":" filter "${filter}")
-  gtest_discover_tests(${name} TEST_FILTER "${filter}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  list(JOIN whole ":" excluded)  # gtest's filter: "*-A.*:B.*" is everything but suites A and B
+  gtest_discover_tests(${name} TEST_FILTER "*-${excluded}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 formsim_add_test(core_test
@@ -56,7 +55,7 @@ formsim_add_test(mujoco_test
           mujoco/dynamic_plant_test.cpp mujoco/report_scenario_test.cpp mujoco/determinism_test.cpp
           mujoco/export_model_test.cpp mujoco/sharded_plant_test.cpp mujoco/worker_pool_test.cpp
   LIBS formsim_mujoco
-  WHOLE_SUITES ReportScenarioTest)  # ten tests of the same three 400 s runs
+  WHOLE_SUITES ReportScenarioTest)  # five tests of the same three 400 s runs
 add_dependencies(mujoco_test formsim)  # the export-model test runs the binary
 
 formsim_add_test(compare_test SOURCES app/compare_test.cpp LIBS formsim_app)

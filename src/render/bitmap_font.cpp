@@ -243,13 +243,12 @@ std::vector<LegendEntry> FitLegend(const BitmapFont& font, int width, std::vecto
   };
   if (rows(entries) <= max_rows) return entries;
   const size_t all = entries.size();
-  while (!entries.empty()) {
+  for (;;) {  // drop entries from the end until they fit beside the note (at worst, the note alone)
     entries.pop_back();
     std::vector<LegendEntry> trial = entries;
     trial.push_back({"+" + std::to_string(all - entries.size()) + " more", Eigen::Vector3f::Zero(), false});
-    if (rows(trial) <= max_rows) return trial;
+    if (entries.empty() || rows(trial) <= max_rows) return trial;
   }
-  return {{"+" + std::to_string(all) + " more", Eigen::Vector3f::Zero(), false}};
 }
 
 void DrawLegend(RgbImage& image, const BitmapFont& font, const PixelRect& area,

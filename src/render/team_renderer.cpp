@@ -326,14 +326,15 @@ void TeamRenderer::DrawLabels(const TeamFrame& frame, RgbImage& image) const {
     const std::optional<Eigen::Vector2d> px = ProjectToPixel(gl_camera_, scene_viewport_, config_.height, above);
     if (!px) continue;
     const std::string text = std::to_string(i + 1);
-    const int x = static_cast<int>(std::lround(px->x() - 0.5 * font_->width_px(text)));
+    const int width = font_->width_px(text);
+    const int x = static_cast<int>(std::lround(px->x() - 0.5 * width));
     const int baseline = static_cast<int>(std::lround(px->y() + 0.5 * (font_->ascent_px() - font_->descent_px())));
-    if (x - 1 < scene_viewport_.left || x + font_->width_px(text) + 1 > scene_viewport_.left + scene_viewport_.width ||
-        baseline - font_->ascent_px() - 1 < top_row || baseline + font_->descent_px() + 1 > top_row + scene_viewport_.height) {
+    // The ink with its one-pixel outline.
+    const PixelRect box{x - 1, baseline - font_->ascent_px() - 1, width + 2, font_->ascent_px() + font_->descent_px() + 2};
+    if (box.x < scene_viewport_.left || box.x + box.width > scene_viewport_.left + scene_viewport_.width ||
+        box.y < top_row || box.y + box.height > top_row + scene_viewport_.height) {
       continue;
     }
-    const PixelRect box{x - 1, baseline - font_->ascent_px() - 1, font_->width_px(text) + 2,
-                        font_->ascent_px() + font_->descent_px() + 2};
     const bool overlaps = std::any_of(drawn.begin(), drawn.end(), [&](const PixelRect& d) {
       return box.x < d.x + d.width && d.x < box.x + box.width && box.y < d.y + d.height && d.y < box.y + box.height;
     });
