@@ -281,6 +281,8 @@ std::vector<BadInput> Cases() {
   };
   cli("unknown_plant", {"--plant", "warp"}, "--plant warp", "unknown plant 'warp'",
       "(choose kinematic, lagged or dynamic)");
+  cli("encoder_nice_out_of_range", {"--video", "{tmp}/v.mp4", "--encoder-nice", "20"}, "--encoder-nice 20",
+      "must be in 0..19", "");
   cli("set_without_equals", {"--set", "controller.gain"}, "--set controller.gain",
       "expected KEY=VALUE", "");
   cli("set_without_value", {"--set", "controller.gain="}, "--set controller.gain=",

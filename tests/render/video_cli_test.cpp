@@ -164,15 +164,6 @@ TEST(VideoCliTest, UnknownCameraIsAnErrorBeforeTheRun) {
   EXPECT_FALSE(fs::exists(tmp / "out"));
 }
 
-TEST(VideoCliTest, EncoderNiceOutsideZeroToNineteenIsAnErrorBeforeTheRun) {
-  TempDir tmp("video-nice-bad");
-  const ProcessResult r = RunFormsim(
-      With(kShortRun, {"--out", tmp / "out", "--video", tmp / "v.mp4", "--encoder-nice", "20"}), tmp.path().string());
-  EXPECT_EQ(r.exit_status, 2) << Describe(r);
-  EXPECT_NE(r.err.find("--encoder-nice 20: must be in 0..19"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(tmp / "out"));
-}
-
 TEST(VideoCliTest, EncoderNiceReachesTheEncodersProcess) {
   TempDir tmp("video-nice");
   // An "ffmpeg" that takes every frame, then notes its own niceness (field 19 of its stat; it is
