@@ -24,6 +24,7 @@ add_library(formsim_sim
   sim/run_statistics.cpp
   sim/trajectory_recorder.cpp
   sim/comparison.cpp
+  sim/inertia_budget.cpp
 )
 target_link_libraries(formsim_sim PUBLIC formsim_core)
 

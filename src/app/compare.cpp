@@ -1,5 +1,6 @@
 #include "formsim/app/compare.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -12,6 +13,7 @@
 #include "formsim/io/atomic_file.hpp"
 #include "formsim/io/json_util.hpp"
 #include "formsim/sim/comparison.hpp"
+#include "formsim/sim/inertia_budget.hpp"
 #include "formsim/sim/trajectory_recorder.hpp"
 
 namespace fs = std::filesystem;
@@ -38,6 +40,58 @@ std::string Cell(const nlohmann::json& v, int decimals) {
   return s.str();
 }
 
+// A run of @p scenario on @p plant into @p dir, without figures or video, and its metrics.
+RunMetrics FlyForMetrics(const Scenario& scenario, const std::string& plant, const fs::path& dir,
+                         const CompareRequest& request, const std::atomic<bool>* stop,
+                         CompareResult& result) {
+  TrajectoryRecorder recorder(scenario.output.log_every);
+  RunRequest run = request.run_template;
+  run.video = VideoRequest{};
+  run.plant = plant;
+  run.out_dir = dir.string();
+  run.force = request.force;
+  run.plots = false;
+  run.progress = request.progress;
+  run.observers.push_back(&recorder);
+  result.ablation_runs.push_back(RunScenario(scenario, run, stop));
+  return ComputeMetrics(recorder.run());
+}
+
+nlohmann::json BudgetJson(const InertiaBudgetEntry& e, const std::vector<std::string>& overrides,
+                          const std::string& folder) {
+  return {{"cause", e.cause},
+          {"engage_time_s", OrNull(e.engage_time_s)},
+          {"peak_excursion_mps", OrNull(e.peak_excursion_mps)},
+          {"overrides", overrides},
+          {"folder", folder}};
+}
+
+// The inertia budget of CompareRequest::ablate: the full dynamic plant, then one row per cause.
+nlohmann::json InertiaBudget(const Scenario& scenario, const CompareRequest& request,
+                             const std::vector<RunMetrics>& plant_metrics, const fs::path& dir,
+                             const std::atomic<bool>* stop, CompareResult& result) {
+  nlohmann::json budget = nlohmann::json::array();
+  const std::vector<std::string> labels = Labels(request.plants);
+  const auto dynamic = std::find(request.plants.begin(), request.plants.end(), "dynamic");
+  if (dynamic != request.plants.end()) {
+    const size_t r = static_cast<size_t>(dynamic - request.plants.begin());
+    budget.push_back(BudgetJson(BudgetEntry("none", plant_metrics[r]), {}, labels[r]));
+  } else {
+    const RunMetrics m = FlyForMetrics(scenario, "dynamic", dir / "ablate-none", request, stop, result);
+    budget.push_back(BudgetJson(BudgetEntry("none", m), {}, "ablate-none"));
+  }
+  for (const InertiaCause& cause : InertiaCauses()) {
+    if (stop && stop->load()) break;
+    Scenario variant = scenario;
+    cause.remove(variant.dynamic);
+    const std::string folder = "ablate-" + cause.name;
+    const RunMetrics m = FlyForMetrics(variant, "dynamic", dir / folder, request, stop, result);
+    if (result.ablation_runs.back().outcome.status == RunStatus::kInterrupted) break;
+    budget.push_back(BudgetJson(BudgetEntry(cause.name, m), cause.overrides, folder));
+  }
+  return budget;
+}
+
 }  // namespace
 
 CompareResult CompareScenario(const Scenario& scenario, const CompareRequest& request,
@@ -56,6 +110,17 @@ CompareResult CompareScenario(const Scenario& scenario, const CompareRequest& re
       scenario.ValidateForPlant(p);
     } catch (const std::invalid_argument& e) {
       throw UsageError("--plants " + p + ": " + e.what());
+    }
+  }
+  if (request.ablate) {
+    for (const InertiaCause& cause : InertiaCauses()) {
+      Scenario variant = scenario;
+      cause.remove(variant.dynamic);
+      try {
+        variant.ValidateForPlant("dynamic");
+      } catch (const std::invalid_argument& e) {
+        throw UsageError("--ablate " + cause.name + ": " + e.what());
+      }
     }
   }
   if (request.run_template.video.enabled()) CheckVideoRequest(scenario, request.run_template.video);
@@ -118,6 +183,9 @@ CompareResult CompareScenario(const Scenario& scenario, const CompareRequest& re
         {"final_edge_errors_m", metrics.back().final_edge_errors_m},
         {"min_separation_m", run.summary["min_separation_m"]},
     };
+  }
+  if (request.ablate && result.runs.size() == request.plants.size()) {
+    c["inertia_budget"] = InertiaBudget(scenario, request, metrics, dir, stop, result);
   }
   const RecordedRun& reference = recorders.front().run();
   nlohmann::json vehicles = nlohmann::json::array();
@@ -211,6 +279,26 @@ std::string ComparisonMarkdown(const nlohmann::json& c) {
     return l == ref ? nlohmann::json(0.0) : c["trajectory_distance_to_reference"][l]["max_m"];
   }, 3);
   row("minimum separation", [&](const std::string& l) { return c["runs"][l]["min_separation_m"]; }, 3);
+  if (c.contains("inertia_budget") && !c["inertia_budget"].empty()) {
+    const nlohmann::json& budget = c["inertia_budget"];
+    const nlohmann::json& full = budget.front()["engage_time_s"];
+    md << "\n## Inertia budget (dynamic plant, one cause removed at a time)\n\n"
+       << "Engagement: mean over the vehicles. Excursion: the largest abs(b_hat - b) after "
+          "engagement.\n\n"
+       << "| cause removed | overrides | engagement | change | peak excursion |\n"
+       << "|---|---|---:|---:|---:|\n";
+    for (const auto& e : budget) {
+      std::string overrides;
+      for (const std::string o : e["overrides"]) overrides += (overrides.empty() ? "" : ", ") + o;
+      const nlohmann::json& t = e["engage_time_s"];
+      const nlohmann::json change = t.is_number() && full.is_number()
+                                        ? nlohmann::json(t.get<double>() - full.get<double>())
+                                        : nlohmann::json(nullptr);
+      md << "| " << e["cause"].get<std::string>() << " | " << (overrides.empty() ? "-" : overrides)
+         << " | " << Cell(t, 2) << " | " << Cell(change, 2) << " | "
+         << Cell(e["peak_excursion_mps"], 5) << " |\n";
+    }
+  }
   return md.str();
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace formsim {
 namespace {
@@ -31,8 +32,11 @@ InnerLoopParams ReportPreset() {
   p.attitude.roll_pitch_rate_gain_per_s = kReferenceKw_n_m_s / kReferenceJxx;
   p.attitude.yaw_gain_per_s2 = kReferenceKr_n_m / kReferenceJzz;
   p.attitude.yaw_rate_gain_per_s = kReferenceKw_n_m_s / kReferenceJzz;
-  p.takeoff_clearance_m = 0.05;
+  // No take-off gate: the report's program ran its horizontal loop from t = 0, the vehicle held
+  // on the ground until its thrust exceeded its weight (reference-implementation.md).
+  p.takeoff_clearance_m = 0.0;
   p.drag_compensation = true;
+  p.gravity_estimate = InnerLoopParams::GravityEstimate{};  // 9.8 m/s^2, 0.1, 5e-3
   return p;
 }
 
@@ -48,6 +52,7 @@ InnerLoopParams TunedPreset() {
   p.attitude.yaw_rate_gain_per_s = 4.0;
   p.takeoff_clearance_m = 0.05;
   p.drag_compensation = true;
+  p.gravity_estimate.enabled = false;  // a tuned vehicle knows g
   return p;
 }
 
@@ -66,6 +71,16 @@ void InnerLoopParams::Validate() const {
   RequirePositive(attitude.roll_pitch_rate_gain_per_s, "roll_pitch_rate_gain_per_s");
   RequirePositive(attitude.yaw_gain_per_s2, "yaw_gain_per_s2");
   RequirePositive(attitude.yaw_rate_gain_per_s, "yaw_rate_gain_per_s");
+  RequirePositive(gravity_estimate.initial_mps2, "gravity_estimate_initial_mps2");
+  for (const auto& [value, field] :
+       {std::pair{gravity_estimate.climb_rate_gain_per_s2, "gravity_estimate_climb_rate_gain_per_s2"},
+        std::pair{gravity_estimate.altitude_gain_per_s3, "gravity_estimate_altitude_gain_per_s3"}}) {
+    if (!(std::isfinite(value) && value >= 0.0)) {
+      std::ostringstream s;
+      s << "dynamic." << field << ": must be a finite number >= 0, got " << value;
+      throw std::invalid_argument(s.str());
+    }
+  }
   if (!(std::isfinite(takeoff_clearance_m) && takeoff_clearance_m >= 0.0)) {
     std::ostringstream s;
     s << "dynamic.takeoff_clearance_m: must be a finite number >= 0, got " << takeoff_clearance_m;
@@ -99,26 +114,38 @@ InnerLoop::InnerLoop(const Airframe& airframe, const InnerLoopParams& params, do
   if (!(std::isfinite(gravity_mps2) && gravity_mps2 > 0.0)) {
     throw std::invalid_argument("gravity must be a finite number > 0");
   }
+  Reset(0.0);
 }
 
 void InnerLoop::Reset(double start_altitude_m, bool airborne) {
   start_altitude_m_ = start_altitude_m;
   airborne_ = airborne;
+  lifted_off_ = airborne;
+  // A vehicle that starts in the air starts in the hover its climb would end in (g_hat = g).
+  g_hat_mps2_ = params_.gravity_estimate.enabled && !airborne
+                    ? params_.gravity_estimate.initial_mps2
+                    : gravity_mps2_;
 }
 
-InnerLoopOutput InnerLoop::Update(const VehicleState& s, const InnerLoopSetpoint& sp) {
+InnerLoopOutput InnerLoop::Update(const VehicleState& s, const InnerLoopSetpoint& sp,
+                                  double dt_s) {
   InnerLoopOutput out;
   const double m = airframe_.mass_kg;
-  if (!airborne_ && s.p_W_m.z() >= start_altitude_m_ + params_.takeoff_clearance_m) {
-    airborne_ = true;
-  }
+  const double climbed_m = s.p_W_m.z() - start_altitude_m_;
+  if (!airborne_ && climbed_m >= params_.takeoff_clearance_m) airborne_ = true;
+  if (!lifted_off_ && climbed_m >= kLiftOffHeight_m) lifted_off_ = true;
+  const double altitude_error_m = sp.altitude_m - s.p_W_m.z();
 
   Eigen::Vector3d a = Eigen::Vector3d::Zero();
   if (airborne_) {
     a.head<2>() = (sp.v_ref_W_xy_mps - s.v_W_mps.head<2>()) / params_.velocity_time_constant_s;
   }
-  a.z() = params_.altitude_gain_per_s2 * (sp.altitude_m - s.p_W_m.z()) -
+  a.z() = (g_hat_mps2_ - gravity_mps2_) + params_.altitude_gain_per_s2 * altitude_error_m -
           params_.vertical_damping_per_s * s.v_W_mps.z();
+  if (params_.gravity_estimate.enabled) {
+    g_hat_mps2_ += dt_s * (params_.gravity_estimate.altitude_gain_per_s3 * altitude_error_m -
+                           params_.gravity_estimate.climb_rate_gain_per_s2 * s.v_W_mps.z());
+  }
   if (params_.drag_compensation) {
     Eigen::Vector3d drag_accel = (airframe_.linear_drag_coefficient_n_s2_per_m2 / m) *
                                  s.v_W_mps.cwiseProduct(s.v_W_mps.cwiseAbs());

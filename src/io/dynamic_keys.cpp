@@ -1,5 +1,6 @@
 #include "formsim/io/dynamic_keys.hpp"
 
+#include <initializer_list>
 #include <utility>
 #include <vector>
 
@@ -31,7 +32,18 @@ void ReadDynamicKeys(YamlReader& r, const YAML::Node& node, const std::string& k
                "vehicle_collisions", "velocity_time_constant_s", "altitude_gain_per_s2",
                "vertical_damping_per_s", "max_tilt_deg", "roll_pitch_gain_per_s2",
                "roll_pitch_rate_gain_per_s", "yaw_gain_per_s2", "yaw_rate_gain_per_s",
-               "takeoff_clearance_m", "measurement_noise_std_m", "seed"});
+               "takeoff_clearance_m", "measurement_noise_std_m", "seed", "start_airborne",
+               "ideal_motors", "ideal_attitude", "aerodynamic_drag", "gravity_estimate"});
+  for (auto& [name, field] : std::initializer_list<std::pair<const char*, bool*>>{
+           {"start_airborne", &p.start_airborne},
+           {"ideal_motors", &p.ideal_motors},
+           {"ideal_attitude", &p.ideal_attitude},
+           {"aerodynamic_drag", &p.aerodynamic_drag}}) {
+    if (const YAML::Node n = node[name]) *field = r.Bool(n, JoinKey(key, name));
+  }
+  if (const YAML::Node n = node["gravity_estimate"]) {
+    p.gravity_estimate = r.Bool(n, JoinKey(key, "gravity_estimate"));
+  }
   if (const YAML::Node n = node["airframe"]) p.airframe = r.String(n, JoinKey(key, "airframe"));
   if (const YAML::Node n = node["inner_loop"]) p.inner_loop = r.String(n, JoinKey(key, "inner_loop"));
   if (const YAML::Node n = node["physics_timestep_s"]) {
@@ -66,6 +78,11 @@ void WriteDynamicKeys(YAML::Emitter& out, const DynamicParams& p) {
     if (*field) out << YAML::Key << name << YAML::Value << FormatNumber(**field);
   }
   if (p.seed) out << YAML::Key << "seed" << YAML::Value << *p.seed;
+  out << YAML::Key << "start_airborne" << YAML::Value << p.start_airborne;
+  out << YAML::Key << "ideal_motors" << YAML::Value << p.ideal_motors;
+  out << YAML::Key << "ideal_attitude" << YAML::Value << p.ideal_attitude;
+  out << YAML::Key << "aerodynamic_drag" << YAML::Value << p.aerodynamic_drag;
+  if (p.gravity_estimate) out << YAML::Key << "gravity_estimate" << YAML::Value << *p.gravity_estimate;
 }
 
 }  // namespace formsim

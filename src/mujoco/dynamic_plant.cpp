@@ -45,6 +45,8 @@ DynamicPlant::DynamicPlant(const DynamicPlantConfig& config,
   vehicles_per_shard_ = one_model ? std::max(n, 1) : config.vehicles_per_shard;
   const int shard_count = one_model ? 1 : (n + vehicles_per_shard_ - 1) / vehicles_per_shard_;
   const bool start_airborne = config.initial_altitude_m.has_value();
+  InnerLoopParams loop_params = config.inner_loop;
+  if (!config.aerodynamic_drag) loop_params.drag_compensation = false;  // nothing to compensate
   shards_.reserve(static_cast<size_t>(shard_count));
   for (int k = 0; k < shard_count; ++k) {
     const int first = k * vehicles_per_shard_;
@@ -64,7 +66,7 @@ DynamicPlant::DynamicPlant(const DynamicPlantConfig& config,
     shard.loops.reserve(static_cast<size_t>(count));
     shard.airborne.assign(static_cast<size_t>(count), start_airborne);
     for (int j = 0; j < count; ++j) {
-      shard.loops.emplace_back(config.airframe, config.inner_loop, team.gravity_mps2());
+      shard.loops.emplace_back(config.airframe, loop_params, team.gravity_mps2());
       shard.loops.back().Reset(team.state(j).p_W_m.z(), start_airborne);
       if (start_airborne) team.SetRotorThrusts(j, Eigen::Vector4d::Constant(hover_thrust_n));
     }
@@ -101,15 +103,34 @@ void DynamicPlant::StepShard(Shard& shard, const TeamMatrix& v_ref_ne_mps, long 
   const int first = team.first_vehicle_index();
   InnerLoopSetpoint setpoint;
   setpoint.altitude_m = config_.takeoff_altitude_m;
+  const double h = team.timestep_s();
   for (long k = 0; k < substeps; ++k) {
     for (int j = 0; j < team.vehicle_count(); ++j) {
       const VehicleState state = team.state(j);
       setpoint.v_ref_W_xy_mps = XyFromNe(v_ref_ne_mps.row(first + j).transpose());
       InnerLoop& loop = shard.loops[static_cast<size_t>(j)];
-      const InnerLoopOutput out = loop.Update(state, setpoint);
-      shard.airborne[static_cast<size_t>(j)] = loop.airborne();
-      team.SetRotorCommands(j, out.rotor_thrusts_n);
-      team.ApplyDrag(j, state);
+      const InnerLoopOutput out = loop.Update(state, setpoint, h);
+      shard.airborne[static_cast<size_t>(j)] = loop.lifted_off();
+      Eigen::Vector4d thrusts_n = out.rotor_thrusts_n;
+      if (config_.ideal_attitude) {
+        // The body takes the desired attitude now; the collective is what the loop asked for
+        // along it, |F| = m |a_des + g e_z|, split evenly (no moment is needed).
+        team.SetAttitude(j, out.R_WD);
+        const double collective_n =
+            config_.airframe.mass_kg *
+            (out.a_des_W_mps2 + Eigen::Vector3d(0.0, 0.0, team.gravity_mps2())).norm();
+        thrusts_n.setConstant(collective_n / 4.0);
+      }
+      if (config_.ideal_motors) {
+        team.SetRotorThrusts(j, thrusts_n);
+      } else {
+        team.SetRotorCommands(j, thrusts_n);
+      }
+      if (config_.aerodynamic_drag) {
+        team.ApplyDrag(j, state);
+      } else {
+        team.ClearAppliedForces(j);
+      }
     }
     team.StepPhysics();
     if ((shard.fault = team.CheckHealth(shard.airborne))) {
@@ -215,6 +236,7 @@ InnerLoopParams InnerLoopParamsFor(const DynamicParams& d) {
   set(p.attitude.yaw_gain_per_s2, d.yaw_gain_per_s2);
   set(p.attitude.yaw_rate_gain_per_s, d.yaw_rate_gain_per_s);
   set(p.takeoff_clearance_m, d.takeoff_clearance_m);
+  if (d.gravity_estimate) p.gravity_estimate.enabled = *d.gravity_estimate;
   p.Validate();
   return p;
 }
@@ -243,6 +265,10 @@ DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, const std::st
   c.physics_timestep_s = d.physics_timestep_s;
   c.takeoff_altitude_m = d.takeoff_altitude_m;
   c.vehicle_collisions = d.vehicle_collisions;
+  if (d.start_airborne) c.initial_altitude_m = d.takeoff_altitude_m;
+  c.ideal_motors = d.ideal_motors;
+  c.ideal_attitude = d.ideal_attitude;
+  c.aerodynamic_drag = d.aerodynamic_drag;
   c.palette = LoadPalette(models_dir);
   c.framing = FramingFor(scenario);
   return c;

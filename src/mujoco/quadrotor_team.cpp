@@ -124,6 +124,22 @@ void QuadrotorTeam::SetRotorThrusts(int i, const Eigen::Vector4d& thrusts_n) {
   SetRotorCommands(i, thrusts_n);
 }
 
+void QuadrotorTeam::SetAttitude(int i, const Eigen::Matrix3d& R_WB) {
+  const Vehicle& v = vehicles_[static_cast<size_t>(i)];
+  const Eigen::Quaterniond q(R_WB);
+  mjtNum* qpos = data_->qpos + v.qpos + 3;  // MuJoCo's (w, x, y, z)
+  qpos[0] = q.w();
+  qpos[1] = q.x();
+  qpos[2] = q.y();
+  qpos[3] = q.z();
+  for (int a = 3; a < 6; ++a) data_->qvel[v.qvel + a] = 0.0;
+}
+
+void QuadrotorTeam::ClearAppliedForces(int i) {
+  mjtNum* x = data_->xfrc_applied + 6 * vehicles_[static_cast<size_t>(i)].body;
+  for (int a = 0; a < 6; ++a) x[a] = 0.0;
+}
+
 Eigen::Vector4d QuadrotorTeam::rotor_thrusts_n(int i) const {
   const Vehicle& v = vehicles_[static_cast<size_t>(i)];
   Eigen::Vector4d f;

@@ -47,7 +47,7 @@ TEST(InnerLoopTest, LevelHoverAtTheSetPointAsksForTheWeightOnEveryRotor) {
     s.p_W_m = Eigen::Vector3d(1.0, 2.0, 4.0);
     InnerLoopSetpoint sp;
     sp.altitude_m = 4.0;
-    const InnerLoopOutput out = loop.Update(s, sp);
+    const InnerLoopOutput out = loop.Update(s, sp, 0.002);
     for (int k = 0; k < 4; ++k) EXPECT_NEAR(out.rotor_thrusts_n[k], a.mass_kg * 9.81 / 4.0, 1e-12);
   }
 }
@@ -63,11 +63,11 @@ TEST(InnerLoopTest, HorizontalLoopWaitsForTakeOffAndTiltIsLimited) {
   InnerLoopSetpoint sp;
   sp.altitude_m = 4.0;
   sp.v_ref_W_xy_mps = Eigen::Vector2d(50.0, 0.0);  // would need a huge tilt
-  InnerLoopOutput out = loop.Update(s, sp);
+  InnerLoopOutput out = loop.Update(s, sp, 0.002);
   EXPECT_FALSE(loop.airborne());
   EXPECT_EQ(out.a_des_W_mps2.head<2>(), Eigen::Vector2d::Zero());
   s.p_W_m.z() = 0.02 + p.takeoff_clearance_m;
-  out = loop.Update(s, sp);
+  out = loop.Update(s, sp, 0.002);
   EXPECT_TRUE(loop.airborne());
   EXPECT_GT(out.a_des_W_mps2.x(), 0.0);
   const double tilt_deg = std::acos(out.R_WD(2, 2)) * 180.0 / M_PI;

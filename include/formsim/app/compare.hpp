@@ -22,6 +22,11 @@ struct CompareRequest {
   bool force = false;
   bool plots = true;
   bool progress = false;
+  /// --ablate: after the plants, fly the dynamic plant again once per InertiaCause removed
+  /// (sim/inertia_budget.hpp), into OUT/ablate-<cause>/ (no figures, no video), and write the
+  /// budget to comparison.json (`inertia_budget`) and comparison.md. The full plant's row is the
+  /// dynamic run of `plants` (flown into OUT/ablate-none/ if `plants` has none).
+  bool ablate = false;
   /// Settings for the runs taken from a RunRequest template: its video goes to the dynamic run
   /// (else the last), with the kinematic run drawn as ghosts.
   RunRequest run_template;
@@ -30,7 +35,8 @@ struct CompareRequest {
 struct CompareResult {
   std::string out_dir;
   nlohmann::json comparison;  ///< what comparison.json holds
-  std::vector<RunResult> runs;
+  std::vector<RunResult> runs;           ///< one per plant, in order
+  std::vector<RunResult> ablation_runs;  ///< --ablate: one per cause (and "none" if flown)
   std::optional<std::string> warning;
 };
 

@@ -5,10 +5,15 @@
 ///
 /// Frames: the world frame W is z-up (the plant uses ENU: x East, y North, z Up); the body frame B
 /// is FLU (see airframe.hpp). The loop, every physics step:
-///  1. take-off latch: airborne once the vehicle has climbed takeoff_clearance_m above its start;
+///  1. take-off latch: the horizontal loop acts once the vehicle has climbed takeoff_clearance_m
+///     above its start (0: from the start, as the report's program did);
 ///  2. desired acceleration a_W:
-///       horizontal (airborne only)  a_xy = (v_ref - v_xy) / tau_v     (first-order response,
-///       tau_v) vertical                    a_z  = k_alt (z_ref - z) - k_vz v_z
+///       horizontal (once latched)   a_xy = (v_ref - v_xy) / tau_v     (first-order response,
+///                                                                      tau_v)
+///       vertical                    a_z  = (g_hat - g) + k_alt (z_ref - z) - k_vz v_z
+///     where g_hat is the online gravity estimate of the report's program when
+///     gravity_estimate.enabled (d g_hat/dt = -k_gv v_z + k_ge (z_ref - z), integrated with the
+///     physics step; in effect an integral term on the altitude error), else g_hat = g;
 ///     plus, if drag_compensation, the airframe's known drag (CDl / m) v |v| per axis;
 ///  3. thrust vector F_W = m (a_W + g e_z); its vertical part kept >= 0.1 m g and its tilt limited
 ///     to max_tilt_deg by shrinking the horizontal part (altitude before horizontal motion);
@@ -45,6 +50,15 @@ struct InnerLoopParams {
   double takeoff_clearance_m = 0.05;
   /// Feed the airframe's modelled drag forward (the reference program compensated drag online).
   bool drag_compensation = true;
+  /// The report program's online gravity estimate (reference-implementation.md, "Inner loop"):
+  /// its thrust is m (g_hat + k_alt e - k_vz v_z) with g_hat starting at 9.8 m/s^2 (true: 9.81)
+  /// and d g_hat/dt = -k_gv v_z + k_ge e (z up, e = z_ref - z). Disabled: g_hat = g, exactly.
+  struct GravityEstimate {
+    bool enabled = true;
+    double initial_mps2 = 9.8;            ///< g_hat(0), m/s^2 (> 0)
+    double climb_rate_gain_per_s2 = 0.1;  ///< k_gv, 1/s^2 (>= 0)
+    double altitude_gain_per_s3 = 5e-3;   ///< k_ge, 1/s^3 (>= 0)
+  } gravity_estimate;
 
   /// @throws std::invalid_argument whose message starts with the scenario key
   ///         ("dynamic.velocity_time_constant_s: ...").
@@ -103,12 +117,24 @@ class InnerLoop {
   InnerLoop(const Airframe& airframe, const InnerLoopParams& params, double gravity_mps2 = 9.81);
 
   /// Starts a flight from rest at @p start_altitude_m (z of the centre of mass); @p airborne skips
-  /// the take-off latch (a vehicle that starts in the air).
+  /// the take-off latch (a vehicle that starts in the air). The gravity estimate restarts at its
+  /// initial value.
   void Reset(double start_altitude_m, bool airborne = false);
 
-  InnerLoopOutput Update(const VehicleState& state, const InnerLoopSetpoint& setpoint);
+  /// One update for the present @p state; @p dt_s (> 0) is how long its output will be held (the
+  /// physics step), over which the gravity estimate is integrated (explicit Euler, as the report's
+  /// program did).
+  InnerLoopOutput Update(const VehicleState& state, const InnerLoopSetpoint& setpoint, double dt_s);
 
+  /// True once the horizontal loop acts (the take-off latch of step 1).
   bool airborne() const { return airborne_; }
+  /// True once the vehicle has climbed kLiftOffHeight_m above its start: from then on, touching
+  /// the ground is a crash. Independent of takeoff_clearance_m, so that no setting of the latch
+  /// can make a vehicle still sitting on the ground count as crashed.
+  bool lifted_off() const { return lifted_off_; }
+  static constexpr double kLiftOffHeight_m = 0.05;
+  /// The gravity estimate g_hat, m/s^2 (g itself when the estimate is disabled).
+  double gravity_estimate_mps2() const { return g_hat_mps2_; }
   const InnerLoopParams& params() const { return params_; }
   const Airframe& airframe() const { return airframe_; }
 
@@ -121,6 +147,8 @@ class InnerLoop {
   Mixer mixer_;
   double start_altitude_m_ = 0.0;
   bool airborne_ = false;
+  bool lifted_off_ = false;
+  double g_hat_mps2_ = 0.0;
 };
 
 }  // namespace formsim

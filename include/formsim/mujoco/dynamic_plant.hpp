@@ -42,8 +42,22 @@ struct DynamicPlantConfig {
   double takeoff_altitude_m = 4.0;    ///< altitude set-point of every vehicle, m
   bool vehicle_collisions = false;
   /// Empty: vehicles start resting on the ground and take off. Set: they start level at this
-  /// altitude, at rest, with the motors at hover thrust and the take-off done (for tests).
+  /// altitude, at rest, with the motors at hover thrust, the take-off done and the gravity
+  /// estimate at g (the hover the climb ends in): `dynamic.start_airborne`.
   std::optional<double> initial_altitude_m;
+
+  // Physical causes of the inertia effect that can be removed one at a time (`formsim compare
+  // --ablate`, issue 13); each is also a scenario key under dynamic.
+  /// The rotors deliver the commanded thrust at once: each physics step sets the motors' state
+  /// (the actuators' filter activations) to the command before mj_step (`dynamic.ideal_motors`).
+  bool ideal_motors = false;
+  /// The commanded attitude R_WD is reached at once: each physics step sets the body's orientation
+  /// to R_WD and its angular velocity to zero, and the rotors give the collective |F| that the
+  /// inner loop asks for, evenly (`dynamic.ideal_attitude`).
+  bool ideal_attitude = false;
+  /// Quadratic aerodynamic drag on the bodies (and its compensation in the inner loop); false
+  /// removes both (`dynamic.aerodynamic_drag`).
+  bool aerodynamic_drag = true;
   std::vector<Eigen::Vector3d> palette;  ///< vehicle colours (palette.hpp); empty: grey
   SceneFraming framing;
   /// Without vehicle_collisions, a team of more vehicles is split into shards of this many (the

@@ -61,6 +61,9 @@ class QuadrotorTeam {
   void SetRotorCommands(int i, const Eigen::Vector4d& thrusts_n);
   /// Sets the motors' present thrust (the filter activations) and commands, e.g. to start hovering.
   void SetRotorThrusts(int i, const Eigen::Vector4d& thrusts_n);
+  /// Sets vehicle i's orientation (body axes in W) and zeroes its angular velocity; its position
+  /// and linear velocity are kept.
+  void SetAttitude(int i, const Eigen::Matrix3d& R_WB);
   /// The motors' present thrust (activations), N.
   Eigen::Vector4d rotor_thrusts_n(int i) const;
 
@@ -69,6 +72,8 @@ class QuadrotorTeam {
   /// Writes vehicle i's quadratic drag for state @p s (which must be its present state) into
   /// xfrc_applied; StepPhysics() then applies it. For callers that already hold the state.
   void ApplyDrag(int i, const VehicleState& s);
+  /// Clears vehicle i's xfrc_applied (no drag).
+  void ClearAppliedForces(int i);
   /// One mj_step with the drag and commands as they are.
   void StepPhysics() { mj_step(model_.get(), data_.get()); }
 

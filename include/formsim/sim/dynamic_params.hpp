@@ -23,6 +23,14 @@ struct DynamicParams {
   double takeoff_altitude_m = 4.0;       ///< altitude set-point, m (> 0)
   bool vehicle_collisions = false;       ///< whether airframes collide with each other
 
+  // Physical causes of the inertia effect, each removable on its own (formsim compare --ablate).
+  bool start_airborne = false;    ///< start hovering at takeoff_altitude_m instead of on the ground
+  bool ideal_motors = false;      ///< rotors give the commanded thrust at once (no motor lag)
+  bool ideal_attitude = false;    ///< the commanded attitude is reached at once
+  bool aerodynamic_drag = true;   ///< quadratic drag on the airframe (and its compensation)
+  /// The report program's online gravity estimate in the altitude loop (empty: the preset's).
+  std::optional<bool> gravity_estimate;
+
   // Inner-loop gain overrides (empty: the preset's value).
   std::optional<double> velocity_time_constant_s;    ///< tau_v of the horizontal loop, s (> 0)
   std::optional<double> altitude_gain_per_s2;        ///< k_alt, 1/s^2 (> 0)
