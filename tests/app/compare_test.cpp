@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "formsim/io/scenario_loader.hpp"
+#include "formsim/sim/inertia_budget.hpp"
 
 namespace fs = std::filesystem;
 
@@ -125,6 +126,53 @@ TEST(CompareTest, OnTheReportScenarioTheDynamicPlantEngagesLaterAndItsEstimateSt
     EXPECT_GT(v["peak_bias_error_after_engage_mps"]["dynamic"].get<double>(),
               v["peak_bias_error_after_engage_mps"]["kinematic"].get<double>() + 1e-3)
         << v.dump();
+  }
+}
+
+}  // namespace
+}  // namespace formsim
+
+namespace formsim {
+namespace {
+
+// Issue 13: --ablate flies the dynamic plant once per physical cause removed, each through its
+// own dynamic.* keys, and writes the budget to comparison.json and comparison.md. 60 s is past
+// every variant's engagement on the report's scenario.
+TEST(CompareTest, AblateWritesTheInertiaBudget) {
+  CompareRequest request;
+  request.plants = {"kinematic", "dynamic"};
+  request.out_dir = Fresh("ablate").string();
+  request.plots = false;
+  request.ablate = true;
+  const CompareResult r = CompareScenario(LoadBuiltInScenario({"duration_s=60"}), request);
+  const nlohmann::json& budget = r.comparison["inertia_budget"];
+  const std::vector<InertiaCause> causes = InertiaCauses();
+  ASSERT_EQ(budget.size(), causes.size() + 1) << budget.dump(1);
+  ASSERT_GE(budget.size(), 4u);
+  EXPECT_EQ(budget[0]["cause"], "none");
+  EXPECT_EQ(budget[0]["folder"], "dynamic") << "the full plant is the comparison's dynamic run";
+  // The full plant's row is the dynamic run's own engagement, averaged.
+  double mean = 0.0;
+  for (const auto& v : r.comparison["vehicles"]) mean += v["engage_time_s"]["dynamic"].get<double>();
+  EXPECT_NEAR(budget[0]["engage_time_s"].get<double>(), mean / 3.0, 1e-12);
+  const std::string md = ComparisonMarkdown(r.comparison);
+  EXPECT_NE(md.find("| cause removed |"), std::string::npos) << md;
+  for (size_t k = 0; k < causes.size(); ++k) {
+    const nlohmann::json& e = budget[k + 1];
+    EXPECT_EQ(e["cause"], causes[k].name);
+    ASSERT_TRUE(e["engage_time_s"].is_number()) << e.dump();
+    EXPECT_GT(e["peak_excursion_mps"].get<double>(), 0.0) << e.dump();
+    EXPECT_NE(md.find("| " + causes[k].name + " |"), std::string::npos) << causes[k].name;
+    // Each variant is a plain scenario: its resolved copy carries the keys that removed the cause.
+    const fs::path folder = fs::path(r.out_dir) / e["folder"].get<std::string>();
+    std::ifstream in(folder / "scenario.resolved.yaml");
+    const std::string resolved((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (const std::string& o : causes[k].overrides) {
+      const std::string key = o.substr(o.find('.') + 1, o.find('=') - o.find('.') - 1);
+      const std::string value = o.substr(o.find('=') + 1);
+      EXPECT_NE(resolved.find(key + ": " + value), std::string::npos) << folder << ": " << o;
+    }
+    EXPECT_TRUE(fs::exists(folder / "summary.json")) << folder;
   }
 }
 

@@ -5,8 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "formsim/mujoco/airframe_loader.hpp"
+#include "formsim/plants/kinematic_plant.hpp"
+#include "formsim/sim/inertia_budget.hpp"
+#include "formsim/sim/simulation.hpp"
 #include "mujoco/mujoco_test_support.hpp"
 
 namespace formsim {
@@ -115,6 +122,114 @@ TEST_F(DynamicPlantTest, ZeroCommandWithBiasSettlesAtTheBias) {
     // Observed residual: about 1e-8 m/s with drag compensation (without it, tau CDl b^2 / m
     // = 1.4e-3).
     EXPECT_LT((v - b).norm(), 1e-5) << preset << ": v = " << v << ", b = " << b;
+  }
+}
+
+// The report preset's altitude loop against its closed form. Started hovering 1 m below the
+// set-point (g_hat = g, thrust m g, level, at rest) without drag, the vertical motion is linear in
+// x = [y, v, gh, aT] (y = z - z_ref, gh = g_hat - g, aT = T / m - g, the vehicle's acceleration):
+//   y' = v,  v' = aT,  gh' = -k_gv v - k_ge y,  aT' = (gh - k_alt y - k_vz v - aT) / tau_m
+// (the inner loop's command a = gh + k_alt (z_ref - z) - k_vz v, through the rotors' first-order
+// lag tau_m; tilt, drag and saturation play no part). So y(t) = [1 0 0 0] exp(A t) x(0).
+TEST_F(DynamicPlantTest, ReportAltitudeLoopFollowsItsClosedForm) {
+  DynamicPlantConfig c = Config("report-quad", "report", 3.0);
+  c.takeoff_altitude_m = 4.0;
+  c.aerodynamic_drag = false;
+  DynamicPlant plant(c, TeamMatrix::Zero(1, 2));
+  const InnerLoopParams& p = c.inner_loop;
+  ASSERT_TRUE(p.gravity_estimate.enabled);
+  const double tau_m = c.airframe.motor_time_constant_s;
+  Eigen::Matrix4d A;
+  A << 0, 1, 0, 0,  //
+      0, 0, 0, 1,   //
+      -p.gravity_estimate.altitude_gain_per_s3, -p.gravity_estimate.climb_rate_gain_per_s2, 0, 0,
+      -p.altitude_gain_per_s2 / tau_m, -p.vertical_damping_per_s / tau_m, 1.0 / tau_m, -1.0 / tau_m;
+  const Eigen::Vector4d x0(-1.0, 0.0, 0.0, 0.0);
+  double worst_m = 0.0;
+  double peak_m = 0.0;
+  for (int second = 1; second <= 150; ++second) {
+    Fly(plant, TeamMatrix::Zero(1, 2), 1.0);
+    const double expected_m = 4.0 + (A * second).exp().row(0).dot(x0);
+    worst_m = std::max(worst_m, std::abs(plant.vehicle_state(0).p_W_m.z() - expected_m));
+    peak_m = std::max(peak_m, expected_m);
+  }
+  std::printf("[ residual ] altitude against the closed form: %.3g m (peak %.4f m)\n", worst_m,
+              peak_m);
+  EXPECT_GT(peak_m, 4.0) << "the integral term overshoots";
+  // Observed: 5.2e-5 m over 150 s (the 2 ms explicit steps of MuJoCo and of g_hat, against a
+  // continuous solution), on a climb of 1 m that overshoots by 1.9 cm; 0.5 mm is about 10x.
+  EXPECT_LT(worst_m, 5e-4);
+}
+
+// Removing every cause of the inertia effect at once leaves the horizontal velocity loop alone:
+// the rigid body then flies like the lagged plant, v' = (v_ref - v) / tau_v (exactly discretised
+// there, 2 ms explicit steps here), on the report's scenario.
+TEST_F(DynamicPlantTest, WithEveryCauseRemovedTheRigidBodyFliesLikeTheLaggedPlant) {
+  Scenario s = ReportScenario();
+  s.duration_s = 100.0;
+  for (const InertiaCause& cause : InertiaCauses()) {
+    if (cause.name == "all") cause.remove(s.dynamic);
+  }
+  Simulation dynamic(s, MakeDynamicPlant(s, ModelsDir()));
+  Simulation lagged(s, std::make_unique<LaggedPlant>(
+                             s.initial_positions_ne_m(),
+                             LaggedParams{InnerLoopPreset("report").velocity_time_constant_s}));
+  ASSERT_EQ(dynamic.Run().status, RunStatus::kCompleted);
+  ASSERT_EQ(lagged.Run().status, RunStatus::kCompleted);
+  const double gap_m = (dynamic.plant().positions_ne_m() - lagged.plant().positions_ne_m())
+                           .cwiseAbs().maxCoeff();
+  std::printf("[ residual ] rigid body without its causes vs lagged plant at 100 s: %.3g m\n",
+              gap_m);
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(dynamic.team().engage_time_s(i).has_value());
+    EXPECT_NEAR(*dynamic.team().engage_time_s(i), *lagged.team().engage_time_s(i), 0.1 + 1e-9)
+        << "vehicle " << i + 1;
+  }
+  // Observed: 6.1e-4 m after 100 s, 60 of them in formation; 6 mm is about 10x.
+  EXPECT_LT(gap_m, 6e-3);
+}
+
+// Each ablation does what its key says, and only that.
+TEST_F(DynamicPlantTest, IdealMotorsAndIdealAttitudeActAtOnce) {
+  DynamicPlantConfig c = Config("report-quad", "report", 4.0);
+  c.ideal_motors = true;
+  DynamicPlant motors(c, TeamMatrix::Zero(1, 2));
+  TeamMatrix v_ref = TeamMatrix::Zero(1, 2);
+  v_ref(0, 0) = 0.5;
+  Fly(motors, v_ref, 2.0);
+  const QuadrotorTeam& team = motors.shard(0);
+  for (int k = 0; k < 4; ++k) {
+    const int a = mj_name2id(&team.model(), mjOBJ_ACTUATOR, MotorActuatorName(0, k).c_str());
+    EXPECT_EQ(team.data().act[a], team.data().ctrl[a]) << "rotor " << k << ": no lag";
+  }
+  c.ideal_motors = false;
+  c.ideal_attitude = true;
+  DynamicPlant attitude(c, TeamMatrix::Zero(1, 2));
+  Fly(attitude, v_ref, 2.0);
+  // The tilt is what the horizontal loop asks for (a = (v_ref - v) / tau_v, tilt atan(a / g)),
+  // at once: compare the body's tilt with the commanded acceleration of the same step.
+  const VehicleState st = attitude.vehicle_state(0);
+  const double a_mps2 = (0.5 - attitude.velocities_ne_mps()(0, 0)) / 10.0;
+  const double tilt = std::acos(st.R_WB(2, 2));
+  EXPECT_NEAR(tilt, std::atan(a_mps2 / 9.81), 2e-4) << "tilt " << tilt;
+  EXPECT_LT(st.w_B_radps.norm(), 1e-9);
+}
+
+// A take-off gate of any height, zero included, never stops a vehicle still on the ground from
+// taking off: the crash check (touching the ground after lift-off) is armed by the climb itself.
+TEST_F(DynamicPlantTest, NoTakeOffClearanceKeepsTheVehicleFromFlying) {
+  for (const std::string& preset : InnerLoopPresetNames()) {
+    for (double clearance_m : {0.0, 0.05, 0.5}) {
+      DynamicPlantConfig c = Config("report-quad", preset, std::nullopt);
+      c.inner_loop.takeoff_clearance_m = clearance_m;
+      DynamicPlant plant(c, TeamMatrix::Zero(1, 2));
+      TeamMatrix v_ref = TeamMatrix::Zero(1, 2);
+      v_ref(0, 0) = 0.1;
+      Fly(plant, v_ref, preset == "report" ? 30.0 : 10.0);
+      EXPECT_TRUE(plant.inner_loop(0).lifted_off()) << preset << " clearance " << clearance_m;
+      EXPECT_GT(plant.vehicle_state(0).p_W_m.z(), 0.5) << preset << " clearance " << clearance_m;
+      EXPECT_GT(plant.velocities_ne_mps()(0, 0), 0.01) << preset << " clearance " << clearance_m;
+    }
   }
 }
 

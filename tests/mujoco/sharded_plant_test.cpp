@@ -73,43 +73,70 @@ bool AnyContact(const DynamicPlant& plant) {
   return false;
 }
 
-// Twelve vehicles as one model and as three shards of four, from rest on the ground through the
-// report loop's slow lift-off (1 s in contact) to 8 s, each vehicle on its own heading.
-TEST_F(ShardedPlantTest, ShardsFlyAsOneModelOfTheWholeTeam) {
-  const int n = 12;
-  DynamicPlant one(TunedConfig(n, 1, "report"), Ring(n));
-  DynamicPlant sharded(TunedConfig(4, 1, "report"), Ring(n));
-  ASSERT_EQ(one.shard_count(), 1);
-  ASSERT_EQ(sharded.shard_count(), 3);
-  EXPECT_EQ(sharded.shard(2).first_vehicle_index(), 8);
-  const TeamMatrix v_ref = Headings(n);
+struct ShardResidual {
   double on_ground = 0.0;  // largest difference while any vehicle touches the ground
   double after = 0.0;      // ... and after the last contact
   int contact_steps = 0;
+};
+
+// Twelve vehicles as one model and as three shards of four, from rest on the ground through the
+// report loop's slow lift-off (about 1 s in contact) to 8 s, each vehicle on its own heading.
+ShardResidual OneModelAgainstShards(double takeoff_clearance_m) {
+  const int n = 12;
+  DynamicPlantConfig one_config = TunedConfig(n, 1, "report");
+  DynamicPlantConfig shard_config = TunedConfig(4, 1, "report");
+  one_config.inner_loop.takeoff_clearance_m = shard_config.inner_loop.takeoff_clearance_m =
+      takeoff_clearance_m;
+  DynamicPlant one(one_config, Ring(n));
+  DynamicPlant sharded(shard_config, Ring(n));
+  EXPECT_EQ(one.shard_count(), 1);
+  EXPECT_EQ(sharded.shard_count(), 3);
+  EXPECT_EQ(sharded.shard(2).first_vehicle_index(), 8);
+  const TeamMatrix v_ref = Headings(n);
+  ShardResidual r;
   for (int k = 0; k < 800; ++k) {
     const auto fault_one = one.Step(v_ref, 0.01);
     const auto fault_sharded = sharded.Step(v_ref, 0.01);
-    ASSERT_FALSE(fault_one.has_value()) << fault_one->message;
-    ASSERT_FALSE(fault_sharded.has_value()) << fault_sharded->message;
+    if (fault_one || fault_sharded) {
+      ADD_FAILURE() << (fault_one ? fault_one->message : fault_sharded->message);
+      break;
+    }
     const double d = LargestDifference(Snapshot(one), Snapshot(sharded));
     if (AnyContact(one)) {
-      ++contact_steps;
-      on_ground = std::max(on_ground, d);
+      ++r.contact_steps;
+      r.on_ground = std::max(r.on_ground, d);
     } else {
-      after = std::max(after, d);
+      r.after = std::max(r.after, d);
     }
   }
-  EXPECT_GT(contact_steps, 0) << "the vehicles start on the ground";
+  EXPECT_GT(r.contact_steps, 0) << "the vehicles start on the ground";
   EXPECT_EQ(one.positions_ne_m().rows(), n);
-  std::printf("[ residual ] one model vs shards: %.3g on the ground (%d steps), %.3g after\n",
-              on_ground, contact_steps, after);
-  // Observed (MuJoCo 2.2.2): 7.5e-16 in contact (100 steps), 4.2e-13 at most by 8 s; tolerances
-  // about 10x. Not zero, because MuJoCo solves all contacts of a model as one problem: the
-  // solver's iterations and its convergence test see every vehicle of the model, so the rounding
-  // of a shard's solution differs from the whole team's in the last bits. In the air nothing
-  // couples the vehicles (next test); the difference left by the contacts grows in flight.
-  EXPECT_LE(on_ground, 1e-14);
-  EXPECT_LE(after, 5e-12);
+  std::printf("[ residual ] clearance %.2f m: one model vs shards: %.3g on the ground (%d steps), "
+              "%.3g after\n",
+              takeoff_clearance_m, r.on_ground, r.contact_steps, r.after);
+  return r;
+}
+
+// With a take-off gate the vehicles press on the ground with normal forces only. Observed (MuJoCo
+// 2.2.2): 7.5e-16 in contact (100 steps), 4.2e-13 at most by 8 s; tolerances about 10x. Not
+// zero, because MuJoCo solves all contacts of a model as one problem: the solver's iterations and
+// its convergence test see every vehicle of the model, so the rounding of a shard's solution
+// differs from the whole team's in the last bits. In the air nothing couples the vehicles (next
+// test); the difference left by the contacts grows in flight.
+TEST_F(ShardedPlantTest, ShardsFlyAsOneModelOfTheWholeTeam) {
+  const ShardResidual r = OneModelAgainstShards(0.05);
+  EXPECT_LE(r.on_ground, 1e-14);
+  EXPECT_LE(r.after, 5e-12);
+}
+
+// The report preset has no gate (as the report's program): its horizontal loop tilts the vehicles
+// while they still sit on the ground, so friction acts too, and the iterative solver's answer
+// differs by its tolerance rather than by rounding. Observed: 4.5e-9 on the ground, 6.6e-7 by 8 s
+// (grown in flight); tolerances about 10x.
+TEST_F(ShardedPlantTest, WithFrictionOnTheGroundShardsAgreeToTheSolverTolerance) {
+  const ShardResidual r = OneModelAgainstShards(0.0);
+  EXPECT_LE(r.on_ground, 5e-8);
+  EXPECT_LE(r.after, 1e-5);
 }
 
 // In the air nothing couples the vehicles of one model: shards agree with it to the last bit.
