@@ -24,6 +24,12 @@ struct RunRecord {
   std::vector<double> peak_bias_deviation;           ///< max |b_hat - b| after engagement
   std::vector<double> final_bias_estimate;
   std::vector<double> altitude_at_10s_m;
+  std::vector<double> altitude_at_46_6s_m;
+  std::vector<double> peak_altitude_m;
+  std::vector<double> peak_altitude_time_s;
+  std::vector<double> peak_bias_estimate;  ///< max b_hat (North) over the run
+  std::vector<double> bias_estimate_min_after_engagement;
+  std::vector<double> bias_estimate_max_after_engagement;
   std::vector<double> final_altitude_m;
   std::vector<double> final_edge_error_m;
 };
@@ -44,9 +50,31 @@ class Recorder final : public StepObserver {
       double& peak = r_.peak_bias_deviation[static_cast<size_t>(i)];
       peak = std::max(peak, dev);
     }
-    if (std::abs(v.t_s - 10.0) < 1e-9) {
-      if (const auto* dp = dynamic_cast<const DynamicPlant*>(&v.plant)) {
-        for (int i = 0; i < n; ++i) r_.altitude_at_10s_m.push_back(dp->vehicle_state(i).p_W_m.z());
+    r_.peak_bias_estimate.resize(static_cast<size_t>(n), 0.0);
+    r_.bias_estimate_min_after_engagement.resize(static_cast<size_t>(n), 1e9);
+    r_.bias_estimate_max_after_engagement.resize(static_cast<size_t>(n), -1e9);
+    for (int i = 0; i < n; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      const double b_hat = v.team.bias_estimates_ne_mps()(i, 0);
+      r_.peak_bias_estimate[k] = std::max(r_.peak_bias_estimate[k], b_hat);
+      if (v.team.engaged(i)) {
+        r_.bias_estimate_min_after_engagement[k] =
+            std::min(r_.bias_estimate_min_after_engagement[k], b_hat);
+        r_.bias_estimate_max_after_engagement[k] =
+            std::max(r_.bias_estimate_max_after_engagement[k], b_hat);
+      }
+    }
+    const auto* dp = dynamic_cast<const DynamicPlant*>(&v.plant);
+    if (!dp) return;
+    r_.peak_altitude_m.resize(static_cast<size_t>(n), 0.0);
+    r_.peak_altitude_time_s.resize(static_cast<size_t>(n), 0.0);
+    for (int i = 0; i < n; ++i) {
+      const double z = dp->vehicle_state(i).p_W_m.z();
+      if (std::abs(v.t_s - 10.0) < 1e-9) r_.altitude_at_10s_m.push_back(z);
+      if (std::abs(v.t_s - 46.6) < 1e-9) r_.altitude_at_46_6s_m.push_back(z);
+      if (z > r_.peak_altitude_m[static_cast<size_t>(i)]) {
+        r_.peak_altitude_m[static_cast<size_t>(i)] = z;
+        r_.peak_altitude_time_s[static_cast<size_t>(i)] = v.t_s;
       }
     }
   }
@@ -83,6 +111,8 @@ RunRecord Fly(const std::string& plant_name) {
   return r;
 }
 
+constexpr double kTrueBias = 0.1;  // Table I
+
 class ReportScenarioTest : public testing::MujocoTest {
  protected:
   static const RunRecord& Run(const std::string& plant_name) {
@@ -93,7 +123,6 @@ class ReportScenarioTest : public testing::MujocoTest {
   }
 };
 
-constexpr double kTrueBias = 0.1;  // Table I
 
 TEST_F(ReportScenarioTest, EveryRunCompletes) {
   for (const char* plant : {"kinematic", "report", "tuned"}) {
@@ -102,16 +131,20 @@ TEST_F(ReportScenarioTest, EveryRunCompletes) {
   }
 }
 
-// The report loop climbs slowly (k_alt = 0.01 1/s^2, k_vz = 1 1/s: a 99 s time constant).
-// Observed: 0.33 m at 10 s, 3.929 m at 400 s (the model's 4 (1 - 1.01 e^(-0.0101 t)) gives 3.93 m).
-TEST_F(ReportScenarioTest, TakeOffReachesTheSetAltitude) {
+// The report loop climbs as the report's program did (reference-implementation.md, "Inner loop":
+// about 0.80 m at 10 s, 3.90 m at 46.6 s, an overshoot to 4.076 m at 66.6 s, 4.000 m at 400 s):
+// those are facts about another program, so the tolerances allow for its differences (rotor-speed
+// motor lag, 10 ms Euler steps): observed here 0.805, 3.892, 4.075 m at 66.5 s and 4.000 m.
+TEST_F(ReportScenarioTest, TakeOffClimbsLikeTheReportsProgram) {
   const RunRecord& report = Run("report");
   ASSERT_EQ(report.final_altitude_m.size(), 3u);
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_LT(report.altitude_at_10s_m[static_cast<size_t>(i)], 1.0)
-        << "still well below 4 m at 10 s";
-    EXPECT_GT(report.altitude_at_10s_m[static_cast<size_t>(i)], 0.1) << "but off the ground";
-    EXPECT_NEAR(report.final_altitude_m[static_cast<size_t>(i)], 4.0, 0.1) << "vehicle " << i + 1;
+  ASSERT_EQ(report.altitude_at_46_6s_m.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(report.altitude_at_10s_m[i], 0.80, 0.03) << "vehicle " << i + 1;
+    EXPECT_NEAR(report.altitude_at_46_6s_m[i], 3.90, 0.03) << "vehicle " << i + 1;
+    EXPECT_NEAR(report.peak_altitude_m[i], 4.076, 0.01) << "vehicle " << i + 1;
+    EXPECT_NEAR(report.peak_altitude_time_s[i], 66.6, 2.0) << "vehicle " << i + 1;
+    EXPECT_NEAR(report.final_altitude_m[i], 4.0, 1e-3) << "vehicle " << i + 1;
   }
   const RunRecord& tuned = Run("tuned");
   for (int i = 0; i < 3; ++i) {
@@ -120,8 +153,31 @@ TEST_F(ReportScenarioTest, TakeOffReachesTheSetAltitude) {
   }
 }
 
+// The report's timeline (section III, Fig. 5): the derivative of the estimate goes through zero
+// "right before t = 50 s", and the formation engages then; after engagement the estimates move
+// away from the truth in different directions for different vehicles. Issue 13 asks for the
+// peak estimate between 0.103 and 0.13 m/s (the report's program: 0.106 at 45 s).
+TEST_F(ReportScenarioTest, ReportPresetEngagesJustBeforeFiftySecondsAndEstimatesPartBothWays) {
+  const RunRecord& report = Run("report");
+  double peak = 0.0;
+  bool one_above = false;
+  bool one_below = false;
+  for (size_t i = 0; i < 3; ++i) {
+    ASSERT_TRUE(report.engage_time_s[i].has_value()) << "vehicle " << i + 1;
+    EXPECT_GE(*report.engage_time_s[i], 40.0) << "vehicle " << i + 1;
+    EXPECT_LT(*report.engage_time_s[i], 50.0) << "vehicle " << i + 1;
+    peak = std::max(peak, report.peak_bias_estimate[i]);
+    one_above = one_above || report.bias_estimate_max_after_engagement[i] > kTrueBias + 2e-3;
+    one_below = one_below || report.bias_estimate_min_after_engagement[i] < kTrueBias - 2e-3;
+  }
+  EXPECT_GE(peak, 0.103);
+  EXPECT_LE(peak, 0.13);
+  EXPECT_TRUE(one_above) << "some estimate rises above b after engagement";
+  EXPECT_TRUE(one_below) << "and some falls below it";
+}
+
 // The vehicle must first accelerate to the bias, so the estimate flattens later than on the
-// kinematic plant. Observed: kinematic 10.0 s; tuned 25.3 s; report 60.8 s (all three vehicles).
+// kinematic plant. Observed: kinematic 10.0 s; tuned 25.3 s; report 46.3 s (all three vehicles).
 TEST_F(ReportScenarioTest, EveryVehicleEngagesLaterThanOnTheKinematicPlant) {
   const RunRecord& kinematic = Run("kinematic");
   for (const char* plant : {"report", "tuned"}) {
@@ -138,10 +194,10 @@ TEST_F(ReportScenarioTest, EveryVehicleEngagesLaterThanOnTheKinematicPlant) {
 }
 
 // Report section III, Fig. 5: when the formation engages, the vehicle lags its new command and the
-// filter takes the lag for bias. With the report loop all three estimates are 0.0975 m/s when they
-// engage (at 60.8 s) and then part, in different directions: observed peaks |b_hat - b| after
-// engagement 0.0047 (vehicle 1, above b), 0.0025 (vehicle 2, at engagement; it then converges)
-// and 0.0079 m/s (vehicle 3, below b); 0 on the kinematic plant, whose velocity is its command.
+// filter takes the lag for bias. With the report loop the estimates engage at 46.3 s near the top
+// of their overshoot (0.104 m/s) and then part: observed peaks |b_hat - b| after engagement
+// 0.0105 (vehicle 1, above b), 0.0072 (vehicle 2, above) and 0.0057 m/s (vehicle 3, below b);
+// 0 on the kinematic plant, whose velocity is its command.
 TEST_F(ReportScenarioTest, BiasEstimateMovesAfterEngagementAndReturns) {
   const RunRecord& kinematic = Run("kinematic");
   const RunRecord& report = Run("report");
@@ -158,7 +214,7 @@ TEST_F(ReportScenarioTest, BiasEstimateMovesAfterEngagementAndReturns) {
               0.2 * report.peak_bias_deviation[k])
         << "vehicle " << i + 1 << ": the estimate returns";
   }
-  EXPECT_GT(peak, 2e-3) << "the inertia effect is measurable (observed 7.9e-3 m/s)";
+  EXPECT_GT(peak, 2e-3) << "the inertia effect is measurable (observed 1.05e-2 m/s)";
   EXPECT_GT(peak, 2.0 * at_engagement) << "the estimates move away after engagement";
   // A well-tuned vehicle follows its command closely: a smaller effect.
   const RunRecord& tuned = Run("tuned");
@@ -172,7 +228,7 @@ TEST_F(ReportScenarioTest, BiasEstimateMovesAfterEngagementAndReturns) {
   EXPECT_LT(tuned_peak, report_peak);
 }
 
-// Observed final edge errors: kinematic 4.6 mm, report 3.5 mm, tuned 5.3 mm; the issue asks for 5
+// Observed final edge errors: kinematic 4.6 mm, report 2.7 mm, tuned 5.3 mm; the issue asks for 5
 // cm.
 TEST_F(ReportScenarioTest, AllEdgesEndWithinFiveCentimetres) {
   for (const char* plant : {"kinematic", "report", "tuned"}) {
