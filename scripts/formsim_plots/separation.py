@@ -1,0 +1,63 @@
+"""separation.png: the minimum pairwise separation against time, with the airframe span marked
+(dynamic runs) and the closest pass of the log and of every step."""
+
+import matplotlib.ticker
+import numpy as np
+
+from .data import ALL_PAIRS_MAX_VEHICLES, parse_pair_key
+from .figure import Figure, legend_outside, new_figure, shade_takeoff, time_axis
+from .style import REFERENCE_INK, pair_label
+
+
+def min_separation(run):
+    """Minimum distance over vehicle pairs at each row, and whether it covers every pair."""
+    if run.n <= ALL_PAIRS_MAX_VEHICLES:
+        p = np.stack([np.stack([run.p_n[i], run.p_e[i]], axis=1) for i in run.ids], axis=1)
+        best = np.full(run.t.shape, np.inf)
+        for a in range(run.n):
+            for b in range(a + 1, run.n):
+                best = np.minimum(best, np.linalg.norm(p[:, a] - p[:, b], axis=1))
+        return best, True
+    return np.min(np.stack(list(run.d.values()), axis=1), axis=1), False
+
+
+def plot_separation(run, colours):
+    del colours  # one black curve: the minimum over pairs belongs to no vehicle
+    fig, (ax,) = new_figure()
+    s = run.summary
+    sep, all_pairs = min_separation(run)
+    shade = shade_takeoff(ax, s)
+    ax.plot(run.t, sep, color=REFERENCE_INK, lw=1.5,
+            label="min over all pairs" if all_pairs else "min over graph edges")
+    span = s["airframe_span_m"]
+    if span is not None:
+        ax.axhline(span, color="firebrick", ls="--", lw=1.3,
+                   label=f"airframe span {span:.3g} m (rotor tip to tip)")
+    k = int(np.argmin(sep))
+    ax.plot(run.t[k], sep[k], marker="o", ms=6, color=REFERENCE_INK, ls="none",
+            label=f"closest in the log: {sep[k]:.3g} m, {run.t[k]:.1f} s")
+    if s["min_separation_m"] is not None and s["min_separation_time_s"] is not None:
+        pair = parse_pair_key(s["min_separation_pair"] or "")
+        ax.plot(s["min_separation_time_s"], s["min_separation_m"], marker="x", ms=8, mew=1.8,
+                color="firebrick", ls="none",
+                label=f"closest, every step: {s['min_separation_m']:.3g} m, "
+                      f"{s['min_separation_time_s']:.1f} s" + (f"\n({pair_label(pair)})"
+                                                               if pair else ""))
+    time_axis(ax, run.t)
+    # Log scale: the closest approach (centimetres in the report's scenario) and the airframe
+    # span must be readable next to the formation's metres.
+    positive = sep[sep > 0.0]
+    low = min([float(positive.min())] if positive.size else [1e-3])
+    if span is not None:
+        low = min(low, span)
+    ax.set_yscale("log")
+    ax.set_ylim(low / 2.0, max(float(np.max(sep)), span or 0.0) * 1.5)
+    ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda y, _: f"{y:g}"))
+    ax.set_ylabel("minimum separation [m] (log scale)")
+    which = "" if all_pairs else " — graph edges only (N > 10)"
+    ax.set_title(f"Minimum pairwise separation{which} — {run.title_tag}")
+    legend_outside(ax, ax.get_legend_handles_labels()[0] + ([shade] if shade else []))
+    return fig
+
+
+FIGURES = (Figure("separation.png", plot_separation, 2),)
