@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine:
-#   bash scripts/setup.sh run    install what is missing, build, run the report's scenario
-#   bash scripts/setup.sh test   install what is missing, build, run every test
-# Extra arguments after `run` go to `formsim run` (e.g. --plant dynamic).
+#   bash scripts/setup.sh run    install what is missing, build formsim only, fly the report's
+#                                scenario on the kinematic, lagged and MuJoCo plants into
+#                                runs/compare-report-triangle-<time>/ (comparison.md, the video
+#                                of the MuJoCo run with kinematic ghosts, the figures), print
+#                                the comparison's table
+#   bash scripts/setup.sh test   install what is missing, build everything, run every test
+# Arguments after `run` go to `formsim run` instead (e.g. --plant dynamic --video report.mp4).
+# Both use the same build folder, in either order: `run` builds the formsim target of the full
+# configuration, `test` builds the rest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -10,16 +16,31 @@ mode="${1:-run}"
 shift || true
 build_dir="${FORMSIM_BUILD_DIR:-build}"
 jobs="$(nproc)"
+formsim="$build_dir/src/cli/formsim"
 
 bash scripts/install-deps.sh
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build_dir" -j "$jobs"
 
 case "$mode" in
   run)
-    "$build_dir/src/cli/formsim" run "$@"
+    cmake --build "$build_dir" -j "$jobs" --target formsim
+    if [ "$#" -gt 0 ]; then
+      exec "$formsim" run "$@"
+    fi
+    # The folder is named here, as formsim would name it, so that the video can go into it.
+    mkdir -p runs
+    out="runs/compare-report-triangle-$(date +%Y%m%d-%H%M%S)"
+    mkdir "$out"
+    status=0
+    "$formsim" compare --plants kinematic,lagged,dynamic --out "$out" \
+      --video "$out/report-dynamic.mp4" >/dev/null || status=$?
+    if [ -f "$out/comparison.json" ]; then
+      /usr/bin/python3 scripts/summarize_compare.py "$out"
+    fi
+    exit "$status"
     ;;
   test)
+    cmake --build "$build_dir" -j "$jobs"
     ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
     if [ -x scripts/ci-extra.sh ]; then bash scripts/ci-extra.sh; fi
     ;;
