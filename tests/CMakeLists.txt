@@ -90,3 +90,10 @@ add_dependencies(render_test formsim)
 formsim_add_test(scenario_library_test
   SOURCES app/scenario_library_test.cpp
   LIBS formsim_app)
+
+# The figures' Python package (scripts/formsim_plots), run by Debian's interpreter as formsim
+# runs it; -B: no __pycache__ in the source tree.
+foreach(module cli figure summary)
+  add_test(NAME formsim_plots.${module}
+           COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/scripts/formsim_plots/${module}_test.py)
+endforeach()
