@@ -10,6 +10,7 @@ add_library(formsim_core
   core/bias_profile.cpp
   core/position_sensor.cpp
   core/separation.cpp
+  core/contact_intervals.cpp
   core/team.cpp
   core/format.cpp
 )

@@ -20,6 +20,10 @@ double LaggedTimeConstant(const Scenario& scenario) {
   return InnerLoopPresetVelocityTimeConstant(scenario.dynamic.inner_loop);
 }
 
+double AirframeSpan(const Scenario& scenario) {
+  return LoadAirframe(DataDir() + "/models", scenario.dynamic.airframe).span_m();
+}
+
 std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& name) {
   const TeamMatrix p0 = scenario.initial_positions_ne_m();
   if (name == "kinematic") return std::make_unique<KinematicPlant>(p0);

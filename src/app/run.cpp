@@ -117,6 +117,12 @@ RunResult RunScenario(const Scenario& scenario, const RunRequest& request,
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--plant ") + request.plant + ": " + e.what());
   }
+  double airframe_span_m = 0.0;
+  try {
+    airframe_span_m = AirframeSpan(scenario);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("dynamic.airframe: ") + e.what());
+  }
   // The video's checks (ffmpeg on PATH, camera, paths, OSMesa) come before anything is written.
   std::unique_ptr<VideoRecorder> video;
   if (request.video.enabled()) video = PrepareVideo(scenario, request.plant, request.video);
@@ -127,7 +133,7 @@ RunResult RunScenario(const Scenario& scenario, const RunRequest& request,
   WriteFileAtomically((dir / "scenario.resolved.yaml").string(), ScenarioToYaml(scenario));
 
   Simulation simulation(scenario, std::move(plant));
-  RunStatistics statistics;
+  RunStatistics statistics(airframe_span_m);  // every outer step, on every plant
   TimeseriesRecorder timeseries((dir / "timeseries.csv").string(), scenario, simulation.plant());
   ProgressLine progress(scenario.duration_s);
   simulation.AddObserver(&statistics);
@@ -139,6 +145,11 @@ RunResult RunScenario(const Scenario& scenario, const RunRequest& request,
   result.outcome = simulation.Run(stop);
   timeseries.Commit();
   result.summary = MakeSummary(simulation, result.outcome, statistics);
+  if (const auto contacts = AirframeContactWarning(statistics.airframe_contacts())) {
+    result.contact_warning = *contacts + " on the " + request.plant +
+                             " plant; see airframe_contacts in " +
+                             (dir / "summary.json").string();
+  }
 
   // After an interruption the user wants the program to end: no figures.
   const bool stopping = stop != nullptr && stop->load();

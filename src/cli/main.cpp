@@ -187,6 +187,7 @@ int main(int argc, char** argv) {
       const formsim::RunResult result = formsim::RunScenario(scenario, run_request, &g_stop);
       const formsim::RunOutcome& o = result.outcome;
       if (result.warning) std::cerr << "formsim: warning: " << *result.warning << "\n";
+      if (result.contact_warning) std::cerr << "formsim: warning: " << *result.contact_warning << "\n";
       std::cerr << "formsim: " << formsim::ToString(o.status) << ": " << o.sim_time_s
                 << " s simulated on the " << run_request.plant << " plant in " << o.wall_time_s
                 << " s";
@@ -226,6 +227,7 @@ int main(int argc, char** argv) {
       for (const formsim::RunResult& run : result.runs) {
         std::cerr << "formsim: " << run.out_dir << ": " << formsim::ToString(run.outcome.status)
                   << " in " << run.outcome.wall_time_s << " s\n";
+        if (run.contact_warning) std::cerr << "formsim: warning: " << *run.contact_warning << "\n";
         status = std::max(status, formsim::ExitStatus(run.outcome, g_signal));
       }
       std::cout << result.out_dir << "\n";

@@ -1,5 +1,6 @@
 #include "formsim/core/separation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -9,8 +10,16 @@
 namespace formsim {
 
 ClosestPair SeparationTracker::Closest(const TeamMatrix& p) {
+  std::vector<ClosestPair> none;
+  return Sweep(p, 0.0, none);
+}
+
+ClosestPair SeparationTracker::Sweep(const TeamMatrix& p, double within_m,
+                                     std::vector<ClosestPair>& close_pairs) {
   const int n = static_cast<int>(p.rows());
   if (n < 2) throw std::invalid_argument("the closest pair needs at least two vehicles");
+  if (!(within_m >= 0.0)) throw std::invalid_argument("within_m must be >= 0");
+  close_pairs.clear();
   if (static_cast<int>(order_.size()) != n) {
     order_.resize(static_cast<size_t>(n));
     std::iota(order_.begin(), order_.end(), 0);
@@ -25,6 +34,7 @@ ClosestPair SeparationTracker::Closest(const TeamMatrix& p) {
     }
     order_[static_cast<size_t>(j + 1)] = v;
   }
+  const double within2 = within_m * within_m;
   double best2 = std::numeric_limits<double>::infinity();
   int a = 0, b = 1;
   for (int i = 0; i < n; ++i) {
@@ -32,7 +42,9 @@ ClosestPair SeparationTracker::Closest(const TeamMatrix& p) {
     for (int j = i + 1; j < n; ++j) {
       const int vj = order_[static_cast<size_t>(j)];
       const double dn = p(vj, 0) - p(vi, 0);
-      if (dn * dn >= best2) break;  // every later vehicle is further North still
+      // Every later vehicle is further North still: none of them is closer than the best pair
+      // or below within_m.
+      if (dn * dn >= std::max(best2, within2)) break;
       const double de = p(vj, 1) - p(vi, 1);
       const double d2 = dn * dn + de * de;
       if (d2 < best2) {
@@ -40,8 +52,12 @@ ClosestPair SeparationTracker::Closest(const TeamMatrix& p) {
         a = vi;
         b = vj;
       }
+      if (d2 < within2) close_pairs.push_back({std::sqrt(d2), std::min(vi, vj), std::max(vi, vj)});
     }
   }
+  std::sort(close_pairs.begin(), close_pairs.end(), [](const ClosestPair& x, const ClosestPair& y) {
+    return x.first != y.first ? x.first < y.first : x.second < y.second;
+  });
   if (a > b) std::swap(a, b);
   return {std::sqrt(best2), a, b};
 }

@@ -11,6 +11,18 @@ nlohmann::json Pair(const Vector2d& v) { return nlohmann::json::array({v(0), v(1
 
 std::string PairKey(int a, int b) { return std::to_string(a + 1) + "-" + std::to_string(b + 1); }
 
+nlohmann::json Contacts(const std::vector<ContactInterval>& intervals) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const ContactInterval& c : intervals) {
+    list.push_back({{"pair", PairKey(c.first, c.second)},
+                    {"start_s", c.start_s},
+                    {"end_s", c.end_s},
+                    {"min_separation_m", c.min_separation_m},
+                    {"min_separation_time_s", c.min_separation_time_s}});
+  }
+  return list;
+}
+
 }  // namespace
 
 nlohmann::json MakeSummary(const Simulation& sim, const RunOutcome& outcome,
@@ -75,7 +87,14 @@ nlohmann::json MakeSummary(const Simulation& sim, const RunOutcome& outcome,
     j["min_separation_time_s"] = nullptr;
     j["min_separation_pair"] = nullptr;
   }
-  j["airframe_span_m"] = OrNull(plant.airframe_span_m());
+  // The span the contacts were counted against (that of dynamic.airframe, on every plant);
+  // without one (a caller that did not ask for contacts), the plant's own airframe if it has one.
+  j["airframe_span_m"] = OrNull(stats.airframe_span_m() ? stats.airframe_span_m()
+                                                        : plant.airframe_span_m());
+  j["airframe_contacts"] =
+      stats.airframe_span_m() ? Contacts(stats.airframe_contacts()) : nlohmann::json(nullptr);
+  const auto touching = stats.plant_contacts();
+  j["mujoco_contacts"] = touching ? Contacts(*touching) : nlohmann::json(nullptr);
 
   nlohmann::json edges = nlohmann::json::array();
   for (const auto& [tail, head] : s.edges) edges.push_back({tail, head});

@@ -161,6 +161,14 @@ std::optional<PlantFault> DynamicPlant::Step(const TeamMatrix& v_ref_ne_mps, dou
   return fault_;
 }
 
+std::optional<std::vector<std::pair<int, int>>> DynamicPlant::vehicle_contacts() const {
+  if (!config_.vehicle_collisions) return std::nullopt;
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& shard : shards_) shard->team.AppendVehicleContacts(pairs);
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
 std::optional<std::vector<VehiclePose>> DynamicPlant::poses_W() const {
   std::vector<VehiclePose> poses(static_cast<size_t>(vehicle_count()));
   for (int i = 0; i < vehicle_count(); ++i) {

@@ -1,5 +1,6 @@
 #include "formsim/mujoco/quadrotor_team.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -191,6 +192,22 @@ std::optional<PlantFault> QuadrotorTeam::CheckHealth(const std::vector<bool>& ai
     }
   }
   return std::nullopt;
+}
+
+void QuadrotorTeam::AppendVehicleContacts(std::vector<std::pair<int, int>>& pairs) const {
+  const size_t begin = pairs.size();
+  for (int c = 0; c < data_->ncon; ++c) {
+    const mjContact& contact = data_->contact[c];
+    const int a = vehicle_of_geom_[static_cast<size_t>(contact.geom1)];
+    const int b = vehicle_of_geom_[static_cast<size_t>(contact.geom2)];
+    if (a < 0 || b < 0 || a == b) continue;
+    const std::pair<int, int> pair(first_vehicle_index_ + std::min(a, b),
+                                   first_vehicle_index_ + std::max(a, b));
+    if (std::find(pairs.begin() + static_cast<std::ptrdiff_t>(begin), pairs.end(), pair) ==
+        pairs.end()) {
+      pairs.push_back(pair);
+    }
+  }
 }
 
 }  // namespace formsim

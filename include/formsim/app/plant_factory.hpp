@@ -24,6 +24,11 @@ std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& na
 /// airframes installed in <DataDir()>/models/airframes, and those plants' rules.
 ScenarioContext ScenarioContextFor(const std::vector<std::string>& plants);
 
+/// Rotor tip to rotor tip (m) of the scenario's dynamic.airframe, whichever plant flies: the
+/// distance below which airframes of that type would touch (summary.json's airframe_contacts).
+/// @throws std::invalid_argument if the airframe file cannot be loaded.
+double AirframeSpan(const Scenario& scenario);
+
 /// The lagged plant's time constant for this scenario: lagged.velocity_time_constant_s when given,
 /// else the horizontal time constant of the dynamic inner-loop preset.
 double LaggedTimeConstant(const Scenario& scenario);

@@ -57,6 +57,10 @@ struct RunResult {
   nlohmann::json summary;
   std::vector<std::string> figures;   ///< PNGs written by the plot step
   std::optional<std::string> warning; ///< a non-fatal problem (a figure that failed, say)
+  /// "N airframe contacts (closest ..., pair i-j at t s) on the P plant; see airframe_contacts in
+  /// DIR/summary.json" when pairs came closer than the airframe span. A finding about the run,
+  /// not a failure: unlike `warning`, it leaves the exit status alone.
+  std::optional<std::string> contact_warning;
 };
 
 /// Local time as YYYYmmdd-HHMMSS, for default folder names.

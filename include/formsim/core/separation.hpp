@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Closest pair of vehicles in the horizontal plane.
+/// Closest pair of vehicles in the horizontal plane, and every pair closer than a distance.
 
 #include <vector>
 
@@ -8,7 +8,8 @@
 
 namespace formsim {
 
-/// The closest pair of a team at one instant.
+/// A pair of vehicles and their horizontal centre distance at one instant (the closest pair of a
+/// team, or one of the pairs closer than a threshold).
 struct ClosestPair {
   double distance_m = 0.0;
   int first = 0;   ///< 0-based, first < second
@@ -22,6 +23,16 @@ class SeparationTracker {
  public:
   /// @pre positions has at least 2 rows.
   ClosestPair Closest(const TeamMatrix& positions_ne_m);
+
+  /// The closest pair, and in the same sweep every pair whose distance is below @p within_m
+  /// (strictly), written to @p close_pairs sorted by (first, second). The sweep's window along
+  /// North is max(closest distance so far, within_m): a pair below within_m is never further
+  /// apart along North than within_m, so none is missed, and with a window no wider than the
+  /// closest pair's distance the cost stays that of Closest() (O(N + pairs found) per call for a
+  /// team that keeps its shape).
+  /// @pre positions has at least 2 rows; within_m >= 0.
+  ClosestPair Sweep(const TeamMatrix& positions_ne_m, double within_m,
+                    std::vector<ClosestPair>& close_pairs);
 
  private:
   std::vector<int> order_;

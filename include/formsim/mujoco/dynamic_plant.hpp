@@ -85,6 +85,9 @@ class DynamicPlant final : public Plant {
   /// @throws std::invalid_argument if dt_s is not a whole multiple of the physics timestep.
   std::optional<PlantFault> Step(const TeamMatrix& v_ref_ne_mps, double dt_s) override;
   std::optional<double> airframe_span_m() const override { return config_.airframe.span_m(); }
+  /// With vehicle_collisions: the pairs MuJoCo has in contact (QuadrotorTeam::
+  /// AppendVehicleContacts), sampled once per Step(), at its last physics step; else nullopt.
+  std::optional<std::vector<std::pair<int, int>>> vehicle_contacts() const override;
   /// The free bodies' poses (qpos: centre of mass and attitude in W), for renderers.
   std::optional<std::vector<VehiclePose>> poses_W() const override;
   /// Per vehicle i = 1..N, in this order: alt_i (m), v_north_i, v_east_i (m/s, actual velocity),

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "formsim/flight/airframe.hpp"
@@ -76,6 +77,12 @@ class QuadrotorTeam {
   /// vehicle with airborne[i] touching the ground, or a new MuJoCo warning. Returns the first
   /// problem found; its vehicle (index and number in the message) is first_vehicle_index() + i.
   std::optional<PlantFault> CheckHealth(const std::vector<bool>& airborne) const;
+
+  /// Appends the pairs of vehicles (the large team's indices, first < second) that MuJoCo's
+  /// d->contact lists as touching: a contact between geoms of two different vehicles' bodies, as
+  /// found by the collision pass of the last mj_step (the state one physics step before the
+  /// present one). A pair with several contacts is appended once; the order is the contacts'.
+  void AppendVehicleContacts(std::vector<std::pair<int, int>>& pairs) const;
 
  private:
   struct Vehicle {

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -49,6 +50,13 @@ class Plant {
   /// Rotor-tip to rotor-tip diameter of the airframe (m), for plants that have one: closer than
   /// this, two vehicles would touch.
   virtual std::optional<double> airframe_span_m() const { return std::nullopt; }
+
+  /// For plants with their own vehicle-to-vehicle contact model (the dynamic plant with
+  /// dynamic.vehicle_collisions): the pairs of vehicles (0-based, first < second, sorted, each
+  /// once) whose bodies touch now. nullopt for plants where vehicles cannot touch.
+  virtual std::optional<std::vector<std::pair<int, int>>> vehicle_contacts() const {
+    return std::nullopt;
+  }
 
   /// Poses of all vehicles now, for plants that have attitude and altitude; empty for planar
   /// plants (a renderer then draws them level at a nominal altitude).
