@@ -1,6 +1,7 @@
 // Cost of the kinematic plant per vehicle-step (issue 7): the whole Simulation loop (sensor, bias
-// processes, filters, engagement, consensus, plant) with RunStatistics observing it (minimum
-// separation by sort-and-sweep, NEES and NIS), for 3, 30, 300 and 3000 vehicles on a ring; once
+// processes, filters, engagement, consensus, plant) with RunStatistics observing it as a run
+// does (minimum separation and the airframe contacts below report-quad's 0.66 m span, in one
+// sort-and-sweep; NEES and NIS), for 3, 30, 300 and 3000 vehicles on a ring; once
 // without recorders and once with the timeseries recorder (output.log_every = 10) writing a
 // temporary file.
 //
@@ -26,6 +27,7 @@ namespace formsim {
 namespace {
 
 constexpr double kDuration_s = 10.0;  // 1000 steps of 0.01 s per Run()
+constexpr double kSpan_m = 0.66;      // report-quad, the default dynamic.airframe
 
 // N vehicles holding a ring (cycle graph, regular N-gon of side 2 m): each starts at its vertex
 // plus up to 0.25 m of offset, with its own bias of up to 0.1 m/s per axis, and formation control
@@ -84,7 +86,7 @@ void BM_KinematicRing(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     Simulation sim(s, std::make_unique<KinematicPlant>(s.initial_positions_ne_m()));
-    RunStatistics statistics;
+    RunStatistics statistics(kSpan_m);
     sim.AddObserver(&statistics);
     state.ResumeTiming();
     RunOutcome out;
@@ -105,7 +107,7 @@ void BM_KinematicRingWithTimeseries(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     Simulation sim(s, std::make_unique<KinematicPlant>(s.initial_positions_ne_m()));
-    RunStatistics statistics;
+    RunStatistics statistics(kSpan_m);
     TimeseriesRecorder timeseries(path.string(), s, sim.plant());
     sim.AddObserver(&statistics);
     sim.AddObserver(&timeseries);

@@ -1,7 +1,9 @@
 // The formsim program as a user runs it.
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -112,6 +114,86 @@ TEST(CliTest, HelpAndVersion) {
   const auto version = RunProcess({FORMSIM_BINARY, "--version"});
   EXPECT_EQ(version.exit_status, 0);
   EXPECT_EQ(version.out.rfind("formsim ", 0), 0u) << version.out;
+}
+
+std::vector<std::string> LinesStartingWith(const std::string& text, const std::string& prefix) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(prefix, 0) == 0) lines.push_back(line);
+  }
+  return lines;
+}
+
+// The warning line a run with airframe contacts must print, built from its summary.json.
+std::string ExpectedContactWarning(const fs::path& dir, const std::string& plant) {
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json& contacts = j["airframe_contacts"];
+  const nlohmann::json* closest = &contacts[0];
+  for (const auto& c : contacts) {
+    if (c["min_separation_m"] < (*closest)["min_separation_m"]) closest = &c;
+  }
+  char text[200];
+  std::snprintf(text, sizeof(text), "formsim: warning: %zu airframe contact%s (closest %.3f m, pair %s at %.2f s)",
+                contacts.size(), contacts.size() == 1 ? "" : "s",
+                (*closest)["min_separation_m"].get<double>(),
+                (*closest)["pair"].get<std::string>().c_str(),
+                (*closest)["min_separation_time_s"].get<double>());
+  return std::string(text) + " on the " + plant + " plant; see airframe_contacts in " +
+         (dir / "summary.json").string();
+}
+
+// The report's scenario on the kinematic plant: vehicles 2 and 3 pass a few centimetres apart,
+// inside the 0.66 m span of report-quad (the scenario's dynamic.airframe). summary.json lists
+// the interval, its minimum is the run's closest approach, stderr says so in one line, and the
+// exit status stays 0. A run that ends before the pass has an empty list and no warning.
+TEST(CliTest, ReportScenarioWarnsOfTheAirframeContactOfTwoAndThree) {
+  const fs::path out = FreshDir("contacts");
+  const auto r = RunProcess({FORMSIM_BINARY, "run", "--out", out.string(), "--no-plots"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_DOUBLE_EQ(j["airframe_span_m"].get<double>(), 0.66);  // 2 (0.23 + 0.10)
+  EXPECT_TRUE(j["mujoco_contacts"].is_null());
+  ASSERT_TRUE(j["airframe_contacts"].is_array());
+  bool two_three = false;
+  for (const auto& c : j["airframe_contacts"]) {
+    EXPECT_LT(c["min_separation_m"].get<double>(), 0.66);
+    EXPECT_LE(c["start_s"].get<double>(), c["min_separation_time_s"].get<double>());
+    EXPECT_LE(c["min_separation_time_s"].get<double>(), c["end_s"].get<double>());
+    if (c["pair"] == "2-3") {
+      two_three = true;
+      EXPECT_EQ(c["min_separation_m"], j["min_separation_m"]);
+      EXPECT_EQ(c["min_separation_time_s"], j["min_separation_time_s"]);
+    }
+  }
+  EXPECT_TRUE(two_three) << j["airframe_contacts"].dump();
+  const std::vector<std::string> warnings = LinesStartingWith(r.err, "formsim: warning:");
+  ASSERT_EQ(warnings.size(), 1u) << r.err;
+  EXPECT_EQ(warnings[0], ExpectedContactWarning(out, "kinematic"));
+
+  const fs::path early = FreshDir("contacts_early");
+  const auto e = RunProcess({FORMSIM_BINARY, "run", "--out", early.string(), "--no-plots", "--set",
+                             "duration_s=10"});
+  ASSERT_EQ(e.exit_status, 0) << e.err;
+  std::ifstream in_early(early / "summary.json");
+  const nlohmann::json je = nlohmann::json::parse(in_early);
+  ASSERT_TRUE(je["airframe_contacts"].is_array());
+  EXPECT_TRUE(je["airframe_contacts"].empty());
+  EXPECT_TRUE(LinesStartingWith(e.err, "formsim: warning:").empty()) << e.err;
+}
+
+// compare: one warning line per plant, each naming its plant and its own summary.json.
+TEST(CliTest, CompareWarnsOncePerPlant) {
+  const fs::path out = FreshDir("contacts_compare");
+  const auto r = RunProcess({FORMSIM_BINARY, "compare", "--plants", "kinematic,lagged", "--out",
+                             out.string(), "--no-plots"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const std::vector<std::string> warnings = LinesStartingWith(r.err, "formsim: warning:");
+  ASSERT_EQ(warnings.size(), 2u) << r.err;
+  EXPECT_EQ(warnings[0], ExpectedContactWarning(out / "kinematic", "kinematic"));
+  EXPECT_EQ(warnings[1], ExpectedContactWarning(out / "lagged", "lagged"));
 }
 
 TEST(CliTest, UnknownVerbIsAUsageError) {

@@ -121,6 +121,120 @@ TEST(SummaryTest, CarriesTheContractKeys) {
   EXPECT_EQ(j["min_separation_pair"], "2-3");
 }
 
+// Two vehicles flying at their biases (gain 0, no compensation: u_sent = 0, so the kinematic
+// plant moves each at exactly b): vehicle 1 from (0, 0) at (0.1, 0) m/s, vehicle 2 from
+// (10, 0.2) at (-0.1, 0) m/s. Their North gap 10 - 0.2 t closes at 50 s with the East gap 0.2 m
+// left, so the centre distance sqrt((10 - 0.2 t)^2 + 0.04) is below the span s = 0.66 m for
+// |t - 50| < sqrt(s^2 - 0.04) / 0.2 = 3.1448 s: samples 46.86 .. 53.14 s (dt 0.01 s).
+Scenario CrossingPair(double duration_s) {
+  Scenario s = ReportScenario();
+  s.name = "crossing";
+  s.duration_s = duration_s;
+  s.vehicles.resize(2);
+  s.vehicles[0].initial_position_ne_m = Vector2d(0.0, 0.0);
+  s.vehicles[0].bias.initial_ne_mps = Vector2d(0.1, 0.0);
+  s.vehicles[1].initial_position_ne_m = Vector2d(10.0, 0.2);
+  s.vehicles[1].bias.initial_ne_mps = Vector2d(-0.1, 0.0);
+  s.edges = {{1, 2}};
+  s.displacements_ne_m = TeamMatrix(1, 2);
+  s.displacements_ne_m << 4.0, 0.0;
+  s.team.controller.gain_per_s = 0.0;
+  s.team.compensate = false;
+  return s;
+}
+
+// A kinematic plant with a touch model of its own: vehicles "touch" below 0.3 m, so that the
+// summary's mujoco_contacts can be checked without MuJoCo (the real one: tests/mujoco).
+class TouchingPlant final : public Plant {
+ public:
+  explicit TouchingPlant(const TeamMatrix& p0) : inner_(p0) {}
+  std::string name() const override { return "touching"; }
+  int vehicle_count() const override { return inner_.vehicle_count(); }
+  const TeamMatrix& positions_ne_m() const override { return inner_.positions_ne_m(); }
+  TeamMatrix velocities_ne_mps() const override { return inner_.velocities_ne_mps(); }
+  std::optional<PlantFault> Step(const TeamMatrix& v, double dt) override { return inner_.Step(v, dt); }
+  std::optional<std::vector<std::pair<int, int>>> vehicle_contacts() const override {
+    const TeamMatrix& p = positions_ne_m();
+    if ((p.row(0) - p.row(1)).norm() < 0.3) return std::vector<std::pair<int, int>>{{0, 1}};
+    return std::vector<std::pair<int, int>>{};
+  }
+
+ private:
+  KinematicPlant inner_;
+};
+
+TEST(SummaryTest, AirframeContactsListEachIntervalBelowTheSpan) {
+  const Scenario s = CrossingPair(100.0);
+  Simulation sim(s, std::make_unique<KinematicPlant>(s.initial_positions_ne_m()));
+  RunStatistics stats(0.66);
+  sim.AddObserver(&stats);
+  const nlohmann::json j = MakeSummary(sim, sim.Run(), stats);
+  EXPECT_DOUBLE_EQ(j["airframe_span_m"].get<double>(), 0.66);
+  EXPECT_TRUE(j["mujoco_contacts"].is_null());  // a kinematic plant has no contact model
+  ASSERT_TRUE(j["airframe_contacts"].is_array());
+  ASSERT_EQ(j["airframe_contacts"].size(), 1u) << j["airframe_contacts"].dump();
+  const nlohmann::json& c = j["airframe_contacts"][0];
+  EXPECT_EQ(c["pair"], "1-2");
+  // Sample times are the loop's k dt; positions are sums of 0.001 m steps (rounding 1e-13 m).
+  EXPECT_NEAR(c["start_s"].get<double>(), 46.86, 1e-9);
+  EXPECT_NEAR(c["end_s"].get<double>(), 53.14, 1e-9);
+  EXPECT_NEAR(c["min_separation_m"].get<double>(), 0.2, 1e-9);
+  EXPECT_NEAR(c["min_separation_time_s"].get<double>(), 50.0, 1e-9);
+  EXPECT_EQ(AirframeContactWarning(stats.airframe_contacts()),
+            std::string("1 airframe contact (closest 0.200 m, pair 1-2 at 50.00 s)"));
+}
+
+TEST(SummaryTest, AContactOpenAtTheEndEndsAtTheLastInstantAndNoneIsAnEmptyList) {
+  {
+    const Scenario s = CrossingPair(50.0);  // ends at the closest approach
+    Simulation sim(s, std::make_unique<KinematicPlant>(s.initial_positions_ne_m()));
+    RunStatistics stats(0.66);
+    sim.AddObserver(&stats);
+    const nlohmann::json j = MakeSummary(sim, sim.Run(), stats);
+    ASSERT_EQ(j["airframe_contacts"].size(), 1u);
+    EXPECT_NEAR(j["airframe_contacts"][0]["start_s"].get<double>(), 46.86, 1e-9);
+    EXPECT_NEAR(j["airframe_contacts"][0]["end_s"].get<double>(), 50.0, 1e-9);
+  }
+  {
+    const Scenario s = CrossingPair(40.0);  // ends before the pair comes within the span
+    Simulation sim(s, std::make_unique<KinematicPlant>(s.initial_positions_ne_m()));
+    RunStatistics stats(0.66);
+    sim.AddObserver(&stats);
+    const nlohmann::json j = MakeSummary(sim, sim.Run(), stats);
+    EXPECT_TRUE(j["airframe_contacts"].is_array());
+    EXPECT_TRUE(j["airframe_contacts"].empty());
+    EXPECT_FALSE(AirframeContactWarning(stats.airframe_contacts()).has_value());
+  }
+}
+
+TEST(SummaryTest, PlantContactsBecomeMujocoContacts) {
+  const Scenario s = CrossingPair(100.0);
+  Simulation sim(s, std::make_unique<TouchingPlant>(s.initial_positions_ne_m()));
+  RunStatistics stats(0.66);
+  sim.AddObserver(&stats);
+  const nlohmann::json j = MakeSummary(sim, sim.Run(), stats);
+  // Below 0.3 m: |10 - 0.2 t| < sqrt(0.09 - 0.04) / 0.2 = 1.118 s around 50 s.
+  ASSERT_TRUE(j["mujoco_contacts"].is_array());
+  ASSERT_EQ(j["mujoco_contacts"].size(), 1u) << j["mujoco_contacts"].dump();
+  const nlohmann::json& c = j["mujoco_contacts"][0];
+  EXPECT_EQ(c["pair"], "1-2");
+  EXPECT_NEAR(c["start_s"].get<double>(), 48.89, 1e-9);
+  EXPECT_NEAR(c["end_s"].get<double>(), 51.11, 1e-9);
+  EXPECT_NEAR(c["min_separation_m"].get<double>(), 0.2, 1e-9);
+  EXPECT_EQ(j["airframe_contacts"].size(), 1u);
+}
+
+TEST(SummaryTest, WithoutASpanAirframeContactsIsNull) {
+  const Scenario s = CrossingPair(60.0);
+  Simulation sim(s, std::make_unique<KinematicPlant>(s.initial_positions_ne_m()));
+  RunStatistics stats;
+  sim.AddObserver(&stats);
+  const nlohmann::json j = MakeSummary(sim, sim.Run(), stats);
+  EXPECT_TRUE(j["airframe_contacts"].is_null());
+  EXPECT_TRUE(j["airframe_span_m"].is_null());
+  EXPECT_NEAR(j["min_separation_m"].get<double>(), 0.2, 1e-9);
+}
+
 TEST(SummaryTest, NeverEngagedIsNull) {
   Scenario s = ReportScenario();
   s.duration_s = 5.0;  // ends before min_time_s

@@ -137,6 +137,42 @@ TEST_F(DynamicPlantTest, InterfaceNamesColumnsAndSpan) {
   EXPECT_THROW(plant.Step(TeamMatrix::Zero(2, 2), 0.003), std::invalid_argument);
 }
 
+// Vehicles 2 and 3 (indices 1, 2) fly head on at 2 m; vehicle 1 hovers 20 m away. With
+// vehicle_collisions, MuJoCo's contact between their bodies is reported as the pair (1, 2) once
+// their airframes overlap (centre distance below the span, plus what they close in the one
+// physics step the contacts lag), and never before; without collisions there is no contact model.
+TEST_F(DynamicPlantTest, VehicleContactsAreMujocosContactsBetweenVehicles) {
+  TeamMatrix p0(3, 2);
+  p0 << 20.0, 0.0, -1.5, 0.0, 1.5, 0.05;
+  TeamMatrix v_ref(3, 2);
+  v_ref << 0.0, 0.0, 0.5, 0.0, -0.5, 0.0;
+  for (bool collide : {false, true}) {
+    DynamicPlantConfig c = Config("report-quad", "tuned", 2.0);
+    c.vehicle_collisions = collide;
+    DynamicPlant plant(c, p0);
+    if (!collide) {
+      EXPECT_FALSE(plant.vehicle_contacts().has_value());
+      continue;
+    }
+    const double span_m = *plant.airframe_span_m();
+    ASSERT_TRUE(plant.vehicle_contacts().has_value());
+    std::optional<double> touched_at_m;
+    for (int k = 0; k < 800 && !touched_at_m; ++k) {
+      ASSERT_FALSE(plant.Step(v_ref, 0.01).has_value());
+      const auto pairs = *plant.vehicle_contacts();
+      const double d = (plant.positions_ne_m().row(1) - plant.positions_ne_m().row(2)).norm();
+      if (pairs.empty()) continue;
+      ASSERT_EQ(pairs.size(), 1u);
+      EXPECT_EQ(pairs[0], std::make_pair(1, 2));
+      touched_at_m = d;
+    }
+    ASSERT_TRUE(touched_at_m.has_value()) << "no contact while flying head on";
+    // They close at about 1 m/s, 2 mm a physics step; the envelope of the rotor discs is the span.
+    EXPECT_LT(*touched_at_m, span_m + 0.01);
+    EXPECT_GT(*touched_at_m, 0.5 * span_m);  // the first contact is at the rim, not deep inside
+  }
+}
+
 TEST(DynamicPlantRollPitchTest, SignsFollowTheFluConvention) {
   // Pitch about body y (left) by +0.1 rad lowers the nose: x axis gets a negative z component.
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
