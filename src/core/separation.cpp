@@ -36,21 +36,24 @@ ClosestPair SeparationTracker::Sweep(const TeamMatrix& p, double within_m,
   }
   const double within2 = within_m * within_m;
   double best2 = std::numeric_limits<double>::infinity();
+  // The sweep's window: no pair further apart along North can be closer than the best pair so
+  // far, nor below within_m. Mostly the closest distance, so the hot path is one comparison.
+  double window2 = best2;
   int a = 0, b = 1;
   for (int i = 0; i < n; ++i) {
     const int vi = order_[static_cast<size_t>(i)];
     for (int j = i + 1; j < n; ++j) {
       const int vj = order_[static_cast<size_t>(j)];
       const double dn = p(vj, 0) - p(vi, 0);
-      // Every later vehicle is further North still: none of them is closer than the best pair
-      // or below within_m.
-      if (dn * dn >= std::max(best2, within2)) break;
+      if (dn * dn >= window2) break;  // every later vehicle is further North still
       const double de = p(vj, 1) - p(vi, 1);
       const double d2 = dn * dn + de * de;
+      if (d2 >= window2) continue;
       if (d2 < best2) {
         best2 = d2;
         a = vi;
         b = vj;
+        window2 = std::max(best2, within2);
       }
       if (d2 < within2) close_pairs.push_back({std::sqrt(d2), std::min(vi, vj), std::max(vi, vj)});
     }
