@@ -304,6 +304,27 @@ void TeamRenderer::AddOverlayGeoms(const TeamFrame& frame) {
     AppendGeom(scn, mjGEOM_CYLINDER, Eigen::Vector3d(0.7 * config_.airframe.span_m(), 0.0, 0.005), below,
                Eigen::Vector4f(c[0], c[1], c[2], 0.55f));
   }
+  // Pairs in contact: a red ring around both airframes, outside their colour discs (radius:
+  // half their distance plus 0.8 span), drawn twice a few pixels apart (llvmpipe draws lines at
+  // most 3 px wide). A ring, not a line between the centres: the pair is centimetres apart, and
+  // the edges are already lines coloured up to red. 96 lines, only while a pair is in contact.
+  const Eigen::Vector4f contact_red(0.95f, 0.08f, 0.06f, 1.0f);
+  const double px_m = 2.2 * extent_m / config_.height;  // about one pixel of the top view
+  for (const ClosestPair& c : frame.contacts) {
+    const Eigen::Vector3d a = frame.poses_W[static_cast<size_t>(c.first)].p_W;
+    const Eigen::Vector3d b = frame.poses_W[static_cast<size_t>(c.second)].p_W;
+    const Eigen::Vector3d centre = 0.5 * (a + b) + Eigen::Vector3d(0.0, 0.0, 0.12);
+    const double radius_m = 0.5 * (b - a).head<2>().norm() + 0.8 * config_.airframe.span_m();
+    constexpr int kSegments = 48;
+    for (const double r : {radius_m, radius_m + 2.5 * px_m}) {
+      for (int k = 0; k < kSegments; ++k) {
+        const double t0 = 2.0 * M_PI * k / kSegments, t1 = 2.0 * M_PI * (k + 1) / kSegments;
+        AppendConnector(scn, mjGEOM_LINE, 1.5 * line_px,
+                        centre + r * Eigen::Vector3d(std::cos(t0), std::sin(t0), 0.0),
+                        centre + r * Eigen::Vector3d(std::cos(t1), std::sin(t1), 0.0), contact_red);
+      }
+    }
+  }
   // Straight runs become one line when they stay within about a third of a pixel of the top
   // view (the top camera sees some 2.2 half extents across the frame's height).
   const double tolerance_m = 0.35 * 2.2 * extent_m / config_.height;
@@ -369,6 +390,16 @@ void TeamRenderer::DrawText(const TeamFrame& frame, RgbImage& image) {
     table.push_back({"Q" + std::to_string(i + 1), ToString(frame.phases[static_cast<size_t>(i)]), buf});
   }
   if (n > kMaxTextRows) table.push_back({"...", std::to_string(n - kMaxTextRows) + " more"});
+  // Pairs in contact, closest first (at most three rows; the rings show every pair).
+  std::vector<ClosestPair> contacts = frame.contacts;
+  std::sort(contacts.begin(), contacts.end(),
+            [](const ClosestPair& x, const ClosestPair& y) { return x.distance_m < y.distance_m; });
+  for (size_t k = 0; k < std::min<size_t>(contacts.size(), 3); ++k) {
+    std::snprintf(buf, sizeof(buf), "%d-%d %.3f m apart < span %.2f m", contacts[k].first + 1,
+                  contacts[k].second + 1, contacts[k].distance_m, config_.airframe.span_m());
+    table.push_back({"CONTACT", buf});
+  }
+  if (contacts.size() > 3) table.push_back({"CONTACT", std::to_string(contacts.size() - 3) + " more pairs"});
   // MuJoCo's font, drawn on the CPU (bitmap_font.hpp: mjr_overlay costs a fifth of a frame).
   const PixelRect area{0, 0, scene_viewport_.width, scene_viewport_.height};
   DrawTextTable(image, *font_, TextCorner::kTopLeft, area, table);
@@ -378,6 +409,7 @@ void TeamRenderer::DrawText(const TeamFrame& frame, RgbImage& image) {
   if (config_.ghost_count > 0 && !config_.ghost_label.empty()) {
     legend += "   faint airframes: " + config_.ghost_label;
   }
+  if (!frame.contacts.empty()) legend += "   red ring: airframes touching";
   DrawTextTable(image, *font_, TextCorner::kBottomLeft, area, {{caption}, {legend}});
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "formsim/core/graph.hpp"
+#include "formsim/core/separation.hpp"
 #include "formsim/flight/airframe.hpp"
 #include "formsim/render/bitmap_font.hpp"
 #include "formsim/render/cameras.hpp"
@@ -72,6 +73,10 @@ struct TeamFrame {
   TeamMatrix true_biases_ne_mps;           ///< N x 2
   TeamMatrix edge_errors_ne_m;             ///< M x 2 (report eq. 16)
   std::vector<VehiclePhase> phases;        ///< N
+  /// Pairs whose airframes touch now (horizontal centre distance below the airframe's span, as
+  /// summary.json's airframe_contacts counts them), each drawn ringed in red with its distance
+  /// in the text overlay. Empty: none.
+  std::vector<ClosestPair> contacts;
 };
 
 class TeamRenderer {

@@ -82,6 +82,7 @@ class VideoRecorder final : public StepObserver {
   std::optional<std::string> render_error_;
   double render_s_ = 0.0;
   TeamFrame frame_;
+  SeparationTracker contact_sweep_;  ///< finds the pairs below the span for TeamFrame::contacts
 };
 
 }  // namespace formsim
