@@ -248,6 +248,42 @@ TEST(TeamRendererTest, EachVehiclesNumberIsDrawnOverItInWhite) {
   }
 }
 
+// A pair in contact is ringed in red: points of the ring (half their distance plus 0.8 span
+// around their midpoint, 0.12 m above) project onto red pixels, which the same frame without the
+// contact does not have there.
+TEST(TeamRendererTest, APairInContactIsRingedInRed) {
+  TeamRendererConfig c = KnownConfig(480, 360);
+  TeamRenderer renderer(c);
+  TeamFrame f = FrameAt(c, 0.0);
+  f.poses_W[2].p_W = f.poses_W[0].p_W + Eigen::Vector3d(0.05, 0.0, 0.0);  // vehicle 3 beside 1
+  RgbImage without;
+  renderer.Render(f, without);
+  f.contacts = {{0.05, 0, 2}};
+  TeamRenderer ringed(c);
+  RgbImage image;
+  ringed.Render(f, image);
+  const Eigen::Vector3d centre = 0.5 * (f.poses_W[0].p_W + f.poses_W[2].p_W) + Eigen::Vector3d(0.0, 0.0, 0.12);
+  const double radius_m = 0.025 + 0.8 * c.airframe.span_m();
+  auto red = [](const Eigen::Vector3i& p) { return p.x() > 180 && p.y() < 90 && p.z() < 90; };
+  for (int k = 0; k < 8; ++k) {
+    const double angle = 2.0 * M_PI * (k + 0.5) / 8.0;
+    const Eigen::Vector3d on_ring = centre + radius_m * Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
+    const std::optional<Eigen::Vector2d> px = ProjectToPixel(ringed.gl_camera(), ringed.scene_viewport(), c.height, on_ring);
+    ASSERT_TRUE(px.has_value());
+    // Within 2 px of the projection: the ring is drawn as 48 chords, at most a few pixels wide.
+    int red_with = 0, red_without = 0;
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dx = -2; dx <= 2; ++dx) {
+        const int x = static_cast<int>(px->x()) + dx, y = static_cast<int>(px->y()) + dy;
+        red_with += red(image.at(x, y));
+        red_without += red(without.at(x, y));
+      }
+    }
+    EXPECT_GT(red_with, 0) << "no red at angle " << angle << ", pixel " << px->transpose();
+    EXPECT_EQ(red_without, 0) << "red without a contact at angle " << angle;
+  }
+}
+
 // Two vehicles at one spot: the later number is not printed over the earlier one. Vehicle 1
 // flies to vehicle 3's spot (clear of the text box); the white ink there must be what vehicle 1's
 // number leaves when vehicle 3 is elsewhere.
