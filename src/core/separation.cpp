@@ -1,5 +1,6 @@
 #include "formsim/core/separation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -9,8 +10,16 @@
 namespace formsim {
 
 ClosestPair SeparationTracker::Closest(const TeamMatrix& p) {
+  std::vector<ClosestPair> none;
+  return Sweep(p, 0.0, none);
+}
+
+ClosestPair SeparationTracker::Sweep(const TeamMatrix& p, double within_m,
+                                     std::vector<ClosestPair>& close_pairs) {
   const int n = static_cast<int>(p.rows());
   if (n < 2) throw std::invalid_argument("the closest pair needs at least two vehicles");
+  if (!(within_m >= 0.0)) throw std::invalid_argument("within_m must be >= 0");
+  close_pairs.clear();
   if (static_cast<int>(order_.size()) != n) {
     order_.resize(static_cast<size_t>(n));
     std::iota(order_.begin(), order_.end(), 0);
@@ -25,23 +34,33 @@ ClosestPair SeparationTracker::Closest(const TeamMatrix& p) {
     }
     order_[static_cast<size_t>(j + 1)] = v;
   }
+  const double within2 = within_m * within_m;
   double best2 = std::numeric_limits<double>::infinity();
+  // The sweep's window: no pair further apart along North can be closer than the best pair so
+  // far, nor below within_m. Mostly the closest distance, so the hot path is one comparison.
+  double window2 = best2;
   int a = 0, b = 1;
   for (int i = 0; i < n; ++i) {
     const int vi = order_[static_cast<size_t>(i)];
     for (int j = i + 1; j < n; ++j) {
       const int vj = order_[static_cast<size_t>(j)];
       const double dn = p(vj, 0) - p(vi, 0);
-      if (dn * dn >= best2) break;  // every later vehicle is further North still
+      if (dn * dn >= window2) break;  // every later vehicle is further North still
       const double de = p(vj, 1) - p(vi, 1);
       const double d2 = dn * dn + de * de;
+      if (d2 >= window2) continue;
       if (d2 < best2) {
         best2 = d2;
         a = vi;
         b = vj;
+        window2 = std::max(best2, within2);
       }
+      if (d2 < within2) close_pairs.push_back({std::sqrt(d2), std::min(vi, vj), std::max(vi, vj)});
     }
   }
+  std::sort(close_pairs.begin(), close_pairs.end(), [](const ClosestPair& x, const ClosestPair& y) {
+    return x.first != y.first ? x.first < y.first : x.second < y.second;
+  });
   if (a > b) std::swap(a, b);
   return {std::sqrt(best2), a, b};
 }
