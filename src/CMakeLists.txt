@@ -20,6 +20,7 @@ target_link_libraries(formsim_core PUBLIC Eigen3::Eigen)
 add_library(formsim_sim
   plants/kinematic_plant.cpp
   sim/scenario.cpp
+  sim/dynamic_params.cpp
   sim/simulation.cpp
   sim/run_statistics.cpp
   sim/trajectory_recorder.cpp

@@ -5,4 +5,6 @@ add_library(formsim_flight
   attitude_controller.cpp
   inner_loop.cpp
 )
-target_link_libraries(formsim_flight PUBLIC formsim_core)
+# InnerLoopParams::Validate checks the gains with the ranges of the dynamic.* keys that override
+# them (sim/dynamic_params.hpp: one table).
+target_link_libraries(formsim_flight PUBLIC formsim_sim)

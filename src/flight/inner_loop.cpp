@@ -1,18 +1,12 @@
 #include "formsim/flight/inner_loop.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+
+#include "formsim/sim/dynamic_params.hpp"
 
 namespace formsim {
 namespace {
-
-void RequirePositive(double value, const char* field) {
-  if (std::isfinite(value) && value > 0.0) return;
-  std::ostringstream s;
-  s << "dynamic." << field << ": must be a finite number > 0, got " << value;
-  throw std::invalid_argument(s.str());
-}
 
 // The reference program's attitude gains (N m per rad, N m per rad/s) and inertia (kg m^2), for
 // the "report" preset's normalised gains.
@@ -54,22 +48,9 @@ InnerLoopParams TunedPreset() {
 }  // namespace
 
 void InnerLoopParams::Validate() const {
-  RequirePositive(velocity_time_constant_s, "velocity_time_constant_s");
-  RequirePositive(altitude_gain_per_s2, "altitude_gain_per_s2");
-  RequirePositive(vertical_damping_per_s, "vertical_damping_per_s");
-  if (!(std::isfinite(max_tilt_deg) && max_tilt_deg > 0.0 && max_tilt_deg <= 80.0)) {
-    std::ostringstream s;
-    s << "dynamic.max_tilt_deg: must be in (0, 80], got " << max_tilt_deg;
-    throw std::invalid_argument(s.str());
-  }
-  RequirePositive(attitude.roll_pitch_gain_per_s2, "roll_pitch_gain_per_s2");
-  RequirePositive(attitude.roll_pitch_rate_gain_per_s, "roll_pitch_rate_gain_per_s");
-  RequirePositive(attitude.yaw_gain_per_s2, "yaw_gain_per_s2");
-  RequirePositive(attitude.yaw_rate_gain_per_s, "yaw_rate_gain_per_s");
-  if (!(std::isfinite(takeoff_clearance_m) && takeoff_clearance_m >= 0.0)) {
-    std::ostringstream s;
-    s << "dynamic.takeoff_clearance_m: must be a finite number >= 0, got " << takeoff_clearance_m;
-    throw std::invalid_argument(s.str());
+  // The ranges of the dynamic.* keys that override these fields: one table for both.
+  if (const auto bad = FirstInvalidPresetField(DynamicParamTable(), *this, "dynamic")) {
+    throw std::invalid_argument(bad->first + ": " + bad->second);
   }
 }
 

@@ -203,18 +203,7 @@ void DynamicPlant::AppendExtraColumns(std::vector<double>& row) const {
 
 InnerLoopParams InnerLoopParamsFor(const DynamicParams& d) {
   InnerLoopParams p = InnerLoopPreset(d.inner_loop);
-  auto set = [](double& field, const std::optional<double>& value) {
-    if (value) field = *value;
-  };
-  set(p.velocity_time_constant_s, d.velocity_time_constant_s);
-  set(p.altitude_gain_per_s2, d.altitude_gain_per_s2);
-  set(p.vertical_damping_per_s, d.vertical_damping_per_s);
-  set(p.max_tilt_deg, d.max_tilt_deg);
-  set(p.attitude.roll_pitch_gain_per_s2, d.roll_pitch_gain_per_s2);
-  set(p.attitude.roll_pitch_rate_gain_per_s, d.roll_pitch_rate_gain_per_s);
-  set(p.attitude.yaw_gain_per_s2, d.yaw_gain_per_s2);
-  set(p.attitude.yaw_rate_gain_per_s, d.yaw_rate_gain_per_s);
-  set(p.takeoff_clearance_m, d.takeoff_clearance_m);
+  ApplyParamOverrides(DynamicParamTable(), d, p);  // each given dynamic.<gain> replaces its field
   p.Validate();
   return p;
 }

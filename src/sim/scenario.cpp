@@ -119,13 +119,11 @@ void Scenario::Validate() const {
           "the timeseries would hold " + std::to_string(rows) + " rows x " +
               std::to_string(columns) + " columns; the limit (RunLimits::kMaxLogCells) is " +
               std::to_string(RunLimits::kMaxLogCells) + " cells (raise output.log_every)");
-  // Its relation to dt_s matters on the dynamic plant only (ValidateForPlant).
-  Require(std::isfinite(dynamic.physics_timestep_s) && dynamic.physics_timestep_s > 0.0,
-          "dynamic.physics_timestep_s",
-          "must be a finite number > 0, got " + Text(dynamic.physics_timestep_s));
-  Require(std::isfinite(dynamic.takeoff_altitude_m) && dynamic.takeoff_altitude_m > 0.0,
-          "dynamic.takeoff_altitude_m", "must be a finite number > 0");
-  if (const auto bad = dynamic.FirstInvalidKey()) throw ScenarioError(bad->first, bad->second);
+  // Every dynamic key against its table row (the timestep's relation to dt_s matters on the
+  // dynamic plant only: ValidateForPlant).
+  if (const auto bad = FirstInvalidParam(DynamicParamTable(), dynamic, "dynamic")) {
+    throw ScenarioError(bad->first, bad->second);
+  }
 }
 
 void Scenario::ValidateForPlant(const std::string& plant_name) const {

@@ -10,11 +10,13 @@ namespace formsim {
 /// Gains normalised by the inertia (angular-acceleration units), so that one set of gains means
 /// the same closed-loop dynamics on airframes of very different size: the applied gain matrices
 /// are J K_R and J K_w. Roll and pitch share a gain; yaw has its own.
+/// The defaults are the "report" preset's (inner_loop.hpp): the reference program's k_R = 5e-3 N m
+/// and k_w = 1e-2 N m s divided by its inertia, J_xx = J_yy = 7.5e-3 and J_zz = 1.3e-2 kg m^2.
 struct AttitudeGains {
-  double roll_pitch_gain_per_s2 = 0.667;      ///< K_R roll/pitch, 1/s^2 (> 0)
-  double roll_pitch_rate_gain_per_s = 1.333;  ///< K_w roll/pitch, 1/s (> 0)
-  double yaw_gain_per_s2 = 0.385;             ///< K_R yaw, 1/s^2 (> 0)
-  double yaw_rate_gain_per_s = 0.769;         ///< K_w yaw, 1/s (> 0)
+  double roll_pitch_gain_per_s2 = 5e-3 / 7.5e-3;      ///< K_R roll/pitch, 1/s^2 (> 0), 0.6667
+  double roll_pitch_rate_gain_per_s = 1e-2 / 7.5e-3;  ///< K_w roll/pitch, 1/s (> 0), 1.3333
+  double yaw_gain_per_s2 = 5e-3 / 1.3e-2;             ///< K_R yaw, 1/s^2 (> 0), 0.3846
+  double yaw_rate_gain_per_s = 1e-2 / 1.3e-2;         ///< K_w yaw, 1/s (> 0), 0.7692
 };
 
 /// With R = R_WB, R_d = R_WD (desired), w = w_B:

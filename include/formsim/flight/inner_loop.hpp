@@ -28,8 +28,10 @@
 
 namespace formsim {
 
-/// Gains of the inner loop. Every field is also a scenario key `dynamic.<field>` that overrides the
-/// preset chosen by `dynamic.inner_loop`. The defaults are the "report" preset.
+/// Gains of the inner loop. Every number is also a scenario key `dynamic.<field>` that overrides the
+/// preset chosen by `dynamic.inner_loop`; its unit and range are that key's row of
+/// DynamicParamTable() (sim/dynamic_params.hpp), which Validate() applies. The defaults are the
+/// "report" preset, field by field (a test checks it).
 struct InnerLoopParams {
   /// tau_v of the horizontal velocity response, s (> 0). The report's vehicle: k_v = 0.1 1/s.
   double velocity_time_constant_s = 10.0;
@@ -46,8 +48,9 @@ struct InnerLoopParams {
   /// Feed the airframe's modelled drag forward (the reference program compensated drag online).
   bool drag_compensation = true;
 
+  /// Checks every gain against the range of the key that overrides it (DynamicParamTable()).
   /// @throws std::invalid_argument whose message starts with the scenario key
-  ///         ("dynamic.velocity_time_constant_s: ...").
+  ///         ("dynamic.velocity_time_constant_s: must be a finite number > 0, got 0").
   void Validate() const;
 };
 
