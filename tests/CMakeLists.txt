@@ -29,11 +29,13 @@ formsim_add_test(core_test
 
 formsim_add_test(sim_test
   SOURCES sim/simulation_test.cpp sim/report_regression_test.cpp sim/comparison_test.cpp
+          sim/param_table_test.cpp
           plants/lagged_plant_test.cpp
   LIBS formsim_sim)
 
 formsim_add_test(io_test
-  SOURCES io/scenario_loader_test.cpp io/outputs_test.cpp io/child_process_test.cpp
+  SOURCES io/scenario_loader_test.cpp io/dynamic_keys_test.cpp io/outputs_test.cpp
+          io/child_process_test.cpp
   LIBS formsim_io)
 
 formsim_add_test(cli_test

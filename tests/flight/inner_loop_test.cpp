@@ -5,6 +5,9 @@
 #include <cmath>
 #include <string>
 
+#include "formsim/core/format.hpp"
+#include "formsim/sim/dynamic_params.hpp"
+
 namespace formsim {
 namespace {
 
@@ -35,6 +38,59 @@ TEST(InnerLoopTest, ValidateNamesTheScenarioKey) {
   p = InnerLoopParams();
   p.max_tilt_deg = 90.0;
   EXPECT_THROW(p.Validate(), std::invalid_argument);
+}
+
+// Every number of InnerLoopParams is a field some dynamic.* row overrides (the table is how
+// Validate reaches it), so the loop covers them all; the one bool is checked by hand.
+TEST(InnerLoopTest, DefaultsAreTheReportPresetFieldByField) {
+  InnerLoopParams defaults;
+  InnerLoopParams report = InnerLoopPreset("report");
+  for (const auto& row : DynamicParamTable()) {
+    if (!row.preset_field) continue;
+    EXPECT_EQ(row.preset_field(defaults), row.preset_field(report)) << "dynamic." << row.key;
+  }
+  EXPECT_EQ(defaults.drag_compensation, report.drag_compensation);
+}
+
+// The report preset's attitude gains are the reference program's k_R = 5e-3 N m and k_w = 1e-2
+// N m s over its inertia, J_xx = 7.5e-3 and J_zz = 1.3e-2 kg m^2 (reference-implementation.md).
+// 5e-3, 7.5e-3 and 1.3e-2 are not exact in binary: the quotients are within an ulp or two
+// (2.2e-16 here) of the exact fractions, hence 1e-15.
+TEST(InnerLoopTest, ReportAttitudeGainsAreTheReferenceGainsOverItsInertia) {
+  const AttitudeGains g = InnerLoopPreset("report").attitude;
+  EXPECT_NEAR(g.roll_pitch_gain_per_s2, 2.0 / 3.0, 1e-15);
+  EXPECT_NEAR(g.roll_pitch_rate_gain_per_s, 4.0 / 3.0, 1e-15);
+  EXPECT_NEAR(g.yaw_gain_per_s2, 5.0 / 13.0, 1e-15);
+  EXPECT_NEAR(g.yaw_rate_gain_per_s, 10.0 / 13.0, 1e-15);
+}
+
+// Validate applies the range of each override row to the field it overrides: just outside is
+// refused naming the key, the end itself when closed is accepted.
+TEST(InnerLoopTest, ValidateUsesTheRangeOfEveryOverridingKey) {
+  for (const auto& row : DynamicParamTable()) {
+    if (!row.preset_field) continue;
+    const std::string key = std::string("dynamic.") + row.key;
+    for (const double end : {row.range.lo, row.range.hi}) {
+      if (!std::isfinite(end)) continue;
+      const bool open = end == row.range.lo ? row.range.lo_open : row.range.hi_open;
+      const double outside = end == row.range.lo ? std::nextafter(end, -1e300)
+                                                 : std::nextafter(end, 1e300);
+      InnerLoopParams p = InnerLoopPreset("tuned");
+      row.preset_field(p) = end;
+      if (open) {
+        EXPECT_THROW(p.Validate(), std::invalid_argument) << key << " = " << end;
+      } else {
+        EXPECT_NO_THROW(p.Validate()) << key << " = " << end;
+      }
+      row.preset_field(p) = outside;
+      try {
+        p.Validate();
+        ADD_FAILURE() << key << " = " << outside << " accepted";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_EQ(std::string(e.what()).rfind(key + ": ", 0), 0u) << e.what();
+      }
+    }
+  }
 }
 
 TEST(InnerLoopTest, LevelHoverAtTheSetPointAsksForTheWeightOnEveryRotor) {
