@@ -33,8 +33,10 @@
 
 namespace formsim {
 
-/// Gains of the inner loop. Every field is also a scenario key `dynamic.<field>` that overrides the
-/// preset chosen by `dynamic.inner_loop`. The defaults are the "report" preset.
+/// Gains of the inner loop. Every number is also a scenario key `dynamic.<field>` that overrides the
+/// preset chosen by `dynamic.inner_loop`; its unit and range are that key's row of
+/// DynamicParamTable() (sim/dynamic_params.hpp), which Validate() applies. The defaults are the
+/// "report" preset, field by field (a test checks it).
 struct InnerLoopParams {
   /// tau_v of the horizontal velocity response, s (> 0). The report's vehicle: k_v = 0.1 1/s.
   double velocity_time_constant_s = 10.0;
@@ -46,8 +48,9 @@ struct InnerLoopParams {
   double vertical_damping_per_s = 1.0;
   double max_tilt_deg = 20.0;  ///< largest commanded tilt from vertical, deg (in (0, 80])
   AttitudeGains attitude;      ///< keys dynamic.roll_pitch_gain_per_s2 etc.
-  /// The horizontal loop waits until the vehicle is this far above its start, m (>= 0).
-  double takeoff_clearance_m = 0.05;
+  /// The horizontal loop waits until the vehicle is this far above its start, m (>= 0; 0: it
+  /// acts from the start, as in the report's program).
+  double takeoff_clearance_m = 0.0;
   /// Feed the airframe's modelled drag forward (the reference program compensated drag online).
   bool drag_compensation = true;
   /// The report program's online gravity estimate (reference-implementation.md, "Inner loop"):
@@ -60,8 +63,9 @@ struct InnerLoopParams {
     double altitude_gain_per_s3 = 5e-3;   ///< k_ge, 1/s^3 (>= 0)
   } gravity_estimate;
 
+  /// Checks every gain against the range of the key that overrides it (DynamicParamTable()).
   /// @throws std::invalid_argument whose message starts with the scenario key
-  ///         ("dynamic.velocity_time_constant_s: ...").
+  ///         ("dynamic.velocity_time_constant_s: must be a finite number > 0, got 0").
   void Validate() const;
 };
 
