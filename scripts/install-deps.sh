@@ -7,6 +7,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libmujoco-dev libqhull-dev        # MuJoCo 2.2.2; its CMake config needs qhull
+  libmujoco-samples                 # mujoco-testxml (a test checks the exported scene), mujoco-simulate
   libeigen3-dev
   libosmesa6-dev                    # off-screen OpenGL for rendering
   libpng-dev                        # PNG frames and stills

@@ -58,15 +58,24 @@ std::string LookAtXyAxes(const Eigen::Vector3d& eye, const Eigen::Vector3d& targ
 struct VehicleStyle {
   std::string hull_rgba;
   std::string rotor_rgba;
-  int contype;
-  int conaffinity;
+  bool collision_geoms = false;        // free bodies: the two collision primitives
+  bool vehicle_collisions = false;     // the envelopes collide with each other
 };
+
+// The envelope: an upright cylinder about the body z axis through the centre of mass, of the
+// airframe's span (rotor tip to rotor tip) and from the hull's bottom to the discs' top, so that it
+// holds every visual geom. Returned as (radius, half height, centre z).
+Eigen::Vector3d EnvelopeOf(const Airframe& a, const Geometry& g) {
+  const double bottom_z = -g.hull_half_z_m;
+  const double top_z = g.rotor_z_m + g.rotor_half_height_m;
+  return Eigen::Vector3d(0.5 * a.span_m(), 0.5 * (top_z - bottom_z), 0.5 * (top_z + bottom_z));
+}
 
 void WriteVehicleBody(std::ostringstream& x, const Airframe& a, const Geometry& g,
                       const std::string& name, const Eigen::Vector3d& p_W, bool mocap,
                       const VehicleStyle& style, bool with_joint) {
-  const std::string col = " contype=\"" + std::to_string(style.contype) + "\" conaffinity=\"" +
-                          std::to_string(style.conaffinity) + "\"";
+  const std::string visual = " group=\"" + std::to_string(kVisualGeomGroup) +
+                             "\" contype=\"0\" conaffinity=\"0\" mass=\"0\"";
   x << "    <body name=\"" << name << "\" pos=\"" << Vec(p_W) << "\""
     << (mocap ? " mocap=\"true\"" : "") << ">\n";
   if (with_joint) x << "      <freejoint name=\"" << name << "_joint\"/>\n";
@@ -74,20 +83,36 @@ void WriteVehicleBody(std::ostringstream& x, const Airframe& a, const Geometry& 
     << Vec(a.inertia_diag_kg_m2) << "\"/>\n";
   x << "      <geom name=\"" << name << "_hull\" type=\"box\" size=\"" << Num(g.hull_half_xy_m)
     << " " << Num(g.hull_half_xy_m) << " " << Num(g.hull_half_z_m) << "\" rgba=\""
-    << style.hull_rgba << "\" mass=\"0\"" << col << "/>\n";
+    << style.hull_rgba << "\"" << visual << "/>\n";
   const auto rotors = a.rotor_positions_B_m();
   for (int k = 0; k < 4; ++k) {
     const Eigen::Vector3d& r = rotors[static_cast<size_t>(k)];
     const Eigen::Vector3d disc = r + Eigen::Vector3d(0.0, 0.0, g.rotor_z_m);
     const std::string kk = std::to_string(k + 1);
     x << "      <geom name=\"" << name << "_arm_" << kk << "\" type=\"capsule\" fromto=\"0 0 0 "
-      << Vec(r) << "\" size=\"" << Num(g.arm_radius_m) << "\" rgba=\"" << style.hull_rgba
-      << "\" mass=\"0\"" << col << "/>\n";
+      << Vec(r) << "\" size=\"" << Num(g.arm_radius_m) << "\" rgba=\"" << style.hull_rgba << "\""
+      << visual << "/>\n";
     x << "      <geom name=\"" << name << "_prop_" << kk << "\" type=\"cylinder\" pos=\""
       << Vec(disc) << "\" size=\"" << Num(a.rotor_radius_m) << " " << Num(g.rotor_half_height_m)
-      << "\" rgba=\"" << style.rotor_rgba << "\" mass=\"0\"" << col << "/>\n";
+      << "\" rgba=\"" << style.rotor_rgba << "\"" << visual << "/>\n";
     x << "      <site name=\"" << name << "_rotor_" << kk << "\" pos=\"" << Vec(disc)
       << "\" size=\"" << Num(g.arm_radius_m) << "\"/>\n";
+  }
+  if (style.collision_geoms) {
+    // Massless (the <inertial> above holds the airframe's mass and inertia), translucent, in a
+    // group that renderers hide by default.
+    const std::string collision = " group=\"" + std::to_string(kCollisionGeomGroup) +
+                                  "\" mass=\"0\" rgba=\"0.9 0.3 0.3 0.3\"";
+    // Ground contact: the hull's box (arms and discs sit above the hull's bottom).
+    x << "      <geom name=\"" << name << kGroundContactGeomSuffix << "\" type=\"box\" size=\""
+      << Num(g.hull_half_xy_m) << " " << Num(g.hull_half_xy_m) << " " << Num(g.hull_half_z_m)
+      << "\" contype=\"" << kVehicleGroundContype << "\" conaffinity=\"" << kGroundContype
+      << "\"" << collision << "/>\n";
+    const Eigen::Vector3d e = EnvelopeOf(a, g);
+    const int envelope_bits = style.vehicle_collisions ? kVehicleEnvelopeContype : 0;
+    x << "      <geom name=\"" << name << kEnvelopeGeomSuffix << "\" type=\"cylinder\" pos=\"0 0 "
+      << Num(e.z()) << "\" size=\"" << Num(e.x()) << " " << Num(e.y()) << "\" contype=\""
+      << envelope_bits << "\" conaffinity=\"" << envelope_bits << "\"" << collision << "/>\n";
   }
   x << "    </body>\n";
 }
@@ -189,7 +214,8 @@ std::string BuildSceneXml(const Airframe& airframe, const SceneOptions& o) {
     << "\" dir=\"0.3 0.4 -1\" diffuse=\"0.6 0.6 0.6\"/>\n";
   x << "    <geom name=\"" << kGroundGeomName << "\" type=\"plane\" pos=\"" << Vec(centre_W)
     << "\" size=\"" << Num(4.0 * extent) << " " << Num(4.0 * extent)
-    << " 0.5\" material=\"grid\" contype=\"1\" conaffinity=\"1\"/>\n";
+    << " 0.5\" material=\"grid\" contype=\"" << kGroundContype << "\" conaffinity=\""
+    << kGroundContype << "\"/>\n";
   // Top camera: the world's axes (looking along -z): North up, East right in the image.
   x << "    <camera name=\"" << kTopCameraName << "\" pos=\""
     << Vec(centre_W + Eigen::Vector3d(0, 0, top_height_m)) << "\" xyaxes=\"1 0 0 0 1 0\" fovy=\""
@@ -208,8 +234,8 @@ std::string BuildSceneXml(const Airframe& airframe, const SceneOptions& o) {
     VehicleStyle style;
     style.hull_rgba = Rgba(colour(i), 1.0);
     style.rotor_rgba = Rgba(0.5 * colour(i) + 0.5 * Eigen::Vector3d::Ones(), 0.8);
-    style.contype = free_bodies ? 2 : 0;
-    style.conaffinity = free_bodies ? (o.vehicle_collisions ? 3 : 1) : 0;
+    style.collision_geoms = free_bodies;
+    style.vehicle_collisions = o.vehicle_collisions;
     const Vector2d p_ne = o.initial_positions_ne_m.row(i).transpose();
     WriteVehicleBody(x, airframe, g, VehicleBodyName(i), EnuFromNe(p_ne, z0), !free_bodies, style,
                      free_bodies);
@@ -218,8 +244,6 @@ std::string BuildSceneXml(const Airframe& airframe, const SceneOptions& o) {
     VehicleStyle style;
     style.hull_rgba = Rgba(colour(i), o.ghost_alpha);
     style.rotor_rgba = Rgba(0.5 * colour(i) + 0.5 * Eigen::Vector3d::Ones(), o.ghost_alpha);
-    style.contype = 0;
-    style.conaffinity = 0;
     const Vector2d p_ne = o.initial_positions_ne_m.row(i % n).transpose();
     WriteVehicleBody(x, airframe, g, GhostBodyName(i), EnuFromNe(p_ne, z0), true, style, false);
   }

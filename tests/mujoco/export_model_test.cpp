@@ -1,6 +1,8 @@
-// `formsim export-model` writes a scene that MuJoCo itself loads from disk without a warning.
+// `formsim export-model` writes a scene that MuJoCo itself loads from disk without a warning, and
+// that MuJoCo's own mujoco-testxml accepts.
 
 #include <array>
+#include <cctype>
 #include <cstdlib>
 #include <sys/wait.h>
 
@@ -35,6 +37,57 @@ TEST(ExportModelTest, MujocoLoadsTheExportedSceneWithoutWarnings) {
   mj_deleteData(d);
   mj_deleteModel(m);
   EXPECT_FALSE(fs::exists(xml.string() + ".partial"));
+}
+
+std::string ReadAll(const fs::path& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Issue 13: the exported report scene passes MuJoCo's own mujoco-testxml (Debian's
+// libmujoco-samples): it loads the file, saves it with mj_saveLastXML to _tempfile_.xml in the
+// working folder, loads that again and prints the largest difference between the two models. It
+// exits 0 even when loading fails (it prints the error instead), so the test reads what it prints:
+// the comparison must be there, and no error or warning (MuJoCo's default warning handler also
+// writes MUJOCO_LOG.TXT into the working folder). A missing mujoco-testxml fails: the shell
+// exits 127.
+TEST(ExportModelTest, TheExportedReportScenePassesMujocoTestxml) {
+  for (const char* collisions : {"false", "true"}) {
+    const fs::path dir = fs::temp_directory_path() / "formsim_export_testxml_test";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path xml = dir / "scene.xml", out = dir / "testxml.txt";
+    const std::string export_cmd = std::string("'") + FORMSIM_BINARY + "' export-model '" +
+                                   FORMSIM_SOURCE_DIR + "/scenarios/report-triangle.yaml' --set " +
+                                   "dynamic.vehicle_collisions=" + collisions + " --out '" +
+                                   xml.string() + "' > /dev/null";
+    ASSERT_EQ(std::system(export_cmd.c_str()), 0) << export_cmd;
+    const std::string cmd = "cd '" + dir.string() + "' && mujoco-testxml scene.xml > '" +
+                            out.string() + "' 2>&1";
+    const int status = std::system(cmd.c_str());
+    const std::string printed = ReadAll(out);
+    ASSERT_TRUE(WIFEXITED(status)) << cmd;
+    ASSERT_EQ(WEXITSTATUS(status), 0)
+        << "mujoco-testxml failed or is missing (apt-get install libmujoco-samples; "
+           "scripts/install-deps.sh installs it):\n" << printed;
+    const std::string what = std::string("vehicle_collisions=") + collisions + ":\n" + printed;
+    EXPECT_NE(printed.find("Comparison of original and saved model"), std::string::npos) << what;
+    EXPECT_EQ(Lower(printed).find("error"), std::string::npos) << what;
+    EXPECT_EQ(Lower(printed).find("warning"), std::string::npos) << what;
+    EXPECT_FALSE(fs::exists(dir / "MUJOCO_LOG.TXT")) << what << ReadAll(dir / "MUJOCO_LOG.TXT");
+    // The saved model matches the original up to the digits mj_saveLastXML writes: observed
+    // 6.7e-7 (cam_mat0: a camera's xyaxes written in 6 or 7 significant digits); allow 1e-5.
+    const std::string key = "Max difference :";
+    const size_t at = printed.find(key);
+    ASSERT_NE(at, std::string::npos) << what;
+    const double max_difference = std::strtod(printed.c_str() + at + key.size(), nullptr);
+    EXPECT_LT(max_difference, 1e-5) << what;
+  }
 }
 
 // ring-3000 as one model is too large for MuJoCo 2.2: the error says so and names the team's

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "formsim/mujoco/airframe_loader.hpp"
 #include "formsim/mujoco/mj_model.hpp"
 #include "formsim/mujoco/palette.hpp"
@@ -100,6 +102,84 @@ TEST_F(SceneXmlTest, VehicleCollisionsOnlyWhenAsked) {
     }
     EXPECT_GT(ground, 0) << "vehicles always rest on the ground";
     EXPECT_EQ(between > 0, collide) << "collide = " << collide;
+  }
+}
+
+bool CanCollide(const mjModel& m, int geom) {
+  return (m.geom_contype[geom] | m.geom_conaffinity[geom]) != 0;
+}
+
+// Issue 13: visual geoms never collide, and each airframe collides through at most two primitives
+// (ground contact always, the envelope only with vehicle collisions), for every airframe.
+TEST_F(SceneXmlTest, EachAirframeCollidesThroughAtMostTwoGeomsAndVisualGeomsNever) {
+  for (const std::string& name : AirframeNames(ModelsDir())) {
+    const Airframe a = LoadAirframe(ModelsDir(), name);
+    for (bool collide : {false, true}) {
+      SceneOptions o = ThreeVehicles();
+      o.vehicle_collisions = collide;
+      const MjModelPtr m = CompileMjcf(BuildSceneXml(a, o));
+      const std::string what = name + (collide ? " with" : " without") + " vehicle collisions";
+      for (int i = 0; i < 3; ++i) {
+        const int body = mj_name2id(m.get(), mjOBJ_BODY, VehicleBodyName(i).c_str());
+        int colliding = 0, visual = 0;
+        for (int g = 0; g < m->ngeom; ++g) {
+          if (m->geom_bodyid[g] != body) continue;
+          if (m->geom_group[g] == kVisualGeomGroup) {
+            ++visual;
+            EXPECT_FALSE(CanCollide(*m, g)) << what << ": visual geom " << mj_id2name(m.get(), mjOBJ_GEOM, g);
+          } else {
+            EXPECT_EQ(m->geom_group[g], kCollisionGeomGroup) << what;
+          }
+          if (CanCollide(*m, g)) ++colliding;
+        }
+        EXPECT_EQ(visual, 9) << what << ": hull, four arms, four discs";
+        EXPECT_EQ(colliding, collide ? 2 : 1) << what << ", vehicle " << i + 1;
+        const int ground_contact = mj_name2id(
+            m.get(), mjOBJ_GEOM, (VehicleBodyName(i) + kGroundContactGeomSuffix).c_str());
+        ASSERT_GE(ground_contact, 0);
+        EXPECT_TRUE(CanCollide(*m, ground_contact)) << what << ": the ground contact always";
+        // The airframe's mass and inertia are the <inertial>'s, whatever geoms the body holds.
+        EXPECT_DOUBLE_EQ(m->body_mass[body], a.mass_kg) << what;
+        for (int axis = 0; axis < 3; ++axis) {
+          EXPECT_DOUBLE_EQ(m->body_inertia[3 * body + axis], a.inertia_diag_kg_m2[axis]) << what;
+        }
+      }
+    }
+  }
+}
+
+// The envelope (an upright cylinder on the body's z axis) holds every rotor disc (cylinders of
+// radius r and half height h at (x, y, z) in the body): sqrt(x^2 + y^2) + r <= R and
+// |z - z_c| + h <= H, and the hull's box likewise (its corners at the half-diagonal).
+TEST_F(SceneXmlTest, TheEnvelopeEnclosesEveryRotorDiscAndTheHull) {
+  for (const std::string& name : AirframeNames(ModelsDir())) {
+    const Airframe a = LoadAirframe(ModelsDir(), name);
+    SceneOptions o = ThreeVehicles();
+    o.vehicle_collisions = true;
+    const MjModelPtr m = CompileMjcf(BuildSceneXml(a, o));
+    const int e = mj_name2id(m.get(), mjOBJ_GEOM, (VehicleBodyName(0) + kEnvelopeGeomSuffix).c_str());
+    ASSERT_GE(e, 0) << name;
+    EXPECT_EQ(m->geom_type[e], mjGEOM_CYLINDER);
+    const mjtNum* ep = m->geom_pos + 3 * e;
+    EXPECT_EQ(ep[0], 0.0);
+    EXPECT_EQ(ep[1], 0.0);
+    const double R = m->geom_size[3 * e], H = m->geom_size[3 * e + 1];
+    // The envelope is as wide as the airframe, no wider: it is the span that vehicles keep apart.
+    EXPECT_DOUBLE_EQ(2.0 * R, a.span_m()) << name;
+    const double tol = 1e-12;  // rounding of the positions MuJoCo stores
+    for (int k = 0; k < 4; ++k) {
+      const std::string disc = VehicleBodyName(0) + "_prop_" + std::to_string(k + 1);
+      const int g = mj_name2id(m.get(), mjOBJ_GEOM, disc.c_str());
+      ASSERT_GE(g, 0) << disc;
+      const mjtNum* p = m->geom_pos + 3 * g;
+      const double r = m->geom_size[3 * g], h = m->geom_size[3 * g + 1];
+      EXPECT_LE(std::hypot(p[0], p[1]) + r, R + tol) << name << " " << disc;
+      EXPECT_LE(std::abs(p[2] - ep[2]) + h, H + tol) << name << " " << disc;
+    }
+    const int hull = mj_name2id(m.get(), mjOBJ_GEOM, (VehicleBodyName(0) + "_hull").c_str());
+    const mjtNum* hs = m->geom_size + 3 * hull;
+    EXPECT_LE(std::hypot(hs[0], hs[1]), R) << name;
+    EXPECT_LE(std::abs(m->geom_pos[3 * hull + 2] - ep[2]) + hs[2], H + tol) << name;
   }
 }
 

@@ -5,8 +5,20 @@
 ///
 /// The scene: a ground plane (1 m checker), lights, a top-down camera `top` that frames the
 /// formation area with North up (frames.hpp), a perspective camera `chase`, and one body per
-/// vehicle named quad_<i> (i = 1..N), built from primitives: a box hull, four capsule arms, four
-/// rotor discs (cylinders) and a site per rotor (quad_<i>_rotor_<k>, k = 1..4, at the disc centre).
+/// vehicle named quad_<i> (i = 1..N), built from primitives.
+///
+/// Geoms, kept apart as in MuJoCo's own model collection:
+///  - visual (group kVisualGeomGroup, contype = conaffinity = 0: never collide): a box hull, four
+///    capsule arms, four rotor discs (cylinders); a site per rotor (quad_<i>_rotor_<k>, k = 1..4, at
+///    the disc centre);
+///  - collision (free bodies only; group kCollisionGeomGroup, which renderers and mujoco-simulate
+///    hide by default), at most two per airframe:
+///      quad_<i>_ground_contact, a box equal to the hull: the one geom that touches the ground (the
+///        arms and discs of a level airframe sit above the hull's bottom);
+///      quad_<i>_envelope, an upright cylinder of the airframe's span (rotor tip to rotor tip), from
+///        the hull's bottom to the discs' top: it encloses every visual geom, and touches other
+///        vehicles' envelopes only with vehicle_collisions (without, its bits are 0 and it is drawn
+///        only, in its group).
 /// The body's mass and inertia are the airframe's (an explicit <inertial>; the geoms carry none).
 ///
 /// Free-body vehicles get a free joint quad_<i>_joint and four actuators quad_<i>_motor_<k>:
@@ -19,9 +31,10 @@
 /// the same time constant for small changes around an operating point (d f = 2 kt w d w), while a
 /// large step from rest rises faster here than the squared lagged speed would.
 ///
-/// Collisions (contype/conaffinity bits): the ground is (1, 1); vehicle geoms are (2, 1), which
-/// collide with the ground but not with each other, or (2, 3) with vehicle_collisions, which also
-/// collide with each other. Mocap vehicles and ghosts are (0, 0): they never collide.
+/// Collisions (contype/conaffinity bits; two geoms collide if either's contype meets the other's
+/// conaffinity): the ground is (1, 1); a ground-contact box is (2, 1): it touches the ground, never
+/// another box; an envelope is (4, 4) with vehicle_collisions: it touches other envelopes only, else
+/// (0, 0). Mocap vehicles and ghosts carry visual geoms only: they never collide.
 
 #include <Eigen/Dense>
 #include <optional>
@@ -81,6 +94,13 @@ std::string VehicleJointName(int i);          ///< "quad_<i+1>_joint"
 std::string RotorSiteName(int i, int k);      ///< "quad_<i+1>_rotor_<k+1>"
 std::string MotorActuatorName(int i, int k);  ///< "quad_<i+1>_motor_<k+1>"
 inline constexpr const char* kGroundGeomName = "ground";
+inline constexpr const char* kGroundContactGeomSuffix = "_ground_contact";  ///< quad_<i> + suffix
+inline constexpr const char* kEnvelopeGeomSuffix = "_envelope";             ///< quad_<i> + suffix
+inline constexpr int kVisualGeomGroup = 2;     ///< drawn by default (mjvOption groups 0-2)
+inline constexpr int kCollisionGeomGroup = 3;  ///< hidden by default
+inline constexpr int kGroundContype = 1;           ///< the ground's contype and conaffinity
+inline constexpr int kVehicleGroundContype = 2;    ///< ground-contact boxes (conaffinity 1)
+inline constexpr int kVehicleEnvelopeContype = 4;  ///< envelopes (also their conaffinity)
 inline constexpr const char* kTopCameraName = "top";
 inline constexpr const char* kChaseCameraName = "chase";
 
