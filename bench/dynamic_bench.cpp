@@ -4,6 +4,7 @@
 //
 //   build/bench/dynamic_bench --benchmark_min_time=2
 //   build/bench/dynamic_bench --benchmark_filter='Ring|Shard' --benchmark_min_time=1
+//   build/bench/dynamic_bench --benchmark_filter=RunShare      (issue 13; about 20 s)
 //
 // Counters: "physics_steps/s" for (a) and (b), so they compare directly; "realtime_factor" is
 // simulated seconds per wall-clock second. The overhead of the controller over bare physics is
@@ -11,12 +12,17 @@
 // of one Plant::Step of 0.01 s (five physics steps) divided by the team size.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <tuple>
 
+#include "formsim/app/run.hpp"
 #include "formsim/mujoco/dynamic_plant.hpp"
 #include "formsim/mujoco/mj_model.hpp"
 #include "formsim/sim/simulation.hpp"
@@ -94,6 +100,63 @@ BENCHMARK_CAPTURE(BM_ReportScenarioRun, report, "report")
 BENCHMARK_CAPTURE(BM_ReportScenarioRun, tuned, "tuned")
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+
+// (f) Issue 13: the whole `formsim run --plant dynamic --no-plots` of the report's scenario
+// (RunScenario, as the CLI calls it: the plant, the outer layer, timeseries.csv, summary.json and
+// scenario.resolved.yaml written to a temp folder) against a bare mj_step loop over the same
+// simulated time of its exported model (export-model's XML) with contacts disabled: the physics
+// floor. One iteration runs one block of each, in alternating order, so that a drift of the
+// machine's speed moves both alike. run_over_bare is the ratio of the summed times.
+void BM_RunShare(benchmark::State& state) {
+  const Scenario s = ReportScenario();
+  const DynamicPlantConfig config = DynamicPlantConfigFor(s, kModelsDir);
+  const MjModelPtr model = CompileMjcf(BuildSceneXml(config.airframe, SceneOptionsFor(s, config)));
+  model->opt.disableflags |= mjDSBL_CONTACT;
+  MjDataPtr d = MakeMjData(*model);
+  const long steps = std::lround(s.duration_s / model->opt.timestep);
+  const double hover_thrust_n = config.airframe.mass_kg * -model->opt.gravity[2] / 4.0;
+  auto bare_block = [&] {
+    mj_resetData(model.get(), d.get());
+    for (int u = 0; u < model->nu; ++u) d->ctrl[u] = d->act[u] = hover_thrust_n;  // hovering
+    for (long k = 0; k < steps; ++k) mj_step(model.get(), d.get());
+    benchmark::DoNotOptimize(d->qpos[2]);
+  };
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "formsim_dynamic_bench_run";
+  RunRequest request;
+  request.plant = "dynamic";
+  request.out_dir = dir.string();
+  request.force = true;
+  request.plots = false;
+  auto run_block = [&] {
+    const RunResult r = RunScenario(s, request);
+    if (r.outcome.status != RunStatus::kCompleted) state.SkipWithError(r.outcome.message.c_str());
+  };
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](const std::function<void()>& f) {
+    const Clock::time_point t0 = Clock::now();
+    f();
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  double bare_s = 0.0, run_s = 0.0;
+  bool bare_first = true;
+  for (auto _ : state) {
+    if (bare_first) {
+      bare_s += seconds(bare_block);
+      run_s += seconds(run_block);
+    } else {
+      run_s += seconds(run_block);
+      bare_s += seconds(bare_block);
+    }
+    bare_first = !bare_first;
+  }
+  std::filesystem::remove_all(dir);
+  const double n = static_cast<double>(state.iterations());
+  state.counters["bare_s"] = bare_s / n;
+  state.counters["run_s"] = run_s / n;
+  state.counters["run_over_bare"] = run_s / bare_s;
+}
+BENCHMARK(BM_RunShare)->Unit(benchmark::kMillisecond)->Iterations(4);
 
 // A team of n on a ring 2 m apart, in the air (initial_altitude_m: no ground contacts), tuned loop,
 // shards of vehicles_per_shard (0: the default) stepped on `threads` threads. Built once per

@@ -134,13 +134,16 @@ Eigen::Vector4d QuadrotorTeam::rotor_thrusts_n(int i) const {
 void QuadrotorTeam::ApplyDrag(int i, const VehicleState& s) {
   const double cd_linear = airframe_.linear_drag_coefficient_n_s2_per_m2;
   const double cd_angular = airframe_.angular_drag_coefficient_n_m_s2;
+  // The free joint's generalised forces: a world force at the body's origin, which is its centre
+  // of mass (the <inertial> sits at 0), then a moment in B. So qfrc_applied takes F_W and M_B as
+  // they are: the same forces as xfrc_applied (F_W, R_WB M_B) at the centre of mass, without the
+  // Jacobians MuJoCo would compute for every body with a non-zero xfrc_applied.
   const Eigen::Vector3d F_W = -cd_linear * s.v_W_mps.cwiseProduct(s.v_W_mps.cwiseAbs());
-  const Eigen::Vector3d M_W =
-      s.R_WB * (-cd_angular * s.w_B_radps.cwiseProduct(s.w_B_radps.cwiseAbs()));
-  mjtNum* x = data_->xfrc_applied + 6 * vehicles_[static_cast<size_t>(i)].body;
+  const Eigen::Vector3d M_B = -cd_angular * s.w_B_radps.cwiseProduct(s.w_B_radps.cwiseAbs());
+  mjtNum* q = data_->qfrc_applied + vehicles_[static_cast<size_t>(i)].qvel;
   for (int a = 0; a < 3; ++a) {
-    x[a] = F_W[a];
-    x[3 + a] = M_W[a];
+    q[a] = F_W[a];
+    q[3 + a] = M_B[a];
   }
 }
 

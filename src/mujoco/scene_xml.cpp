@@ -186,8 +186,11 @@ std::string BuildSceneXml(const Airframe& airframe, const SceneOptions& o) {
     << "\" integrator=\"Euler\"";
   // A mocap scene is only drawn: no collision detection, whose broad phase would need stack
   // room growing with the square of the bodies (3000 vehicles overflowed MuJoCo's default).
+  // Free bodies: only the predefined pairs below are tested (collision="predefined"), not every
+  // pair of bodies: MuJoCo's broad phase over all bodies would cost most of a contact-free step,
+  // for pairs that the bitmasks then reject anyway.
   if (free_bodies) {
-    x << "/>\n";
+    x << " collision=\"predefined\"/>\n";
   } else {
     x << ">\n    <flag contact=\"disable\"/>\n  </option>\n";
   }
@@ -248,6 +251,26 @@ std::string BuildSceneXml(const Airframe& airframe, const SceneOptions& o) {
     WriteVehicleBody(x, airframe, g, GhostBodyName(i), EnuFromNe(p_ne, z0), true, style, false);
   }
   x << "  </worldbody>\n";
+
+  if (free_bodies) {
+    // The pairs the contype/conaffinity bits allow, and no others: each ground-contact box with
+    // the ground, and with vehicle_collisions each pair of envelopes. The pairs take MuJoCo's
+    // default contact parameters, which are those of the geoms' defaults mixed.
+    x << "  <contact>\n";
+    for (int i = 0; i < n; ++i) {
+      x << "    <pair geom1=\"" << kGroundGeomName << "\" geom2=\"" << VehicleBodyName(i)
+        << kGroundContactGeomSuffix << "\"/>\n";
+    }
+    if (o.vehicle_collisions) {
+      for (int i = 0; i < n; ++i) {
+        for (int j = i + 1; j < n; ++j) {
+          x << "    <pair geom1=\"" << VehicleBodyName(i) << kEnvelopeGeomSuffix << "\" geom2=\""
+            << VehicleBodyName(j) << kEnvelopeGeomSuffix << "\"/>\n";
+        }
+      }
+    }
+    x << "  </contact>\n";
+  }
 
   if (free_bodies) {
     const double c = airframe.yaw_moment_per_thrust_m();

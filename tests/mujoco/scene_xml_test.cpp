@@ -119,6 +119,16 @@ TEST_F(SceneXmlTest, EachAirframeCollidesThroughAtMostTwoGeomsAndVisualGeomsNeve
       o.vehicle_collisions = collide;
       const MjModelPtr m = CompileMjcf(BuildSceneXml(a, o));
       const std::string what = name + (collide ? " with" : " without") + " vehicle collisions";
+      // MuJoCo tests the predefined pairs only: one per pair of geoms whose bits allow contact.
+      EXPECT_EQ(m->opt.collision, mjCOL_PAIR) << what;
+      EXPECT_EQ(m->npair, collide ? 3 + 3 : 3) << what << ": 3 ground pairs (+ 3 vehicle pairs)";
+      for (int p = 0; p < m->npair; ++p) {
+        const int g1 = m->pair_geom1[p], g2 = m->pair_geom2[p];
+        EXPECT_TRUE((m->geom_contype[g1] & m->geom_conaffinity[g2]) ||
+                    (m->geom_contype[g2] & m->geom_conaffinity[g1]))
+            << what << ": pair " << mj_id2name(m.get(), mjOBJ_GEOM, g1) << ", "
+            << mj_id2name(m.get(), mjOBJ_GEOM, g2) << " against the bitmasks";
+      }
       for (int i = 0; i < 3; ++i) {
         const int body = mj_name2id(m.get(), mjOBJ_BODY, VehicleBodyName(i).c_str());
         int colliding = 0, visual = 0;

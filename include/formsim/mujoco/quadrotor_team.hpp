@@ -23,9 +23,11 @@ namespace formsim {
 /// indices i of the accessors count the vehicles of this model (0 .. vehicle_count() - 1); faults
 /// name and index the large team's vehicle first_vehicle_index() + i.
 ///
-/// Step(): the quadratic drag of the airframe (airframe.hpp) is written to xfrc_applied,
-///   F_W = -CDl v_W |v_W| (per world axis),  M_W = R_WB (-CDr w_B |w_B|) (per body axis),
-/// both at the centre of mass, and then mj_step advances one timestep (Euler). The rotor thrust
+/// Step(): the quadratic drag of the airframe (airframe.hpp), a force and a moment at the centre of
+/// mass,
+///   F_W = -CDl v_W |v_W| (per world axis),  M_B = -CDr w_B |w_B| (per body axis),
+/// is written to the free joint's qfrc_applied (whose dofs take F_W and M_B as they are), and then
+/// mj_step advances one timestep (Euler). The rotor thrust
 /// commands set with SetRotorCommands() hold until changed.
 class QuadrotorTeam {
  public:
@@ -67,7 +69,7 @@ class QuadrotorTeam {
   /// Drag of every vehicle (ApplyDrag with its present state), then one mj_step.
   void Step();
   /// Writes vehicle i's quadratic drag for state @p s (which must be its present state) into
-  /// xfrc_applied; StepPhysics() then applies it. For callers that already hold the state.
+  /// qfrc_applied; StepPhysics() then applies it. For callers that already hold the state.
   void ApplyDrag(int i, const VehicleState& s);
   /// One mj_step with the drag and commands as they are.
   void StepPhysics() { mj_step(model_.get(), data_.get()); }
