@@ -4,7 +4,7 @@
 //
 //   build/bench/dynamic_bench --benchmark_min_time=2
 //   build/bench/dynamic_bench --benchmark_filter='Ring|Shard' --benchmark_min_time=1
-//   build/bench/dynamic_bench --benchmark_filter=RunShare      (issue 13; about 20 s)
+//   build/bench/dynamic_bench --benchmark_filter=RunShare      (issue 13; about 20 s of CPU)
 //
 // Counters: "physics_steps/s" for (a) and (b), so they compare directly; "realtime_factor" is
 // simulated seconds per wall-clock second. The overhead of the controller over bare physics is
@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -106,7 +107,13 @@ BENCHMARK_CAPTURE(BM_ReportScenarioRun, tuned, "tuned")
 // scenario.resolved.yaml written to a temp folder) against a bare mj_step loop over the same
 // simulated time of its exported model (export-model's XML) with contacts disabled: the physics
 // floor. One iteration runs one block of each, in alternating order, so that a drift of the
-// machine's speed moves both alike. run_over_bare is the ratio of the summed times.
+// machine's speed moves both alike. run_over_bare is the ratio of the summed CPU times
+// (run_over_bare_wall: of the wall-clock times).
+//
+// The floor flies: it starts from the report's team after 20 s in the air (FlyingTeam), rotor
+// commands held. Vehicles exactly level and at rest would make mj_step some 15% cheaper than in
+// any flight (MuJoCo's Jacobian products skip exact zeros: mju_mulMatTVec), a floor no run can
+// reach; run_over_bare_at_rest is the ratio to that floor, from a third block, for comparison.
 void BM_RunShare(benchmark::State& state) {
   const Scenario s = ReportScenario();
   const DynamicPlantConfig config = DynamicPlantConfigFor(s, kModelsDir);
@@ -114,10 +121,17 @@ void BM_RunShare(benchmark::State& state) {
   model->opt.disableflags |= mjDSBL_CONTACT;
   MjDataPtr d = MakeMjData(*model);
   const long steps = std::lround(s.duration_s / model->opt.timestep);
-  const double hover_thrust_n = config.airframe.mass_kg * -model->opt.gravity[2] / 4.0;
+  const auto flying = FlyingTeam("tuned");
+  const mjData& flying_data = flying->shard(0).data();
   auto bare_block = [&] {
+    mj_copyData(d.get(), model.get(), &flying_data);
+    for (long k = 0; k < steps; ++k) mj_step(model.get(), d.get());
+    benchmark::DoNotOptimize(d->qpos[2]);
+  };
+  const double hover_thrust_n = config.airframe.mass_kg * -model->opt.gravity[2] / 4.0;
+  auto at_rest_block = [&] {
     mj_resetData(model.get(), d.get());
-    for (int u = 0; u < model->nu; ++u) d->ctrl[u] = d->act[u] = hover_thrust_n;  // hovering
+    for (int u = 0; u < model->nu; ++u) d->ctrl[u] = d->act[u] = hover_thrust_n;
     for (long k = 0; k < steps; ++k) mj_step(model.get(), d.get());
     benchmark::DoNotOptimize(d->qpos[2]);
   };
@@ -132,29 +146,39 @@ void BM_RunShare(benchmark::State& state) {
     const RunResult r = RunScenario(s, request);
     if (r.outcome.status != RunStatus::kCompleted) state.SkipWithError(r.outcome.message.c_str());
   };
+  // Wall-clock and process CPU time of each block: on a shared machine the CPU time is what the
+  // run itself costs (both blocks run on one thread; the run starts no other).
   using Clock = std::chrono::steady_clock;
-  auto seconds = [](const std::function<void()>& f) {
-    const Clock::time_point t0 = Clock::now();
-    f();
-    return std::chrono::duration<double>(Clock::now() - t0).count();
+  struct Cost {
+    double wall_s = 0.0, cpu_s = 0.0;
   };
-  double bare_s = 0.0, run_s = 0.0;
+  auto measure = [](const std::function<void()>& f, Cost& cost) {
+    const Clock::time_point t0 = Clock::now();
+    const std::clock_t c0 = std::clock();
+    f();
+    cost.cpu_s += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    cost.wall_s += std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  Cost bare, run, at_rest;
   bool bare_first = true;
   for (auto _ : state) {
     if (bare_first) {
-      bare_s += seconds(bare_block);
-      run_s += seconds(run_block);
+      measure(bare_block, bare);
+      measure(run_block, run);
     } else {
-      run_s += seconds(run_block);
-      bare_s += seconds(bare_block);
+      measure(run_block, run);
+      measure(bare_block, bare);
     }
+    measure(at_rest_block, at_rest);
     bare_first = !bare_first;
   }
   std::filesystem::remove_all(dir);
   const double n = static_cast<double>(state.iterations());
-  state.counters["bare_s"] = bare_s / n;
-  state.counters["run_s"] = run_s / n;
-  state.counters["run_over_bare"] = run_s / bare_s;
+  state.counters["bare_cpu_s"] = bare.cpu_s / n;
+  state.counters["run_cpu_s"] = run.cpu_s / n;
+  state.counters["run_over_bare"] = run.cpu_s / bare.cpu_s;  // CPU time
+  state.counters["run_over_bare_wall"] = run.wall_s / bare.wall_s;
+  state.counters["run_over_bare_at_rest"] = run.cpu_s / at_rest.cpu_s;
 }
 BENCHMARK(BM_RunShare)->Unit(benchmark::kMillisecond)->Iterations(4);
 
