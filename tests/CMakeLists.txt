@@ -25,7 +25,7 @@ formsim_add_test(core_test
   SOURCES core/graph_test.cpp core/formation_test.cpp core/consensus_test.cpp
           core/bias_filter_test.cpp core/engagement_test.cpp core/separation_test.cpp
           core/contact_intervals_test.cpp
-          core/bias_profile_test.cpp
+          core/bias_profile_test.cpp core/team_test.cpp
   LIBS formsim_core)
 
 formsim_add_test(sim_test
@@ -57,6 +57,7 @@ formsim_add_test(mujoco_test
   SOURCES mujoco/airframe_loader_test.cpp mujoco/scene_xml_test.cpp mujoco/rotor_test.cpp
           mujoco/dynamic_plant_test.cpp mujoco/report_scenario_test.cpp mujoco/determinism_test.cpp
           mujoco/export_model_test.cpp mujoco/sharded_plant_test.cpp mujoco/worker_pool_test.cpp
+          mujoco/physics_test.cpp
   LIBS formsim_mujoco
   WHOLE_SUITES ReportScenarioTest)  # five tests of the same three 400 s runs
 add_dependencies(mujoco_test formsim)  # the export-model test runs the binary
