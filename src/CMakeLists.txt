@@ -12,6 +12,7 @@ add_library(formsim_core
   core/separation.cpp
   core/team.cpp
   core/format.cpp
+  core/generators.cpp
 )
 target_include_directories(formsim_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(formsim_core PUBLIC Eigen3::Eigen)

@@ -24,7 +24,7 @@ endfunction()
 formsim_add_test(core_test
   SOURCES core/graph_test.cpp core/formation_test.cpp core/consensus_test.cpp
           core/bias_filter_test.cpp core/engagement_test.cpp core/separation_test.cpp
-          core/bias_profile_test.cpp
+          core/bias_profile_test.cpp core/generators_test.cpp
   LIBS formsim_core)
 
 formsim_add_test(sim_test

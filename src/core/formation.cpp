@@ -2,6 +2,7 @@
 
 #include "formsim/core/format.hpp"
 
+#include <cmath>
 #include <queue>
 #include <stdexcept>
 #include <string>
@@ -68,6 +69,24 @@ Formation Formation::FromPositions(const Graph& graph, const TeamMatrix& positio
     delta.row(j) = positions_ne_m.row(e.head) - positions_ne_m.row(e.tail);
   }
   return Formation(graph, std::move(delta));
+}
+
+Formation Formation::RegularPolygon(const Graph& graph, double side_m, double rotation_deg) {
+  return FromPositions(graph, RegularPolygonPositions(graph.vehicle_count(), side_m, rotation_deg));
+}
+
+TeamMatrix RegularPolygonPositions(int n, double side_m, double rotation_deg) {
+  if (n < 1) throw std::invalid_argument("a polygon needs at least one vertex, got " + std::to_string(n));
+  if (!(side_m > 0.0)) {
+    throw std::invalid_argument("a polygon's side must be > 0 m, got " + FormatNumber(side_m));
+  }
+  TeamMatrix positions(n, 2);
+  const double radius = n >= 2 ? side_m / (2.0 * std::sin(M_PI / n)) : 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double bearing = (rotation_deg + 360.0 * i / n) * M_PI / 180.0;
+    positions.row(i) << radius * std::cos(bearing), radius * std::sin(bearing);
+  }
+  return positions;
 }
 
 }  // namespace formsim

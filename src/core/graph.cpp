@@ -90,4 +90,38 @@ double Graph::AlgebraicConnectivity() const {
   return solver.eigenvalues()(1);  // ascending order; eigenvalue 0 belongs to the all-ones vector
 }
 
+Graph Graph::Path(int n) {
+  std::vector<Edge> e;
+  for (int i = 0; i + 1 < n; ++i) e.push_back({i, i + 1});
+  return Graph(n, std::move(e));
+}
+
+Graph Graph::Cycle(int n) {
+  std::vector<Edge> e;
+  for (int i = 0; i + 1 < n; ++i) e.push_back({i, i + 1});
+  if (n >= 3) e.push_back({n - 1, 0});
+  return Graph(n, std::move(e));
+}
+
+Graph Graph::Complete(int n) {
+  std::vector<Edge> e;
+  if (n > 1) e.reserve(static_cast<size_t>(n) * static_cast<size_t>(n - 1) / 2);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) e.push_back({i, j});
+  }
+  return Graph(n, std::move(e));
+}
+
+Graph Graph::Star(int n, int center) {
+  if (center < 0 || center >= n) {
+    throw std::invalid_argument("a star's center must be a vehicle 1.." + std::to_string(n) +
+                                ", got " + std::to_string(center + 1));
+  }
+  std::vector<Edge> e;
+  for (int i = 0; i < n; ++i) {
+    if (i != center) e.push_back({center, i});
+  }
+  return Graph(n, std::move(e));
+}
+
 }  // namespace formsim

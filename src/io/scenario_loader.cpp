@@ -4,11 +4,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <random>
+#include <optional>
 #include <sstream>
 
 #include "formsim/io/dynamic_keys.hpp"
 #include "formsim/core/format.hpp"
+#include "formsim/core/formation.hpp"
+#include "formsim/core/generators.hpp"
+#include "formsim/core/graph.hpp"
 
 namespace formsim {
 namespace {
@@ -211,8 +214,8 @@ std::vector<VehicleSpec> ReadVehicleGenerator(YamlReader& r, const YAML::Node& n
                std::to_string(RunLimits::kMaxVehicles) +
                " vehicles per run (RunLimits::kMaxVehicles)");
   }
-  std::vector<VehicleSpec> out(static_cast<size_t>(count));
-  for (long i = 0; i < count; ++i) out[static_cast<size_t>(i)].id = static_cast<int>(i + 1);
+  const int team = static_cast<int>(count);
+  TeamMatrix positions, biases;  // filled by the core's generators, below
 
   if (!node["initial_positions"]) r.Fail(node, "vehicles.initial_positions", "missing");
   const YAML::Node pos = node["initial_positions"];
@@ -226,20 +229,11 @@ std::vector<VehicleSpec> ReadVehicleGenerator(YamlReader& r, const YAML::Node& n
              "the first corner must be south-west of the second");
     }
     const long seed = pos["seed"] ? r.Int(pos["seed"], "vehicles.initial_positions.seed") : 1;
-    std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
-    std::uniform_real_distribution<double> un(lo(0), hi(0)), ue(lo(1), hi(1));
-    for (VehicleSpec& v : out) {
-      const double north = un(rng);
-      v.initial_position_ne_m = Vector2d(north, ue(rng));
-    }
+    positions = RandomBoxPositions(team, lo, hi, static_cast<std::uint64_t>(seed));
   } else if (const YAML::Node g = pos["grid_spacing_m"]) {
     const double s = r.Double(g, "vehicles.initial_positions.grid_spacing_m");
     if (s <= 0.0) r.Fail(g, "vehicles.initial_positions.grid_spacing_m", "must be > 0");
-    const long columns = static_cast<long>(std::ceil(std::sqrt(static_cast<double>(count))));
-    for (long i = 0; i < count; ++i) {
-      out[static_cast<size_t>(i)].initial_position_ne_m =
-          Vector2d(s * static_cast<double>(i / columns), s * static_cast<double>(i % columns));
-    }
+    positions = GridPositions(team, s);
   } else {
     r.Fail(pos, "vehicles.initial_positions", "give random_box_ne_m or grid_spacing_m");
   }
@@ -253,17 +247,18 @@ std::vector<VehicleSpec> ReadVehicleGenerator(YamlReader& r, const YAML::Node& n
       r.Fail(u, "vehicles.biases.random_uniform_ne_mps", "expected [low, high] with low < high");
     }
     const long seed = b["seed"] ? r.Int(b["seed"], "vehicles.biases.seed") : 2;
-    std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
-    std::uniform_real_distribution<double> dist(range[0], range[1]);
-    for (VehicleSpec& v : out) {
-      const double north = dist(rng);
-      v.bias.initial_ne_mps = Vector2d(north, dist(rng));
-    }
+    biases = RandomUniformBiases(team, range[0], range[1], static_cast<std::uint64_t>(seed));
   } else if (const YAML::Node c = b["constant_ne_mps"]) {
-    const Vector2d value = r.Vec2(c, "vehicles.biases.constant_ne_mps");
-    for (VehicleSpec& v : out) v.bias.initial_ne_mps = value;
+    biases = ConstantBiases(team, r.Vec2(c, "vehicles.biases.constant_ne_mps"));
   } else {
     r.Fail(b, "vehicles.biases", "give random_uniform_ne_mps or constant_ne_mps");
+  }
+  std::vector<VehicleSpec> out(static_cast<size_t>(team));
+  for (int i = 0; i < team; ++i) {
+    VehicleSpec& v = out[static_cast<size_t>(i)];
+    v.id = i + 1;
+    v.initial_position_ne_m = positions.row(i).transpose();
+    v.bias.initial_ne_mps = biases.row(i).transpose();
   }
   return out;
 }
@@ -285,29 +280,29 @@ std::vector<std::pair<int, int>> ReadGraph(YamlReader& r, const YAML::Node& node
   if (!node["type"]) r.Fail(node, "graph.edges", "missing (give edges or type)");
   const std::string type = r.String(node["type"], "graph.type");
   if (node["center"] && type != "star") r.Fail(node["center"], "graph.center", "only a star has a center");
-  if (type == "path" || type == "cycle") {
-    for (int i = 1; i < n; ++i) edges.emplace_back(i, i + 1);
-    if (type == "cycle" && n >= 3) edges.emplace_back(n, 1);
+  std::optional<Graph> family;  // the core builds the family; ids here are 1-based
+  if (type == "path") {
+    family = Graph::Path(n);
+  } else if (type == "cycle") {
+    family = Graph::Cycle(n);
   } else if (type == "complete") {
     if (static_cast<long>(n) * (n - 1) / 2 > 1'000'000) {
       r.Fail(node["type"], "graph.type", "a complete graph of " + std::to_string(n) +
                                             " vehicles has more than the limit of 1000000 edges");
     }
-    for (int i = 1; i <= n; ++i) {
-      for (int j = i + 1; j <= n; ++j) edges.emplace_back(i, j);
-    }
+    family = Graph::Complete(n);
   } else if (type == "star") {
     const long center = node["center"] ? r.Int(node["center"], "graph.center") : 1;
     if (center < 1 || center > n) {
       r.Fail(node["center"], "graph.center", "must be a vehicle id 1.." + std::to_string(n));
     }
-    for (int i = 1; i <= n; ++i) {
-      if (i != center) edges.emplace_back(static_cast<int>(center), i);
-    }
+    family = Graph::Star(n, static_cast<int>(center) - 1);
   } else {
     r.Fail(node["type"], "graph.type", "unknown graph type '" + type +
                                            "' (path, cycle, complete, star)");
   }
+  edges.reserve(family->edges().size());
+  for (const Edge& e : family->edges()) edges.emplace_back(e.tail + 1, e.head + 1);
   return edges;
 }
 
@@ -351,12 +346,7 @@ TeamMatrix ReadFormation(YamlReader& r, const YAML::Node& node,
     if (side <= 0.0) r.Fail(node["side_m"], "formation.side_m", "must be > 0");
     const double rotation =
         node["rotation_deg"] ? r.Double(node["rotation_deg"], "formation.rotation_deg") : 0.0;
-    // Vertex i at bearing rotation + 360 i / N (clockwise from North), on the circumcircle.
-    const double radius = n >= 2 ? side / (2.0 * std::sin(M_PI / n)) : 0.0;
-    for (int i = 0; i < n; ++i) {
-      const double bearing = (rotation + 360.0 * i / n) * M_PI / 180.0;
-      positions.row(i) << radius * std::cos(bearing), radius * std::sin(bearing);
-    }
+    positions = RegularPolygonPositions(n, side, rotation);
   }
   TeamMatrix delta(static_cast<int>(edges.size()), 2);
   for (size_t j = 0; j < edges.size(); ++j) {

@@ -1,5 +1,7 @@
 #include "formsim/core/formation.hpp"
 
+#include <cmath>
+
 #include "test_util.hpp"
 
 namespace formsim {
@@ -54,6 +56,37 @@ TEST(FormationTest, FromPositionsGivesHeadMinusTail) {
   TeamMatrix expected(2, 2);
   expected << 1, 2, 3, 4;
   EXPECT_TRUE(MatricesNear(expected, f.displacements_ne_m(), 0.0));
+}
+
+// Every side of the polygon is side_m, every vertex is on the circumcircle of radius
+// side / (2 sin(pi / N)) about the origin, and vertex i is at bearing rotation + 360 i / N.
+// 1e-12 m: the residual is a few ulps of the 50 m radius (observed <= 2e-14).
+TEST(FormationTest, RegularPolygonHasEqualSidesOnItsCircumcircle) {
+  for (int n = 2; n <= 40; ++n) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    const double side = 3.0, rotation_deg = 30.0;
+    const TeamMatrix p = RegularPolygonPositions(n, side, rotation_deg);
+    ASSERT_EQ(p.rows(), n);
+    const double radius = side / (2.0 * std::sin(M_PI / n));
+    for (int i = 0; i < n; ++i) {
+      EXPECT_NEAR((p.row((i + 1) % n) - p.row(i)).norm(), side, 1e-12);
+      EXPECT_NEAR(p.row(i).norm(), radius, 1e-12);
+      const double bearing = std::atan2(p(i, 1), p(i, 0)) * 180.0 / M_PI;  // clockwise from North
+      EXPECT_NEAR(std::remainder(bearing - (rotation_deg + 360.0 * i / n), 360.0), 0.0, 1e-9);
+    }
+    EXPECT_TRUE(MatricesNear(Vector2d::Zero(), Vector2d(p.colwise().mean().transpose()), 1e-12))
+        << "the polygon is centred on the origin";
+  }
+  EXPECT_TRUE(MatricesNear(TeamMatrix::Zero(1, 2), RegularPolygonPositions(1, 2.0), 0.0));
+  EXPECT_THROW(RegularPolygonPositions(0, 2.0), std::invalid_argument);
+  EXPECT_THROW(RegularPolygonPositions(3, 0.0), std::invalid_argument);
+}
+
+TEST(FormationTest, RegularPolygonOnACycleIsConsistent) {
+  const Graph g = Graph::Cycle(5);
+  const Formation f = Formation::RegularPolygon(g, 2.0);
+  for (int j = 0; j < g.edge_count(); ++j) EXPECT_NEAR(f.displacements_ne_m().row(j).norm(), 2.0, 1e-12);
+  EXPECT_NEAR(f.displacements_ne_m().colwise().sum().norm(), 0.0, 1e-12) << "the cycle closes";
 }
 
 }  // namespace

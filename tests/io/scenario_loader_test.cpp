@@ -1,5 +1,9 @@
 #include "formsim/io/scenario_loader.hpp"
 
+#include "formsim/core/formation.hpp"
+#include "formsim/core/generators.hpp"
+#include "formsim/core/graph.hpp"
+
 #include <cmath>
 
 #include "test_util.hpp"
@@ -167,34 +171,66 @@ TEST(ScenarioLoaderTest, UnknownInnerLoopPresetIsLocatedWhenThePresetsAreKnown) 
   EXPECT_EQ(ErrorOf(text), "(no error)") << "without a list the plant checks the name";
 }
 
+// The generators' math is tested in tests/core (graph, formation, generators); here, that each
+// key reaches its generator with its value, and that the expansion is explicit lists.
 TEST(ScenarioLoaderTest, GeneratorsExpandToExplicitLists) {
   const Scenario s = LoadScenarioText(R"(
 name: ring
 vehicles:
   count: 6
   initial_positions: {grid_spacing_m: 2}
-  biases: {random_uniform_ne_mps: [-0.1, 0.1], seed: 2}
+  biases: {random_uniform_ne_mps: [-0.1, 0.1], seed: 5}
 graph: {type: cycle}
-formation: {shape: regular_polygon, side_m: 4, rotation_deg: 0}
+formation: {shape: regular_polygon, side_m: 4, rotation_deg: 15}
 )",
                                       "ring.yaml");
   ASSERT_EQ(s.vehicles.size(), 6u);
-  ASSERT_EQ(s.edges.size(), 6u);
-  EXPECT_EQ(s.edges.back(), std::make_pair(6, 1));
-  for (int j = 0; j < 6; ++j) EXPECT_NEAR(s.displacements_ne_m.row(j).norm(), 4.0, 1e-12);
-  EXPECT_TRUE(MatricesNear(Vector2d(2, 4), s.vehicles[5].initial_position_ne_m, 0.0));  // row 1, col 2
-  for (const VehicleSpec& v : s.vehicles) EXPECT_LE(v.bias.initial_ne_mps.cwiseAbs().maxCoeff(), 0.1);
-  // Seeded: the same text gives the same biases.
+  const TeamMatrix grid = GridPositions(6, 2.0);
+  const TeamMatrix biases = RandomUniformBiases(6, -0.1, 0.1, 5);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(s.vehicles[static_cast<size_t>(i)].id, i + 1);
+    EXPECT_TRUE(MatricesNear(Vector2d(grid.row(i).transpose()),
+                             s.vehicles[static_cast<size_t>(i)].initial_position_ne_m, 0.0));
+    EXPECT_TRUE(MatricesNear(Vector2d(biases.row(i).transpose()),
+                             s.vehicles[static_cast<size_t>(i)].bias.initial_ne_mps, 0.0));
+  }
+  const Graph cycle = Graph::Cycle(6);
+  ASSERT_EQ(s.edges.size(), cycle.edges().size());
+  for (size_t j = 0; j < s.edges.size(); ++j) {
+    EXPECT_EQ(s.edges[j], std::make_pair(cycle.edges()[j].tail + 1, cycle.edges()[j].head + 1));
+  }
+  EXPECT_TRUE(MatricesNear(Formation::RegularPolygon(cycle, 4.0, 15.0).displacements_ne_m(),
+                           s.displacements_ne_m, 0.0));
+  // The default seeds: 1 for positions, 2 for biases.
+  const Scenario d = LoadScenarioText(
+      "vehicles: {count: 4, initial_positions: {random_box_ne_m: [[0, 0], [9, 9]]}, "
+      "biases: {random_uniform_ne_mps: [0, 1]}}\ngraph: {type: path}\n"
+      "formation: {shape: regular_polygon, side_m: 1}\n", "d.yaml");
+  const TeamMatrix box = RandomBoxPositions(4, Vector2d(0, 0), Vector2d(9, 9), 1);
+  const TeamMatrix uniform = RandomUniformBiases(4, 0.0, 1.0, 2);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_TRUE(MatricesNear(Vector2d(box.row(i).transpose()),
+                             d.vehicles[static_cast<size_t>(i)].initial_position_ne_m, 0.0));
+    EXPECT_TRUE(MatricesNear(Vector2d(uniform.row(i).transpose()),
+                             d.vehicles[static_cast<size_t>(i)].bias.initial_ne_mps, 0.0));
+  }
+  // Seeded: the written lists read back to the same scenario.
   const Scenario again = LoadScenarioText(ScenarioToYaml(s), "again.yaml");
   EXPECT_EQ(ScenarioToYaml(s), ScenarioToYaml(again));
 }
 
-TEST(ScenarioLoaderTest, StarAndCompleteGraphs) {
+TEST(ScenarioLoaderTest, GraphTypesAndTheStarsCenterReachTheCore) {
   const std::string base = "vehicles: {count: 5, initial_positions: {grid_spacing_m: 1}, biases: {constant_ne_mps: [0, 0]}}\n"
                            "formation: {shape: regular_polygon, side_m: 2}\n";
-  EXPECT_EQ(LoadScenarioText(base + "graph: {type: star, center: 3}\n", "x").edges.size(), 4u);
-  EXPECT_EQ(LoadScenarioText(base + "graph: {type: complete}\n", "x").edges.size(), 10u);
-  EXPECT_EQ(LoadScenarioText(base + "graph: {type: path}\n", "x").edges.size(), 4u);
+  const auto edges_of = [](const Graph& g) {
+    std::vector<std::pair<int, int>> out;
+    for (const Edge& e : g.edges()) out.emplace_back(e.tail + 1, e.head + 1);
+    return out;
+  };
+  EXPECT_EQ(LoadScenarioText(base + "graph: {type: star, center: 3}\n", "x").edges, edges_of(Graph::Star(5, 2)));
+  EXPECT_EQ(LoadScenarioText(base + "graph: {type: star}\n", "x").edges, edges_of(Graph::Star(5, 0)));
+  EXPECT_EQ(LoadScenarioText(base + "graph: {type: complete}\n", "x").edges, edges_of(Graph::Complete(5)));
+  EXPECT_EQ(LoadScenarioText(base + "graph: {type: path}\n", "x").edges, edges_of(Graph::Path(5)));
 }
 
 TEST(ScenarioLoaderTest, TimeVaryingBiasesRoundTrip) {

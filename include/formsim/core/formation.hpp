@@ -24,6 +24,9 @@ class Formation {
   /// Formation whose displacements are read off target positions (N x 2): delta_j = p_head - p_tail.
   static Formation FromPositions(const Graph& graph, const TeamMatrix& positions_ne_m);
 
+  /// The formation of RegularPolygonPositions(graph.vehicle_count(), side_m, rotation_deg).
+  static Formation RegularPolygon(const Graph& graph, double side_m, double rotation_deg = 0.0);
+
   const TeamMatrix& displacements_ne_m() const { return displacements_ne_m_; }
 
   /// One solution p* of B^T p* = delta, with vehicle 1 at the origin (N x 2).
@@ -33,5 +36,11 @@ class Formation {
   TeamMatrix displacements_ne_m_;
   TeamMatrix reference_positions_ne_m_;
 };
+
+/// Vertices of a regular N-gon with sides @p side_m (m), centred on the origin: vertex i at
+/// bearing rotation_deg + 360 i / N (clockwise from North, degrees) on the circumcircle of radius
+/// side / (2 sin(pi / N)). N x 2 (North, East); a single vertex sits at the origin.
+/// @throws std::invalid_argument if n < 1 or side_m is not > 0.
+TeamMatrix RegularPolygonPositions(int n, double side_m, double rotation_deg = 0.0);
 
 }  // namespace formsim

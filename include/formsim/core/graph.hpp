@@ -23,6 +23,19 @@ class Graph {
   ///         an edge is a self-loop, or the same pair appears twice (in either orientation).
   Graph(int vehicle_count, std::vector<Edge> edges);
 
+  /// The graph families a scenario can name (graph.type). Edges are listed in the order below,
+  /// each oriented from the lower to the higher index except the closing and star edges.
+  /// @throws std::invalid_argument if n < 1 (and, for Star, if center is outside [0, n)).
+  /// Path: edges (i, i+1) for i = 0..n-2; lambda_2 = 2 - 2 cos(pi / n).
+  static Graph Path(int n);
+  /// Cycle: the path plus the closing edge (n-1, 0) when n >= 3 (with fewer vertices it would
+  /// duplicate an edge, so the cycle is the path); lambda_2 = 2 - 2 cos(2 pi / n).
+  static Graph Cycle(int n);
+  /// Complete: (i, j) for every i < j, row by row; n (n-1) / 2 edges, lambda_2 = n.
+  static Graph Complete(int n);
+  /// Star: (center, i) for every i != center, in increasing i; lambda_2 = 1 for n >= 3.
+  static Graph Star(int n, int center);
+
   int vehicle_count() const { return vehicle_count_; }
   int edge_count() const { return static_cast<int>(edges_.size()); }
   const std::vector<Edge>& edges() const { return edges_; }
