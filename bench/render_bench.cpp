@@ -26,8 +26,8 @@
 #include <thread>
 
 #include "formsim/core/formation.hpp"
-#include "formsim/mujoco/airframe_loader.hpp"
-#include "formsim/mujoco/palette.hpp"
+#include "formsim/io/airframe_loader.hpp"
+#include "formsim/io/palette_loader.hpp"
 #include "formsim/render/frame_sinks.hpp"
 #include "formsim/render/team_renderer.hpp"
 #include "formsim/render/yuv.hpp"

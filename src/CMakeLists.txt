@@ -25,11 +25,13 @@ add_library(formsim_sim
   sim/run_statistics.cpp
   sim/trajectory_recorder.cpp
   sim/comparison.cpp
+  sim/worker_pool.cpp
 )
-target_link_libraries(formsim_sim PUBLIC formsim_core)
+target_link_libraries(formsim_sim PUBLIC formsim_core Threads::Threads)
 
-add_subdirectory(io)
 add_subdirectory(flight)
+add_subdirectory(model)
+add_subdirectory(io)
 add_subdirectory(mujoco)
 add_subdirectory(render)
 add_subdirectory(app)

@@ -29,11 +29,12 @@ formsim_add_test(core_test
 
 formsim_add_test(sim_test
   SOURCES sim/simulation_test.cpp sim/report_regression_test.cpp sim/comparison_test.cpp
-          plants/lagged_plant_test.cpp
+          plants/lagged_plant_test.cpp sim/worker_pool_test.cpp
   LIBS formsim_sim)
 
 formsim_add_test(io_test
   SOURCES io/scenario_loader_test.cpp io/outputs_test.cpp io/child_process_test.cpp
+          io/airframe_loader_test.cpp
   LIBS formsim_io)
 
 formsim_add_test(cli_test
@@ -51,10 +52,10 @@ formsim_add_test(flight_test
   LIBS formsim_flight)
 
 formsim_add_test(mujoco_test
-  SOURCES mujoco/airframe_loader_test.cpp mujoco/scene_xml_test.cpp mujoco/rotor_test.cpp
+  SOURCES model/scene_xml_test.cpp mujoco/rotor_test.cpp
           mujoco/dynamic_plant_test.cpp mujoco/report_scenario_test.cpp mujoco/determinism_test.cpp
-          mujoco/export_model_test.cpp mujoco/sharded_plant_test.cpp mujoco/worker_pool_test.cpp
-  LIBS formsim_mujoco
+          mujoco/export_model_test.cpp mujoco/sharded_plant_test.cpp
+  LIBS formsim_mujoco formsim_io
   WHOLE_SUITES ReportScenarioTest)  # five tests of the same three 400 s runs
 add_dependencies(mujoco_test formsim)  # the export-model test runs the binary
 

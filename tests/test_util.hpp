@@ -10,6 +10,9 @@
 
 namespace formsim::testing {
 
+/// The source tree's models/ folder (airframes, palette).
+inline std::string ModelsDir() { return std::string(FORMSIM_SOURCE_DIR) + "/models"; }
+
 /// Passes when every entry of @p actual is within @p tolerance of @p expected; otherwise prints
 /// expected, actual and their difference.
 template <typename A, typename B>

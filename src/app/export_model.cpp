@@ -6,7 +6,7 @@
 #include "formsim/io/atomic_file.hpp"
 #include "formsim/mujoco/dynamic_plant.hpp"
 #include "formsim/mujoco/mj_model.hpp"
-#include "formsim/mujoco/scene_xml.hpp"
+#include "formsim/model/scene_xml.hpp"
 
 namespace formsim {
 

@@ -4,7 +4,7 @@
 
 #include "formsim/app/data_dir.hpp"
 #include "formsim/flight/inner_loop.hpp"
-#include "formsim/mujoco/airframe_loader.hpp"
+#include "formsim/io/airframe_loader.hpp"
 #include "formsim/mujoco/dynamic_plant.hpp"
 #include "formsim/plants/kinematic_plant.hpp"
 

@@ -9,8 +9,8 @@
 #include "formsim/app/data_dir.hpp"
 #include "formsim/app/plant_factory.hpp"
 #include "formsim/core/formation.hpp"
-#include "formsim/mujoco/airframe_loader.hpp"
-#include "formsim/mujoco/palette.hpp"
+#include "formsim/io/airframe_loader.hpp"
+#include "formsim/io/palette_loader.hpp"
 
 namespace fs = std::filesystem;
 

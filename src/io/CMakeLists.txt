@@ -7,5 +7,7 @@ add_library(formsim_io
   timeseries_recorder.cpp
   summary.cpp
   child_process.cpp
+  airframe_loader.cpp
+  palette_loader.cpp
 )
-target_link_libraries(formsim_io PUBLIC formsim_sim yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(formsim_io PUBLIC formsim_sim formsim_flight formsim_model yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,12 +1,9 @@
-# The MuJoCo quadrotor plant (--plant dynamic): airframe files, scene generation, physics.
+# The MuJoCo quadrotor plant (--plant dynamic): the compiled model, rotor physics, the plant.
 add_library(formsim_mujoco
-  airframe_loader.cpp
-  palette.cpp
-  scene_xml.cpp
   mj_model.cpp
   quadrotor_team.cpp
-  worker_pool.cpp
   dynamic_plant.cpp
 )
-target_link_libraries(formsim_mujoco PUBLIC formsim_sim formsim_flight mujoco::mujoco yaml-cpp
-  Threads::Threads)
+# formsim_io only for the scenario factories in dynamic_plant.cpp, which move to app next.
+target_link_libraries(formsim_mujoco PUBLIC formsim_sim formsim_flight formsim_model mujoco::mujoco
+  formsim_io)

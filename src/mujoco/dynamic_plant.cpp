@@ -5,9 +5,9 @@
 #include <stdexcept>
 
 #include "formsim/core/formation.hpp"
-#include "formsim/mujoco/airframe_loader.hpp"
-#include "formsim/mujoco/frames.hpp"
-#include "formsim/mujoco/palette.hpp"
+#include "formsim/io/airframe_loader.hpp"
+#include "formsim/model/frames.hpp"
+#include "formsim/io/palette_loader.hpp"
 
 namespace formsim {
 namespace {

@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "formsim/mujoco/frames.hpp"
+#include "formsim/model/frames.hpp"
 
 namespace formsim {
 namespace {

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "formsim/mujoco/frames.hpp"
+#include "formsim/model/frames.hpp"
 
 namespace formsim {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "formsim/mujoco/frames.hpp"
+#include "formsim/model/frames.hpp"
 
 namespace formsim {
 

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "formsim/mujoco/airframe_loader.hpp"
+#include "formsim/io/airframe_loader.hpp"
 #include "mujoco/mujoco_test_support.hpp"
 
 namespace formsim {

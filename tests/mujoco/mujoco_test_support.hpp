@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-namespace formsim::testing {
+#include "test_util.hpp"  // ModelsDir
 
-inline std::string ModelsDir() { return std::string(FORMSIM_SOURCE_DIR) + "/models"; }
+namespace formsim::testing {
 
 /// Fails the test if MuJoCo reports a warning through mju_user_warning while it runs (plants also
 /// turn the counters in mjData::warning into faults; this catches the rest, e.g. compiler

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "formsim/mujoco/airframe_loader.hpp"
+#include "formsim/io/airframe_loader.hpp"
 #include "formsim/mujoco/quadrotor_team.hpp"
 #include "mujoco/mujoco_test_support.hpp"
 

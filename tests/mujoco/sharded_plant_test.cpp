@@ -12,7 +12,7 @@
 #include <unistd.h>
 #include <vector>
 
-#include "formsim/mujoco/airframe_loader.hpp"
+#include "formsim/io/airframe_loader.hpp"
 #include "formsim/mujoco/dynamic_plant.hpp"
 #include "mujoco/mujoco_test_support.hpp"
 

@@ -5,7 +5,7 @@
 
 #include "formsim/mujoco/mj_model.hpp"
 #include "formsim/render/bitmap_font.hpp"
-#include "formsim/mujoco/airframe_loader.hpp"
+#include "formsim/io/airframe_loader.hpp"
 #include "formsim/render/overlays.hpp"
 #include "formsim/render/team_scene.hpp"
 

@@ -6,9 +6,9 @@
 #include <set>
 
 #include "formsim/core/formation.hpp"
-#include "formsim/mujoco/airframe_loader.hpp"
-#include "formsim/mujoco/frames.hpp"
-#include "formsim/mujoco/palette.hpp"
+#include "formsim/io/airframe_loader.hpp"
+#include "formsim/model/frames.hpp"
+#include "formsim/io/palette_loader.hpp"
 #include "formsim/render/team_renderer.hpp"
 #include "formsim/render/video_recorder.hpp"
 #include "formsim/sim/scenario.hpp"

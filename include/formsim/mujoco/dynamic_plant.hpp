@@ -15,8 +15,8 @@
 #include "formsim/flight/airframe.hpp"
 #include "formsim/flight/inner_loop.hpp"
 #include "formsim/mujoco/quadrotor_team.hpp"
-#include "formsim/mujoco/scene_xml.hpp"
-#include "formsim/mujoco/worker_pool.hpp"
+#include "formsim/model/scene_xml.hpp"
+#include "formsim/sim/worker_pool.hpp"
 #include "formsim/sim/plant.hpp"
 #include "formsim/sim/scenario.hpp"
 

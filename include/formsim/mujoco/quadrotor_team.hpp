@@ -13,7 +13,7 @@
 #include "formsim/flight/airframe.hpp"
 #include "formsim/flight/inner_loop.hpp"
 #include "formsim/mujoco/mj_model.hpp"
-#include "formsim/mujoco/scene_xml.hpp"
+#include "formsim/model/scene_xml.hpp"
 #include "formsim/sim/plant.hpp"
 
 namespace formsim {

@@ -10,7 +10,7 @@
 
 #include "formsim/flight/airframe.hpp"
 #include "formsim/mujoco/mj_model.hpp"
-#include "formsim/mujoco/scene_xml.hpp"
+#include "formsim/model/scene_xml.hpp"
 #include "formsim/sim/plant.hpp"
 
 namespace formsim {

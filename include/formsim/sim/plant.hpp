@@ -19,7 +19,7 @@ struct PlantFault {
 };
 
 /// A vehicle's full pose, for drawing: position and attitude in the MuJoCo world W, which is ENU
-/// (x East, y North, z Up; see mujoco/frames.hpp), body frame FLU.
+/// (x East, y North, z Up; see model/frames.hpp), body frame FLU.
 struct VehiclePose {
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();

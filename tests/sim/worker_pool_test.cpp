@@ -1,5 +1,5 @@
 // WorkerPool: every call runs once, on any thread count, and exceptions come back to the caller.
-#include "formsim/mujoco/worker_pool.hpp"
+#include "formsim/sim/worker_pool.hpp"
 
 #include <gtest/gtest.h>
 

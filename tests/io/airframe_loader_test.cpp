@@ -1,11 +1,11 @@
-#include "formsim/mujoco/airframe_loader.hpp"
+#include "formsim/io/airframe_loader.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <string>
 
-#include "mujoco/mujoco_test_support.hpp"
+#include "test_util.hpp"
 
 namespace formsim {
 namespace {

@@ -1,4 +1,4 @@
-#include "formsim/mujoco/scene_xml.hpp"
+#include "formsim/model/scene_xml.hpp"
 
 #include <array>
 #include <charconv>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "formsim/mujoco/frames.hpp"
+#include "formsim/model/frames.hpp"
 
 namespace formsim {
 namespace {

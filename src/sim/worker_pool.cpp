@@ -1,4 +1,4 @@
-#include "formsim/mujoco/worker_pool.hpp"
+#include "formsim/sim/worker_pool.hpp"
 
 #include <stdexcept>
 #include <string>

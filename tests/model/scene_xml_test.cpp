@@ -1,10 +1,10 @@
-#include "formsim/mujoco/scene_xml.hpp"
+#include "formsim/model/scene_xml.hpp"
 
 #include <gtest/gtest.h>
 
-#include "formsim/mujoco/airframe_loader.hpp"
+#include "formsim/io/airframe_loader.hpp"
 #include "formsim/mujoco/mj_model.hpp"
-#include "formsim/mujoco/palette.hpp"
+#include "formsim/io/palette_loader.hpp"
 #include "formsim/mujoco/quadrotor_team.hpp"
 #include "mujoco/mujoco_test_support.hpp"
 

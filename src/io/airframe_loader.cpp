@@ -1,4 +1,4 @@
-#include "formsim/mujoco/airframe_loader.hpp"
+#include "formsim/io/airframe_loader.hpp"
 
 #include <yaml-cpp/yaml.h>
 
