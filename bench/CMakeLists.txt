@@ -1,7 +1,7 @@
 # Benchmarks (not tests): run them by hand on an idle machine, e.g.
 #   build/bench/dynamic_bench --benchmark_min_time=2
 add_executable(dynamic_bench dynamic_bench.cpp)
-target_link_libraries(dynamic_bench PRIVATE formsim_mujoco benchmark::benchmark)
+target_link_libraries(dynamic_bench PRIVATE formsim_app benchmark::benchmark)
 target_compile_definitions(dynamic_bench PRIVATE FORMSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The kinematic plant's cost per vehicle-step on rings of 3 to 3000 vehicles (issue 7), e.g.

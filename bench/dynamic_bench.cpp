@@ -17,6 +17,7 @@
 #include <memory>
 #include <tuple>
 
+#include "formsim/app/plant_factory.hpp"
 #include "formsim/mujoco/dynamic_plant.hpp"
 #include "formsim/mujoco/mj_model.hpp"
 #include "formsim/sim/simulation.hpp"

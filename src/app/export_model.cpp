@@ -4,6 +4,7 @@
 
 #include "formsim/app/data_dir.hpp"
 #include "formsim/io/atomic_file.hpp"
+#include "formsim/app/plant_factory.hpp"
 #include "formsim/mujoco/dynamic_plant.hpp"
 #include "formsim/mujoco/mj_model.hpp"
 #include "formsim/model/scene_xml.hpp"

@@ -3,9 +3,10 @@
 #include <stdexcept>
 
 #include "formsim/app/data_dir.hpp"
+#include "formsim/core/formation.hpp"
 #include "formsim/flight/inner_loop.hpp"
 #include "formsim/io/airframe_loader.hpp"
-#include "formsim/mujoco/dynamic_plant.hpp"
+#include "formsim/io/palette_loader.hpp"
 #include "formsim/plants/kinematic_plant.hpp"
 
 namespace formsim {
@@ -41,6 +42,46 @@ ScenarioContext ScenarioContextFor(const std::vector<std::string>& plants) {
   context.inner_loops = InnerLoopPresetNames();
   context.plants = plants;
   return context;
+}
+
+SceneFraming FramingFor(const Scenario& scenario) {
+  const TeamMatrix p0 = scenario.initial_positions_ne_m();
+  const Vector2d lo = p0.colwise().minCoeff().transpose();
+  const Vector2d hi = p0.colwise().maxCoeff().transpose();
+  double formation_size_m = 0.0;
+  if (!scenario.edges.empty()) {
+    const Formation formation(scenario.MakeGraph(), scenario.displacements_ne_m);
+    const TeamMatrix& ref = formation.reference_positions_ne_m();
+    formation_size_m = (ref.colwise().maxCoeff() - ref.colwise().minCoeff()).maxCoeff();
+  }
+  SceneFraming f;
+  f.center_ne_m = 0.5 * (lo + hi);
+  f.half_extent_m = 0.5 * (hi - lo).maxCoeff() + formation_size_m + 2.0;
+  return f;
+}
+
+DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, const std::string& models_dir) {
+  const DynamicParams& d = scenario.dynamic;
+  DynamicPlantConfig c;
+  c.airframe = LoadAirframe(models_dir, d.airframe);
+  c.inner_loop = InnerLoopParamsFor(d);
+  c.physics_timestep_s = d.physics_timestep_s;
+  c.takeoff_altitude_m = d.takeoff_altitude_m;
+  c.vehicle_collisions = d.vehicle_collisions;
+  c.palette = LoadPalette(models_dir);
+  c.framing = FramingFor(scenario);
+  return c;
+}
+
+SceneOptions SceneOptionsFor(const Scenario& scenario, const DynamicPlantConfig& config) {
+  return SceneOptionsOf(config, scenario.initial_positions_ne_m());
+}
+
+std::unique_ptr<Plant> MakeDynamicPlant(const Scenario& scenario, const std::string& models_dir) {
+  CheckDynamicTeamSize(static_cast<int>(scenario.vehicles.size()),
+                       scenario.dynamic.vehicle_collisions);
+  return std::make_unique<DynamicPlant>(DynamicPlantConfigFor(scenario, models_dir),
+                                        scenario.initial_positions_ne_m());
 }
 
 }  // namespace formsim

@@ -4,6 +4,5 @@ add_library(formsim_mujoco
   quadrotor_team.cpp
   dynamic_plant.cpp
 )
-# formsim_io only for the scenario factories in dynamic_plant.cpp, which move to app next.
-target_link_libraries(formsim_mujoco PUBLIC formsim_sim formsim_flight formsim_model mujoco::mujoco
-  formsim_io)
+# MuJoCo and the pure layers only: files are read by io, scenarios resolved by app.
+target_link_libraries(formsim_mujoco PUBLIC formsim_sim formsim_flight formsim_model mujoco::mujoco)

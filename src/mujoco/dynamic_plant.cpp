@@ -4,13 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "formsim/core/formation.hpp"
-#include "formsim/io/airframe_loader.hpp"
 #include "formsim/model/frames.hpp"
-#include "formsim/io/palette_loader.hpp"
 
 namespace formsim {
-namespace {
 
 SceneOptions SceneOptionsOf(const DynamicPlantConfig& c, const TeamMatrix& p0_ne) {
   SceneOptions o;
@@ -23,8 +19,6 @@ SceneOptions SceneOptionsOf(const DynamicPlantConfig& c, const TeamMatrix& p0_ne
   o.framing = c.framing;
   return o;
 }
-
-}  // namespace
 
 DynamicPlant::DynamicPlant(const DynamicPlantConfig& config,
                            const TeamMatrix& initial_positions_ne_m)
@@ -219,39 +213,6 @@ InnerLoopParams InnerLoopParamsFor(const DynamicParams& d) {
   return p;
 }
 
-SceneFraming FramingFor(const Scenario& scenario) {
-  const TeamMatrix p0 = scenario.initial_positions_ne_m();
-  const Vector2d lo = p0.colwise().minCoeff().transpose();
-  const Vector2d hi = p0.colwise().maxCoeff().transpose();
-  double formation_size_m = 0.0;
-  if (!scenario.edges.empty()) {
-    const Formation formation(scenario.MakeGraph(), scenario.displacements_ne_m);
-    const TeamMatrix& ref = formation.reference_positions_ne_m();
-    formation_size_m = (ref.colwise().maxCoeff() - ref.colwise().minCoeff()).maxCoeff();
-  }
-  SceneFraming f;
-  f.center_ne_m = 0.5 * (lo + hi);
-  f.half_extent_m = 0.5 * (hi - lo).maxCoeff() + formation_size_m + 2.0;
-  return f;
-}
-
-DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, const std::string& models_dir) {
-  const DynamicParams& d = scenario.dynamic;
-  DynamicPlantConfig c;
-  c.airframe = LoadAirframe(models_dir, d.airframe);
-  c.inner_loop = InnerLoopParamsFor(d);
-  c.physics_timestep_s = d.physics_timestep_s;
-  c.takeoff_altitude_m = d.takeoff_altitude_m;
-  c.vehicle_collisions = d.vehicle_collisions;
-  c.palette = LoadPalette(models_dir);
-  c.framing = FramingFor(scenario);
-  return c;
-}
-
-SceneOptions SceneOptionsFor(const Scenario& scenario, const DynamicPlantConfig& config) {
-  return SceneOptionsOf(config, scenario.initial_positions_ne_m());
-}
-
 void CheckDynamicTeamSize(int vehicle_count, bool vehicle_collisions) {
   if (vehicle_collisions && vehicle_count > kMaxDynamicVehiclesWithCollisions) {
     throw std::invalid_argument(
@@ -261,13 +222,6 @@ void CheckDynamicTeamSize(int vehicle_count, bool vehicle_collisions) {
         "team); the team has " + std::to_string(vehicle_count) +
         "; without collisions any number flies");
   }
-}
-
-std::unique_ptr<Plant> MakeDynamicPlant(const Scenario& scenario, const std::string& models_dir) {
-  CheckDynamicTeamSize(static_cast<int>(scenario.vehicles.size()),
-                       scenario.dynamic.vehicle_collisions);
-  return std::make_unique<DynamicPlant>(DynamicPlantConfigFor(scenario, models_dir),
-                                        scenario.initial_positions_ne_m());
 }
 
 }  // namespace formsim

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <vector>
 
+#include "formsim/app/plant_factory.hpp"
 #include "formsim/mujoco/dynamic_plant.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "mujoco/mujoco_test_support.hpp"

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 
+#include "formsim/app/plant_factory.hpp"
 #include "formsim/mujoco/dynamic_plant.hpp"
 #include "formsim/plants/kinematic_plant.hpp"
 #include "formsim/sim/simulation.hpp"

@@ -1,12 +1,14 @@
 #pragma once
 /// @file
-/// Builds the plant a run asked for.
+/// Turns a scenario into the plant a run asked for: the one place where a Scenario and the model
+/// files become the plants' configs (DynamicPlantConfig); plants never see the scenario.
 
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "formsim/io/scenario_loader.hpp"
+#include "formsim/mujoco/dynamic_plant.hpp"
 #include "formsim/sim/plant.hpp"
 #include "formsim/sim/scenario.hpp"
 
@@ -27,5 +29,24 @@ ScenarioContext ScenarioContextFor(const std::vector<std::string>& plants);
 /// The lagged plant's time constant for this scenario: lagged.velocity_time_constant_s when given,
 /// else the horizontal time constant of the dynamic inner-loop preset.
 double LaggedTimeConstant(const Scenario& scenario);
+
+/// What the dynamic plant's top camera frames for a scenario: the box of the initial positions,
+/// widened by the formation's size and 2 m (the bias moves the team before engagement; a renderer
+/// that knows the trajectories can do better).
+SceneFraming FramingFor(const Scenario& scenario);
+
+/// A scenario's dynamic plant configuration: its `dynamic:` section (InnerLoopParamsFor() for the
+/// gains), the airframe and palette read from @p models_dir, and FramingFor().
+/// @throws std::invalid_argument naming the dynamic.* key for an unknown airframe or preset.
+DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, const std::string& models_dir);
+
+/// The scene options of a scenario's team (free bodies), for export or for a renderer to modify.
+SceneOptions SceneOptionsFor(const Scenario& scenario, const DynamicPlantConfig& config);
+
+/// The dynamic plant of a scenario, at its initial positions, resting on the ground.
+/// @throws std::invalid_argument naming dynamic.vehicle_collisions for a team above
+///         kMaxDynamicVehiclesWithCollisions with vehicle collisions, before any file is read.
+/// @param models_dir the folder holding airframes/ and palette.json (DataDir() + "/models").
+std::unique_ptr<Plant> MakeDynamicPlant(const Scenario& scenario, const std::string& models_dir);
 
 }  // namespace formsim

@@ -18,7 +18,7 @@
 #include "formsim/model/scene_xml.hpp"
 #include "formsim/sim/worker_pool.hpp"
 #include "formsim/sim/plant.hpp"
-#include "formsim/sim/scenario.hpp"
+#include "formsim/sim/dynamic_params.hpp"
 
 namespace formsim {
 
@@ -33,8 +33,9 @@ inline constexpr int kMaxDynamicVehiclesWithCollisions = 200;
 /// has a fixed cost of its own.
 inline constexpr int kDefaultVehiclesPerShard = 4;
 
-/// Everything a DynamicPlant is built from (a Scenario's `dynamic:` section resolved against the
-/// model files: see DynamicPlantConfigFor()).
+/// Everything a DynamicPlant is built from. The app resolves a Scenario's `dynamic:` section and
+/// the model files into it (app/plant_factory.hpp, DynamicPlantConfigFor()); the plant never sees
+/// the scenario or a file.
 struct DynamicPlantConfig {
   Airframe airframe;
   InnerLoopParams inner_loop;
@@ -44,7 +45,7 @@ struct DynamicPlantConfig {
   /// Empty: vehicles start resting on the ground and take off. Set: they start level at this
   /// altitude, at rest, with the motors at hover thrust and the take-off done (for tests).
   std::optional<double> initial_altitude_m;
-  std::vector<Eigen::Vector3d> palette;  ///< vehicle colours (palette.hpp); empty: grey
+  std::vector<Eigen::Vector3d> palette;  ///< vehicle colours (model/palette.hpp); empty: grey
   SceneFraming framing;
   /// Without vehicle_collisions, a team of more vehicles is split into shards of this many (the
   /// last one smaller), each its own MuJoCo model with its own ground plane. >= 1.
@@ -140,26 +141,12 @@ class DynamicPlant final : public Plant {
 /// @throws std::invalid_argument for an unknown preset (listing them) or a gain out of range.
 InnerLoopParams InnerLoopParamsFor(const DynamicParams& dynamic);
 
-/// What the top camera frames for a scenario: the box of the initial positions, widened by the
-/// formation's size and 2 m (the bias moves the team before engagement; a renderer that knows the
-/// trajectories can do better).
-SceneFraming FramingFor(const Scenario& scenario);
-
-/// A scenario's plant configuration, with the airframe and palette read from @p models_dir.
-/// @throws std::invalid_argument naming the dynamic.* key for an unknown airframe or preset.
-DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, const std::string& models_dir);
-
-/// The scene options of a scenario's team (free bodies), for export or for a renderer to modify.
-SceneOptions SceneOptionsFor(const Scenario& scenario, const DynamicPlantConfig& config);
+/// The scene of the team a DynamicPlant with @p config builds at @p p0_ne_m (N x 2): free bodies,
+/// the config's timestep, collisions, palette and framing. export-model writes the same scene.
+SceneOptions SceneOptionsOf(const DynamicPlantConfig& config, const TeamMatrix& p0_ne_m);
 
 /// @throws std::invalid_argument naming dynamic.vehicle_collisions if @p vehicle_collisions and
 ///         @p vehicle_count > kMaxDynamicVehiclesWithCollisions.
 void CheckDynamicTeamSize(int vehicle_count, bool vehicle_collisions);
-
-/// The dynamic plant of a scenario, at its initial positions, resting on the ground.
-/// @throws std::invalid_argument naming dynamic.vehicle_collisions for a team above
-///         kMaxDynamicVehiclesWithCollisions with vehicle collisions, before any file is read.
-/// @param models_dir the folder holding airframes/ and palette.json (DataDir() + "/models").
-std::unique_ptr<Plant> MakeDynamicPlant(const Scenario& scenario, const std::string& models_dir);
 
 }  // namespace formsim
