@@ -11,6 +11,19 @@
 
 namespace formsim {
 
+ModelFiles::ModelFiles(std::string models_dir, std::string airframe_name)
+    : models_dir_(std::move(models_dir)), airframe_name_(std::move(airframe_name)) {}
+
+const Airframe& ModelFiles::airframe() {
+  if (!airframe_) airframe_ = LoadAirframe(models_dir_, airframe_name_);
+  return *airframe_;
+}
+
+const Palette& ModelFiles::palette() {
+  if (!palette_) palette_ = LoadPalette(models_dir_);
+  return *palette_;
+}
+
 std::vector<std::string> PlantNames() { return {"kinematic", "lagged", "dynamic"}; }
 
 double LaggedTimeConstant(const Scenario& scenario) {
@@ -21,7 +34,8 @@ double LaggedTimeConstant(const Scenario& scenario) {
   return InnerLoopPresetVelocityTimeConstant(scenario.dynamic.inner_loop);
 }
 
-std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& name) {
+std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& name,
+                                 ModelFiles& models) {
   const TeamMatrix p0 = scenario.initial_positions_ne_m();
   if (name == "kinematic") return std::make_unique<KinematicPlant>(p0);
   if (name == "lagged") {
@@ -31,9 +45,14 @@ std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& na
   }
   if (name == "dynamic") {
     scenario.ValidateForPlant(name);  // the loader checks it too when told the plant, with a line
-    return MakeDynamicPlant(scenario, DataDir() + "/models");
+    return MakeDynamicPlant(scenario, models);
   }
   throw std::invalid_argument("unknown plant '" + name + "' (choose kinematic, lagged or dynamic)");
+}
+
+std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& name) {
+  ModelFiles models(DataDir() + "/models", scenario.dynamic.airframe);
+  return MakePlant(scenario, name, models);
 }
 
 ScenarioContext ScenarioContextFor(const std::vector<std::string>& plants) {
@@ -60,28 +79,38 @@ SceneFraming FramingFor(const Scenario& scenario) {
   return f;
 }
 
-DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, const std::string& models_dir) {
+DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, ModelFiles& models) {
   const DynamicParams& d = scenario.dynamic;
   DynamicPlantConfig c;
-  c.airframe = LoadAirframe(models_dir, d.airframe);
+  c.airframe = models.airframe();
   c.inner_loop = InnerLoopParamsFor(d);
   c.physics_timestep_s = d.physics_timestep_s;
   c.takeoff_altitude_m = d.takeoff_altitude_m;
   c.vehicle_collisions = d.vehicle_collisions;
-  c.palette = LoadPalette(models_dir);
+  c.palette = models.palette();
   c.framing = FramingFor(scenario);
   return c;
+}
+
+DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, const std::string& models_dir) {
+  ModelFiles models(models_dir, scenario.dynamic.airframe);
+  return DynamicPlantConfigFor(scenario, models);
 }
 
 SceneOptions SceneOptionsFor(const Scenario& scenario, const DynamicPlantConfig& config) {
   return SceneOptionsOf(config, scenario.initial_positions_ne_m());
 }
 
-std::unique_ptr<Plant> MakeDynamicPlant(const Scenario& scenario, const std::string& models_dir) {
+std::unique_ptr<Plant> MakeDynamicPlant(const Scenario& scenario, ModelFiles& models) {
   CheckDynamicTeamSize(static_cast<int>(scenario.vehicles.size()),
                        scenario.dynamic.vehicle_collisions);
-  return std::make_unique<DynamicPlant>(DynamicPlantConfigFor(scenario, models_dir),
+  return std::make_unique<DynamicPlant>(DynamicPlantConfigFor(scenario, models),
                                         scenario.initial_positions_ne_m());
+}
+
+std::unique_ptr<Plant> MakeDynamicPlant(const Scenario& scenario, const std::string& models_dir) {
+  ModelFiles models(models_dir, scenario.dynamic.airframe);
+  return MakeDynamicPlant(scenario, models);
 }
 
 }  // namespace formsim

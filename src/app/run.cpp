@@ -9,6 +9,7 @@
 #include <fstream>
 #include <system_error>
 
+#include "formsim/app/data_dir.hpp"
 #include "formsim/app/plant_factory.hpp"
 #include "formsim/app/plot.hpp"
 #include "formsim/app/video.hpp"
@@ -111,15 +112,18 @@ std::string PrepareRunFolder(const std::optional<std::string>& requested, const 
 
 RunResult RunScenario(const Scenario& scenario, const RunRequest& request,
                       const std::atomic<bool>* stop) {
+  // The scenario is resolved here, once: the plant and the video get configs, and share one
+  // reading of the model files (none for a kinematic run without video).
+  ModelFiles models(DataDir() + "/models", scenario.dynamic.airframe);
   std::unique_ptr<Plant> plant;
   try {
-    plant = MakePlant(scenario, request.plant);
+    plant = MakePlant(scenario, request.plant, models);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--plant ") + request.plant + ": " + e.what());
   }
   // The video's checks (ffmpeg on PATH, camera, paths, OSMesa) come before anything is written.
   std::unique_ptr<VideoRecorder> video;
-  if (request.video.enabled()) video = PrepareVideo(scenario, request.plant, request.video);
+  if (request.video.enabled()) video = PrepareVideo(scenario, request.plant, request.video, models);
   RunResult result;
   result.out_dir = PrepareRunFolder(request.out_dir, scenario, request.plant, request.force);
   const fs::path dir(result.out_dir);

@@ -6,11 +6,8 @@
 #include <filesystem>
 #include <system_error>
 
-#include "formsim/app/data_dir.hpp"
 #include "formsim/app/plant_factory.hpp"
 #include "formsim/core/formation.hpp"
-#include "formsim/io/airframe_loader.hpp"
-#include "formsim/io/palette_loader.hpp"
 
 namespace fs = std::filesystem;
 
@@ -100,7 +97,7 @@ void CheckVideoRequest(const Scenario& scenario, const VideoRequest& request) {
 }
 
 std::unique_ptr<VideoRecorder> PrepareVideo(const Scenario& scenario, const std::string& plant_name,
-                                            const VideoRequest& request) {
+                                            const VideoRequest& request, ModelFiles& models) {
   CheckVideoRequest(scenario, request);
   const double interval_s = VideoSpeed(scenario, request) / request.fps;
   std::vector<std::unique_ptr<FrameSink>> sinks;
@@ -108,11 +105,10 @@ std::unique_ptr<VideoRecorder> PrepareVideo(const Scenario& scenario, const std:
   if (request.frames_dir) sinks.push_back(std::make_unique<PngSequenceSink>(*request.frames_dir));
   if (request.still_path) sinks.push_back(std::make_unique<StillSink>(*request.still_path));
 
-  const std::string models_dir = DataDir() + "/models";
   TeamRendererConfig config;
   try {
-    config.airframe = LoadAirframe(models_dir, scenario.dynamic.airframe);
-    config.palette = LoadPalette(models_dir);
+    config.airframe = models.airframe();  // read once a run: a dynamic plant has read them already
+    config.palette = models.palette();
   } catch (const std::exception& e) {
     throw UsageError(std::string("video: ") + e.what());
   }
@@ -137,7 +133,7 @@ std::unique_ptr<VideoRecorder> PrepareVideo(const Scenario& scenario, const std:
   if (plant_name != "kinematic") {
     // Inertia lets a real team drift further before it engages: the lagged plant (as cheap as
     // the kinematic one, with the inner loop's time constant) shows about how far.
-    box = box.United(RecordTrack(scenario, MakePlant(scenario, "lagged"), interval_s).box);
+    box = box.United(RecordTrack(scenario, MakePlant(scenario, "lagged", models), interval_s).box);
   }
   const double size_m = 2.0 * box.half_size_ne_m.maxCoeff();
   box.half_size_ne_m.array() += std::max(1.0, 0.12 * size_m) + config.airframe.span_m();

@@ -3,10 +3,14 @@
 /// Turns a scenario into the plant a run asked for: the one place where a Scenario and the model
 /// files become the plants' configs (DynamicPlantConfig); plants never see the scenario.
 
+#include <Eigen/Dense>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "formsim/flight/airframe.hpp"
+#include "formsim/model/palette.hpp"
 #include "formsim/io/scenario_loader.hpp"
 #include "formsim/mujoco/dynamic_plant.hpp"
 #include "formsim/sim/plant.hpp"
@@ -14,12 +18,40 @@
 
 namespace formsim {
 
+/// The model files a run uses (the airframe that dynamic.airframe names, and the vehicle palette),
+/// each read the first time a part of the run asks for it and handed out from then on: the plant
+/// and the video of one run share one reading, and a run that needs neither reads nothing.
+class ModelFiles {
+ public:
+  /// @param models_dir the folder holding airframes/ and palette.json (DataDir() + "/models").
+  ModelFiles(std::string models_dir, std::string airframe_name);
+  ModelFiles(const ModelFiles&) = delete;
+  ModelFiles& operator=(const ModelFiles&) = delete;
+
+  /// <models_dir>/airframes/<airframe_name>.yaml.
+  /// @throws std::invalid_argument for an unknown name (listing the presets) or a bad file.
+  const Airframe& airframe();
+  /// <models_dir>/palette.json. @throws std::invalid_argument if missing or malformed.
+  const Palette& palette();
+
+ private:
+  std::string models_dir_;
+  std::string airframe_name_;
+  std::optional<Airframe> airframe_;
+  std::optional<Palette> palette_;
+};
+
 /// Names accepted by --plant, in the order the CLI lists them.
 std::vector<std::string> PlantNames();
 
 /// The plant called @p name ("kinematic", "lagged", "dynamic") for @p scenario, at its initial
-/// positions. @throws std::invalid_argument for an unknown name, a scenario that breaks the
+/// positions; the dynamic plant takes its airframe and palette from @p models.
+/// @throws std::invalid_argument for an unknown name, a scenario that breaks the
 /// plant's rules (Scenario::ValidateForPlant) or a plant that cannot be built.
+std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& name,
+                                 ModelFiles& models);
+
+/// The same, reading the model files from <DataDir()>/models.
 std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& name);
 
 /// What the scenario loader should check for a run on @p plants (none: `formsim validate`): the
@@ -36,8 +68,11 @@ double LaggedTimeConstant(const Scenario& scenario);
 SceneFraming FramingFor(const Scenario& scenario);
 
 /// A scenario's dynamic plant configuration: its `dynamic:` section (InnerLoopParamsFor() for the
-/// gains), the airframe and palette read from @p models_dir, and FramingFor().
+/// gains), the airframe and palette of @p models, and FramingFor().
 /// @throws std::invalid_argument naming the dynamic.* key for an unknown airframe or preset.
+DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, ModelFiles& models);
+
+/// The same, reading the model files from @p models_dir.
 DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, const std::string& models_dir);
 
 /// The scene options of a scenario's team (free bodies), for export or for a renderer to modify.
@@ -46,7 +81,9 @@ SceneOptions SceneOptionsFor(const Scenario& scenario, const DynamicPlantConfig&
 /// The dynamic plant of a scenario, at its initial positions, resting on the ground.
 /// @throws std::invalid_argument naming dynamic.vehicle_collisions for a team above
 ///         kMaxDynamicVehiclesWithCollisions with vehicle collisions, before any file is read.
-/// @param models_dir the folder holding airframes/ and palette.json (DataDir() + "/models").
+std::unique_ptr<Plant> MakeDynamicPlant(const Scenario& scenario, ModelFiles& models);
+
+/// The same, reading the model files from @p models_dir.
 std::unique_ptr<Plant> MakeDynamicPlant(const Scenario& scenario, const std::string& models_dir);
 
 }  // namespace formsim

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "formsim/app/plant_factory.hpp"
 #include "formsim/app/run.hpp"
 #include "formsim/render/video_recorder.hpp"
 
@@ -16,7 +17,8 @@ namespace formsim {
 /// with this queue against 46.9 and 54.3 s writing to ffmpeg on the simulation thread.
 inline constexpr int kVideoQueueFrames = 3;
 
-/// The recorder for @p request on a run of @p scenario on the plant called @p plant_name.
+/// The recorder for @p request on a run of @p scenario on the plant called @p plant_name, with the
+/// airframe and palette of @p models (the run's, shared with its plant).
 ///
 /// Before returning it checks what can be checked without running: the options' ranges, the
 /// camera (top, chase or one of the scene's), that ffmpeg is on PATH (for --video), that the
@@ -25,7 +27,7 @@ inline constexpr int kVideoQueueFrames = 3;
 /// `--ghost kinematic` keeps its positions at the frame times.
 /// @throws UsageError naming the option.
 std::unique_ptr<VideoRecorder> PrepareVideo(const Scenario& scenario, const std::string& plant_name,
-                                            const VideoRequest& request);
+                                            const VideoRequest& request, ModelFiles& models);
 
 /// The checks of PrepareVideo that need neither a renderer nor the run: the options' ranges, ffmpeg
 /// on PATH (for --video) and that the output paths can be written. `formsim compare` makes them
