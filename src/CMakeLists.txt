@@ -20,6 +20,7 @@ target_link_libraries(formsim_core PUBLIC Eigen3::Eigen)
 # Plants without physics engines, the scenario and the simulation loop: still pure.
 add_library(formsim_sim
   plants/kinematic_plant.cpp
+  plants/lagged_plant.cpp
   sim/scenario.cpp
   sim/simulation.cpp
   sim/run_statistics.cpp

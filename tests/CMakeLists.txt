@@ -29,7 +29,7 @@ formsim_add_test(core_test
 
 formsim_add_test(sim_test
   SOURCES sim/simulation_test.cpp sim/report_regression_test.cpp sim/comparison_test.cpp
-          plants/lagged_plant_test.cpp sim/worker_pool_test.cpp
+          plants/lagged_plant_test.cpp plants/kinematic_plant_test.cpp sim/worker_pool_test.cpp
   LIBS formsim_sim)
 
 formsim_add_test(io_test

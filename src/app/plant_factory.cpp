@@ -8,6 +8,7 @@
 #include "formsim/io/airframe_loader.hpp"
 #include "formsim/io/palette_loader.hpp"
 #include "formsim/plants/kinematic_plant.hpp"
+#include "formsim/plants/lagged_plant.hpp"
 
 namespace formsim {
 

@@ -19,45 +19,4 @@ std::optional<PlantFault> KinematicPlant::Step(const TeamMatrix& v_ref_ne_mps, d
   return std::nullopt;
 }
 
-void LaggedParams::Validate() const {
-  if (!std::isfinite(velocity_time_constant_s) || velocity_time_constant_s <= 0.0) {
-    throw std::invalid_argument("lagged.velocity_time_constant_s must be finite and > 0, got " +
-                                FormatNumber(velocity_time_constant_s));
-  }
-}
-
-LaggedPlant::LaggedPlant(const TeamMatrix& initial_positions_ne_m, LaggedParams params)
-    : params_(params),
-      p_ne_m_(initial_positions_ne_m),
-      v_ne_mps_(TeamMatrix::Zero(initial_positions_ne_m.rows(), 2)) {
-  params_.Validate();
-}
-
-std::optional<PlantFault> LaggedPlant::Step(const TeamMatrix& v_ref_ne_mps, double dt_s) {
-  const double tau = params_.velocity_time_constant_s;
-  const double a = std::exp(-dt_s / tau);
-  const TeamMatrix dv = v_ne_mps_ - v_ref_ne_mps;
-  p_ne_m_ += dt_s * v_ref_ne_mps + tau * (1.0 - a) * dv;
-  v_ne_mps_ = v_ref_ne_mps + a * dv;
-  if (!p_ne_m_.allFinite()) return PlantFault{"non-finite position", std::nullopt};
-  return std::nullopt;
-}
-
-std::vector<std::string> LaggedPlant::ExtraColumnNames() const {
-  std::vector<std::string> names;
-  for (int i = 1; i <= vehicle_count(); ++i) {
-    const std::string s = std::to_string(i);
-    names.push_back("v_north_" + s);
-    names.push_back("v_east_" + s);
-  }
-  return names;
-}
-
-void LaggedPlant::AppendExtraColumns(std::vector<double>& row) const {
-  for (int i = 0; i < vehicle_count(); ++i) {
-    row.push_back(v_ne_mps_(i, 0));
-    row.push_back(v_ne_mps_(i, 1));
-  }
-}
-
 }  // namespace formsim

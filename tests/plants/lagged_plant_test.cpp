@@ -1,6 +1,6 @@
 #include <cmath>
 
-#include "formsim/plants/kinematic_plant.hpp"
+#include "formsim/plants/lagged_plant.hpp"
 #include "test_util.hpp"
 
 namespace formsim {
@@ -31,14 +31,6 @@ TEST(LaggedPlantTest, ExtraColumnsNameEveryVehiclesVelocity) {
   std::vector<double> row;
   plant.AppendExtraColumns(row);
   EXPECT_EQ(row.size(), names.size());
-}
-
-TEST(KinematicPlantTest, VelocityEqualsTheSetPoint) {
-  KinematicPlant plant(TeamMatrix::Zero(1, 2));
-  TeamMatrix v(1, 2);
-  v << 0.1, 0.2;
-  plant.Step(v, 0.5);
-  EXPECT_TRUE(MatricesNear(TeamMatrix(v * 0.5), plant.positions_ne_m(), 1e-15));
 }
 
 TEST(LaggedPlantTest, RejectsANonPositiveTimeConstant) {

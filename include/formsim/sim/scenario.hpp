@@ -13,7 +13,7 @@
 #include "formsim/core/bias_profile.hpp"
 #include "formsim/core/position_sensor.hpp"
 #include "formsim/core/team.hpp"
-#include "formsim/plants/kinematic_plant.hpp"
+#include "formsim/plants/lagged_plant.hpp"
 #include "formsim/sim/dynamic_params.hpp"
 
 namespace formsim {

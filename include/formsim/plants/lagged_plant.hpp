@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// The kinematic model with a first-order velocity lag: `--plant lagged`.
+
+#include <string>
+#include <vector>
+
+#include "formsim/sim/plant.hpp"
+
+namespace formsim {
+
+/// Parameters of the lagged plant.
+struct LaggedParams {
+  double velocity_time_constant_s = 10.0;  ///< tau of v_dot = (v_ref - v) / tau, s (> 0)
+  void Validate() const;
+};
+
+/// The kinematic model with a first-order velocity response, v_dot = (v_ref - v) / tau, the
+/// simplest model of the inertia the report blames (section III). Integrated exactly for a
+/// set-point held over the step: v(k+1) = v_ref + (v - v_ref) a, a = exp(-dt/tau), and
+/// p(k+1) = p + dt v_ref + tau (1 - a) (v - v_ref).
+class LaggedPlant final : public Plant {
+ public:
+  LaggedPlant(const TeamMatrix& initial_positions_ne_m, LaggedParams params);
+
+  std::string name() const override { return "lagged"; }
+  int vehicle_count() const override { return static_cast<int>(p_ne_m_.rows()); }
+  const TeamMatrix& positions_ne_m() const override { return p_ne_m_; }
+  TeamMatrix velocities_ne_mps() const override { return v_ne_mps_; }
+  std::optional<PlantFault> Step(const TeamMatrix& v_ref_ne_mps, double dt_s) override;
+  std::vector<std::string> ExtraColumnNames() const override;
+  void AppendExtraColumns(std::vector<double>& row) const override;
+
+ private:
+  LaggedParams params_;
+  TeamMatrix p_ne_m_;
+  TeamMatrix v_ne_mps_;
+};
+
+}  // namespace formsim
