@@ -82,7 +82,8 @@ formsim_add_test(fuzz_regression_test
 # llvmpipe starts one thread per core: two here, which the 2-core CI machine can take.
 formsim_add_test(render_test
   SOURCES render/team_renderer_test.cpp render/video_cli_test.cpp render/bitmap_font_test.cpp
-          render/ffmpeg_encoder_test.cpp render/yuv_test.cpp
+          render/ffmpeg_encoder_test.cpp render/yuv_test.cpp render/overlays_test.cpp
+          render/team_scene_test.cpp
   LIBS formsim_render)
 add_dependencies(render_test formsim)
 

@@ -1,13 +1,10 @@
-// The CPU copy of MuJoCo's font against MuJoCo drawing the same text (real OSMesa + mjr_text), and
-// the trail simplification that keeps the 3-D overlays to few draw calls.
+// The CPU copy of MuJoCo's font against MuJoCo drawing the same text (real OSMesa + mjr_text).
 
 #include <gtest/gtest.h>
 
 #include "formsim/mujoco/mj_model.hpp"
 #include "formsim/render/bitmap_font.hpp"
-#include "formsim/io/airframe_loader.hpp"
 #include "formsim/render/overlays.hpp"
-#include "formsim/render/team_scene.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -170,72 +167,6 @@ TEST(BitmapFontLayoutTest, BlendRectMixesEveryChannelValueByTheClosedForm) {
   EXPECT_EQ(clipped.at(255, 2), Eigen::Vector3i(13, 128, 255));
   EXPECT_EQ(clipped.at(249, 2), before.at(249, 2));
   EXPECT_EQ(clipped.at(0, 0), before.at(0, 0));
-}
-
-}  // namespace
-}  // namespace formsim
-
-namespace formsim {
-namespace {
-
-double DistanceToPolyline(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& line) {
-  double best = (p - line.front()).norm();
-  for (size_t k = 1; k < line.size(); ++k) {
-    const Eigen::Vector3d ab = line[k] - line[k - 1];
-    const double u = std::clamp((p - line[k - 1]).dot(ab) / std::max(ab.squaredNorm(), 1e-30), 0.0, 1.0);
-    best = std::min(best, (line[k - 1] + u * ab - p).norm());
-  }
-  return best;
-}
-
-// A trail drawn with a tolerance: straight runs merge (each run at most 15% of the window long),
-// a corner stays, and every recorded point lies within the tolerance of what is drawn.
-TEST(TrailTest, StraightRunsMergeCornersStayAndNoPointStraysBeyondTheTolerance) {
-  Trail trail(100.0, 120);
-  std::vector<Eigen::Vector3d> recorded;
-  for (int k = 0; k <= 3000; ++k) {  // 100 s at 30 frames a second
-    const double t = k / 30.0;
-    // East at 0.05 m/s for 50 s, then North, with a slow wobble in the second half.
-    const Eigen::Vector3d p = t <= 50.0 ? Eigen::Vector3d(0.05 * t, 0.0, 4.0)
-                                        : Eigen::Vector3d(2.5 + 0.01 * std::sin(t), 0.05 * (t - 50.0), 4.0);
-    trail.Add(t, p);
-    recorded.push_back(p);
-  }
-  const double tol = 0.002;
-  const std::vector<Eigen::Vector3d> all = trail.DrawnPoints(0.0);
-  const std::vector<Eigen::Vector3d> drawn = trail.DrawnPoints(tol);
-  ASSERT_EQ(all.size(), trail.size());
-  EXPECT_LT(drawn.size(), all.size() / 2) << "straight runs should merge";
-  EXPECT_GE(drawn.size(), 1u + 100u / 15u) << "no line may span more than 15 s";
-  EXPECT_EQ(drawn.front(), all.front());
-  EXPECT_EQ(drawn.back(), all.back());
-  // The corner at (2.5, 0) is a drawn point.
-  double corner = 1e9;
-  for (const Eigen::Vector3d& p : drawn) corner = std::min(corner, (p - Eigen::Vector3d(2.5, 0, 4)).norm());
-  EXPECT_LT(corner, 0.05);
-  for (const Eigen::Vector3d& p : all) EXPECT_LE(DistanceToPolyline(p, drawn), tol + 1e-12);
-}
-
-}  // namespace
-}  // namespace formsim
-
-namespace formsim {
-namespace {
-
-// The renderer's mocap scene has no contacts to allocate room for: a team of thousands builds
-// (it overflowed MuJoCo's stack at 3000 before collision detection was switched off there).
-TEST(TeamSceneTest, ThousandsOfMocapVehiclesBuild) {
-  SceneOptions o;
-  const int n = 3000;
-  o.initial_positions_ne_m.resize(n, 2);
-  for (int i = 0; i < n; ++i) o.initial_positions_ne_m.row(i) << 2.0 * (i / 55), 2.0 * (i % 55);
-  o.framing.center_ne_m = Vector2d(55.0, 55.0);
-  o.framing.half_extent_m = 60.0;
-  TeamScene scene(LoadAirframe(std::string(FORMSIM_SOURCE_DIR) + "/models", "report-quad"), o);
-  EXPECT_EQ(scene.vehicle_count(), n);
-  EXPECT_EQ(scene.model().nconmax, 20);
-  scene.SetPoses(LevelPoses(o.initial_positions_ne_m, 4.0), {});
-  EXPECT_NEAR(scene.data().xpos[3 * scene.model().nbody - 1], 4.0, 0.5);  // the last body, aloft
 }
 
 }  // namespace
