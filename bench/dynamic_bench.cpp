@@ -24,6 +24,7 @@
 #include <tuple>
 
 #include "formsim/app/run.hpp"
+#include "formsim/app/plant_factory.hpp"
 #include "formsim/mujoco/dynamic_plant.hpp"
 #include "formsim/mujoco/mj_model.hpp"
 #include "formsim/sim/simulation.hpp"

@@ -13,6 +13,7 @@ add_library(formsim_core
   core/contact_intervals.cpp
   core/team.cpp
   core/format.cpp
+  core/generators.cpp
 )
 target_include_directories(formsim_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(formsim_core PUBLIC Eigen3::Eigen)
@@ -20,6 +21,7 @@ target_link_libraries(formsim_core PUBLIC Eigen3::Eigen)
 # Plants without physics engines, the scenario and the simulation loop: still pure.
 add_library(formsim_sim
   plants/kinematic_plant.cpp
+  plants/lagged_plant.cpp
   sim/scenario.cpp
   sim/dynamic_params.cpp
   sim/simulation.cpp
@@ -27,11 +29,13 @@ add_library(formsim_sim
   sim/trajectory_recorder.cpp
   sim/comparison.cpp
   sim/inertia_budget.cpp
+  sim/worker_pool.cpp
 )
-target_link_libraries(formsim_sim PUBLIC formsim_core)
+target_link_libraries(formsim_sim PUBLIC formsim_core Threads::Threads)
 
-add_subdirectory(io)
 add_subdirectory(flight)
+add_subdirectory(model)
+add_subdirectory(io)
 add_subdirectory(mujoco)
 add_subdirectory(render)
 add_subdirectory(app)

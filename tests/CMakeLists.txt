@@ -25,18 +25,18 @@ formsim_add_test(core_test
   SOURCES core/graph_test.cpp core/formation_test.cpp core/consensus_test.cpp
           core/bias_filter_test.cpp core/engagement_test.cpp core/separation_test.cpp
           core/contact_intervals_test.cpp
-          core/bias_profile_test.cpp core/team_test.cpp
+          core/bias_profile_test.cpp core/team_test.cpp core/generators_test.cpp
   LIBS formsim_core)
 
 formsim_add_test(sim_test
   SOURCES sim/simulation_test.cpp sim/report_regression_test.cpp sim/comparison_test.cpp
           sim/param_table_test.cpp
-          plants/lagged_plant_test.cpp
+          plants/lagged_plant_test.cpp plants/kinematic_plant_test.cpp sim/worker_pool_test.cpp
   LIBS formsim_sim)
 
 formsim_add_test(io_test
   SOURCES io/scenario_loader_test.cpp io/dynamic_keys_test.cpp io/outputs_test.cpp
-          io/child_process_test.cpp
+          io/child_process_test.cpp io/airframe_loader_test.cpp
   LIBS formsim_io)
 
 formsim_add_test(cli_test
@@ -54,11 +54,11 @@ formsim_add_test(flight_test
   LIBS formsim_flight)
 
 formsim_add_test(mujoco_test
-  SOURCES mujoco/airframe_loader_test.cpp mujoco/scene_xml_test.cpp mujoco/rotor_test.cpp
+  SOURCES model/scene_xml_test.cpp mujoco/rotor_test.cpp
           mujoco/dynamic_plant_test.cpp mujoco/report_scenario_test.cpp mujoco/determinism_test.cpp
-          mujoco/export_model_test.cpp mujoco/sharded_plant_test.cpp mujoco/worker_pool_test.cpp
+          mujoco/export_model_test.cpp mujoco/sharded_plant_test.cpp
           mujoco/physics_test.cpp
-  LIBS formsim_mujoco
+  LIBS formsim_mujoco formsim_io formsim_app  # app: the scenario-level runs build their plant there
   WHOLE_SUITES ReportScenarioTest)  # five tests of the same three 400 s runs
 add_dependencies(mujoco_test formsim)  # the export-model test runs the binary
 
@@ -85,7 +85,8 @@ formsim_add_test(fuzz_regression_test
 # llvmpipe starts one thread per core: two here, which the 2-core CI machine can take.
 formsim_add_test(render_test
   SOURCES render/team_renderer_test.cpp render/video_cli_test.cpp render/bitmap_font_test.cpp
-          render/ffmpeg_encoder_test.cpp render/yuv_test.cpp
+          render/ffmpeg_encoder_test.cpp render/yuv_test.cpp render/overlays_test.cpp
+          render/team_scene_test.cpp
   LIBS formsim_render)
 add_dependencies(render_test formsim)
 

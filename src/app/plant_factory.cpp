@@ -3,12 +3,27 @@
 #include <stdexcept>
 
 #include "formsim/app/data_dir.hpp"
+#include "formsim/core/formation.hpp"
 #include "formsim/flight/inner_loop.hpp"
-#include "formsim/mujoco/airframe_loader.hpp"
-#include "formsim/mujoco/dynamic_plant.hpp"
+#include "formsim/io/airframe_loader.hpp"
+#include "formsim/io/palette_loader.hpp"
 #include "formsim/plants/kinematic_plant.hpp"
+#include "formsim/plants/lagged_plant.hpp"
 
 namespace formsim {
+
+ModelFiles::ModelFiles(std::string models_dir, std::string airframe_name)
+    : models_dir_(std::move(models_dir)), airframe_name_(std::move(airframe_name)) {}
+
+const Airframe& ModelFiles::airframe() {
+  if (!airframe_) airframe_ = LoadAirframe(models_dir_, airframe_name_);
+  return *airframe_;
+}
+
+const Palette& ModelFiles::palette() {
+  if (!palette_) palette_ = LoadPalette(models_dir_);
+  return *palette_;
+}
 
 std::vector<std::string> PlantNames() { return {"kinematic", "lagged", "dynamic"}; }
 
@@ -20,11 +35,8 @@ double LaggedTimeConstant(const Scenario& scenario) {
   return InnerLoopPresetVelocityTimeConstant(scenario.dynamic.inner_loop);
 }
 
-double AirframeSpan(const Scenario& scenario) {
-  return LoadAirframe(DataDir() + "/models", scenario.dynamic.airframe).span_m();
-}
-
-std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& name) {
+std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& name,
+                                 ModelFiles& models) {
   const TeamMatrix p0 = scenario.initial_positions_ne_m();
   if (name == "kinematic") return std::make_unique<KinematicPlant>(p0);
   if (name == "lagged") {
@@ -34,9 +46,14 @@ std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& na
   }
   if (name == "dynamic") {
     scenario.ValidateForPlant(name);  // the loader checks it too when told the plant, with a line
-    return MakeDynamicPlant(scenario, DataDir() + "/models");
+    return MakeDynamicPlant(scenario, models);
   }
   throw std::invalid_argument("unknown plant '" + name + "' (choose kinematic, lagged or dynamic)");
+}
+
+std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& name) {
+  ModelFiles models(DataDir() + "/models", scenario.dynamic.airframe);
+  return MakePlant(scenario, name, models);
 }
 
 ScenarioContext ScenarioContextFor(const std::vector<std::string>& plants) {
@@ -45,6 +62,60 @@ ScenarioContext ScenarioContextFor(const std::vector<std::string>& plants) {
   context.inner_loops = InnerLoopPresetNames();
   context.plants = plants;
   return context;
+}
+
+SceneFraming FramingFor(const Scenario& scenario) {
+  const TeamMatrix p0 = scenario.initial_positions_ne_m();
+  const Vector2d lo = p0.colwise().minCoeff().transpose();
+  const Vector2d hi = p0.colwise().maxCoeff().transpose();
+  double formation_size_m = 0.0;
+  if (!scenario.edges.empty()) {
+    const Formation formation(scenario.MakeGraph(), scenario.displacements_ne_m);
+    const TeamMatrix& ref = formation.reference_positions_ne_m();
+    formation_size_m = (ref.colwise().maxCoeff() - ref.colwise().minCoeff()).maxCoeff();
+  }
+  SceneFraming f;
+  f.center_ne_m = 0.5 * (lo + hi);
+  f.half_extent_m = 0.5 * (hi - lo).maxCoeff() + formation_size_m + 2.0;
+  return f;
+}
+
+DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, ModelFiles& models) {
+  const DynamicParams& d = scenario.dynamic;
+  DynamicPlantConfig c;
+  c.airframe = models.airframe();
+  c.inner_loop = InnerLoopParamsFor(d);
+  c.physics_timestep_s = d.physics_timestep_s;
+  c.takeoff_altitude_m = d.takeoff_altitude_m;
+  c.vehicle_collisions = d.vehicle_collisions;
+  if (d.start_airborne) c.initial_altitude_m = d.takeoff_altitude_m;
+  c.ideal_motors = d.ideal_motors;
+  c.ideal_attitude = d.ideal_attitude;
+  c.aerodynamic_drag = d.aerodynamic_drag;
+  c.palette = models.palette();
+  c.framing = FramingFor(scenario);
+  return c;
+}
+
+DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, const std::string& models_dir) {
+  ModelFiles models(models_dir, scenario.dynamic.airframe);
+  return DynamicPlantConfigFor(scenario, models);
+}
+
+SceneOptions SceneOptionsFor(const Scenario& scenario, const DynamicPlantConfig& config) {
+  return SceneOptionsOf(config, scenario.initial_positions_ne_m());
+}
+
+std::unique_ptr<Plant> MakeDynamicPlant(const Scenario& scenario, ModelFiles& models) {
+  CheckDynamicTeamSize(static_cast<int>(scenario.vehicles.size()),
+                       scenario.dynamic.vehicle_collisions);
+  return std::make_unique<DynamicPlant>(DynamicPlantConfigFor(scenario, models),
+                                        scenario.initial_positions_ne_m());
+}
+
+std::unique_ptr<Plant> MakeDynamicPlant(const Scenario& scenario, const std::string& models_dir) {
+  ModelFiles models(models_dir, scenario.dynamic.airframe);
+  return MakeDynamicPlant(scenario, models);
 }
 
 }  // namespace formsim

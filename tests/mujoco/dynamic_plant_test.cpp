@@ -10,8 +10,9 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "formsim/mujoco/airframe_loader.hpp"
-#include "formsim/plants/kinematic_plant.hpp"
+#include "formsim/io/airframe_loader.hpp"
+#include "formsim/app/plant_factory.hpp"
+#include "formsim/plants/lagged_plant.hpp"
 #include "formsim/sim/inertia_budget.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "mujoco/mujoco_test_support.hpp"

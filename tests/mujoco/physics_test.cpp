@@ -5,7 +5,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "formsim/mujoco/airframe_loader.hpp"
+#include "formsim/io/airframe_loader.hpp"
 #include "formsim/mujoco/dynamic_plant.hpp"
 #include "formsim/mujoco/quadrotor_team.hpp"
 #include "mujoco/mujoco_test_support.hpp"
