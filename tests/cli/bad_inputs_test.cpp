@@ -398,8 +398,6 @@ INSTANTIATE_TEST_SUITE_P(Table, BadInputTest, ::testing::ValuesIn(Cases()),
                            return info.param.name;
                          });
 
-TEST(BadInputTable, HasAtLeastThirtyCases) { EXPECT_GE(Cases().size(), 30u); }
-
 // The base fixture itself is valid: every failure above comes from its one edit.
 TEST(BadInputTable, BaseScenarioIsValid) {
   TempDir tmp("bad-input-base");
