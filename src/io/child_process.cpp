@@ -159,6 +159,29 @@ ChildExit ChildProcess::Wait() {
   return exit;
 }
 
+std::optional<ChildExit> ChildProcess::TryWait() {
+  if (pid_ <= 0) throw std::logic_error("ChildProcess::TryWait: no child to wait for");
+  int status = 0;
+  pid_t r = -1;
+  while ((r = ::waitpid(pid_, &status, WNOHANG)) < 0 && errno == EINTR) {
+  }
+  if (r < 0) {
+    const int e = errno;
+    pid_ = -1;
+    throw std::system_error(e, std::generic_category(), "waitpid");
+  }
+  if (r == 0) return std::nullopt;
+  pid_ = -1;
+  ChildExit exit;
+  if (WIFEXITED(status)) exit.exit_status = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) exit.term_signal = WTERMSIG(status);
+  return exit;
+}
+
+void ChildProcess::Signal(int signal_number) const {
+  if (pid_ > 0) ::kill(pid_, signal_number);
+}
+
 void ChildProcess::Terminate(int signal_number) {
   if (pid_ <= 0) return;
   ::kill(pid_, signal_number);

@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -118,6 +120,39 @@ TEST(ChildProcessTest, TerminateEndsAndReapsTheChild) {
   EXPECT_FALSE(child.running());
   EXPECT_FALSE(IsAlive(pid)) << "terminated child " << pid << " still exists (not reaped?)";
   child.Terminate();  // no child: nothing happens
+}
+
+// cat blocks on a pipe we hold open, so it is certainly running when TryWait first looks; once
+// the pipe closes, it ends and TryWait reaps it (within a bounded wait).
+TEST(ChildProcessTest, TryWaitReturnsNothingWhileTheChildRunsThenItsExit) {
+  Pipe in = MakePipe();
+  SpawnOptions options;
+  options.Dup2(in.read_end.get(), STDIN_FILENO).Open(STDOUT_FILENO, "/dev/null", O_WRONLY);
+  ChildProcess cat("/bin/cat", {"cat"}, options);
+  in.read_end.Reset();
+  EXPECT_FALSE(cat.TryWait().has_value());
+  EXPECT_TRUE(cat.running());
+  in.write_end.Reset();
+  std::optional<ChildExit> exit;
+  for (int k = 0; k < 2000 && !exit; ++k) {  // at most 10 s
+    exit = cat.TryWait();
+    if (!exit) ::usleep(5000);
+  }
+  ASSERT_TRUE(exit.has_value()) << "cat did not end within 10 s of its input closing";
+  EXPECT_TRUE(exit->succeeded());
+  EXPECT_FALSE(cat.running());
+  EXPECT_THROW(cat.TryWait(), std::logic_error);
+}
+
+TEST(ChildProcessTest, SignalSendsWithoutWaiting) {
+  SpawnOptions options;
+  options.default_signals = true;
+  ChildProcess child("/bin/sh", {"sh", "-c", "exec sleep 30"}, options);
+  child.Signal(SIGINT);
+  EXPECT_TRUE(child.running()) << "Signal must not reap";
+  const ChildExit exit = child.Wait();
+  EXPECT_EQ(exit.term_signal, SIGINT);
+  child.Signal(SIGINT);  // no child: nothing happens
 }
 
 TEST(ChildProcessTest, DestructorEndsAndReapsAChildNotWaitedFor) {

@@ -101,6 +101,14 @@ class ChildProcess {
   /// @throws std::logic_error if there is no child; std::system_error if waitpid fails (the
   ///         child is then given up: pid() is -1).
   ChildExit Wait();
+  /// Reaps the child if it has ended, without blocking: its exit then, else nothing (still
+  /// running). Lets a caller wait with a deadline.
+  /// @throws std::logic_error if there is no child; std::system_error if waitpid fails (the
+  ///         child is then given up: pid() is -1).
+  std::optional<ChildExit> TryWait();
+  /// Sends @p signal_number to the child without waiting (Ctrl-C from a test, say). No-op
+  /// without a child.
+  void Signal(int signal_number) const;
   /// Sends @p signal_number to the child and waits for it. No-op without a child. Never throws;
   /// a child that cannot be waited for is given up.
   void Terminate(int signal_number = SIGTERM);
