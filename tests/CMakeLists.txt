@@ -54,7 +54,7 @@ formsim_add_test(mujoco_test
   SOURCES mujoco/airframe_loader_test.cpp mujoco/scene_xml_test.cpp mujoco/rotor_test.cpp
           mujoco/dynamic_plant_test.cpp mujoco/report_scenario_test.cpp mujoco/determinism_test.cpp
           mujoco/export_model_test.cpp mujoco/sharded_plant_test.cpp mujoco/worker_pool_test.cpp
-  LIBS formsim_mujoco
+  LIBS formsim_mujoco formsim_io  # io: ChildProcess, for the export-model test's run of the binary
   WHOLE_SUITES ReportScenarioTest)  # five tests of the same three 400 s runs
 add_dependencies(mujoco_test formsim)  # the export-model test runs the binary
 

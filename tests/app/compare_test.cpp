@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include "cli/subprocess.hpp"
 #include "formsim/io/scenario_loader.hpp"
+#include "formsim/render/ffmpeg_encoder.hpp"
 
 namespace fs = std::filesystem;
 
@@ -99,13 +101,15 @@ TEST(CompareTest, TheVideoShowsTheDynamicRunWithKinematicGhosts) {
   ASSERT_EQ(r.runs.size(), 2u);
   EXPECT_FALSE(r.warning.has_value()) << *r.warning;
   ASSERT_TRUE(fs::exists(video));
-  const std::string probe = "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-                            "stream=nb_read_frames -of csv=p=0 '" + video.string() + "' > '" +
-                            video.string() + ".frames'";
-  ASSERT_EQ(std::system(probe.c_str()), 0);
-  std::ifstream in(video.string() + ".frames");
-  int frames = 0;
-  in >> frames;
+  const std::optional<std::string> ffprobe = FindExecutable("ffprobe");
+  ASSERT_TRUE(ffprobe.has_value()) << "ffprobe is needed (scripts/install-deps.sh)";
+  reliability::Subprocess probe({*ffprobe, "-v", "error", "-select_streams", "v:0", "-count_frames",
+                                 "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0",
+                                 video.string()},
+                                video.parent_path().string());
+  const reliability::ProcessResult pr = probe.Wait();
+  ASSERT_EQ(pr.exit_status, 0) << pr.err;
+  const int frames = std::stoi(pr.out);
   EXPECT_EQ(frames, 21);  // 10 s at 5 simulated s per video s, 10 fps, both ends included
 }
 

@@ -3,6 +3,8 @@
 
 #include "formsim/app/plot.hpp"
 
+#include "cli/subprocess.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -469,10 +471,10 @@ TEST_F(PlotRunTest, PlotsRealShortRunsOfTheBinaryAndComparesThem) {
   std::vector<std::pair<std::string, std::string>> runs;
   for (const char* plant : {"kinematic", "lagged"}) {
     const fs::path dir = temp_.path() / plant;
-    const std::string command = std::string("'") + FORMSIM_BINARY + "' run --plant " + plant +
-                                " --out '" + dir.string() +
-                                "' --set duration_s=60 --no-plots > /dev/null 2>&1";
-    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+    const reliability::ProcessResult r = reliability::RunFormsim(
+        {"run", "--plant", plant, "--out", dir.string(), "--set", "duration_s=60", "--no-plots"},
+        temp_.path().string());
+    ASSERT_EQ(r.exit_status, 0) << plant << ": " << r.err;
     PlotRun(dir.string());
     ExpectFigures(dir, kRunFigures, {"scenario.resolved.yaml", "summary.json", "timeseries.csv"});
     runs.emplace_back(plant, dir.string());

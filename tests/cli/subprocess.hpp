@@ -1,25 +1,25 @@
 #pragma once
 /// @file
-/// Runs the real `formsim` binary from a test: no shell, stdout and stderr captured in files
-/// (so that a chatty child can never block on a full pipe), exit status or signal reported.
+/// Runs the real `formsim` binary (or another program) from a test through the project's
+/// ChildProcess: no shell, stdout and stderr captured in files (so that a chatty child can never
+/// block on a full pipe), exit status or signal reported.
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "formsim/io/child_process.hpp"
 
 namespace formsim::reliability {
 
@@ -69,56 +69,41 @@ struct ProcessResult {
 };
 
 /// One child process running FORMSIM_BINARY (or another program) with the given arguments,
-/// stdout/stderr going to files in @p capture_dir, stdin from /dev/null.
+/// stdout/stderr going to files in @p capture_dir, stdin from /dev/null: the project's
+/// ChildProcess with three file actions.
 class Subprocess {
  public:
   Subprocess(const std::vector<std::string>& argv, const std::string& capture_dir)
       : out_path_(capture_dir + "/stdout.txt"), err_path_(capture_dir + "/stderr.txt") {
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 1, out_path_.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, 2, err_path_.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    const int e = ::posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (e != 0) throw std::runtime_error("posix_spawn " + argv[0] + " failed");
+    SpawnOptions options;
+    options.Open(STDIN_FILENO, "/dev/null", O_RDONLY)
+        .Open(STDOUT_FILENO, out_path_, O_WRONLY | O_CREAT | O_TRUNC)
+        .Open(STDERR_FILENO, err_path_, O_WRONLY | O_CREAT | O_TRUNC);
+    child_ = ChildProcess(argv.at(0), argv, options);
   }
-  ~Subprocess() {
-    if (pid_ > 0 && !reaped_) {
-      ::kill(pid_, SIGKILL);
-      int status = 0;
-      ::waitpid(pid_, &status, 0);
-    }
-  }
+  /// A child still running is killed (SIGKILL) and reaped.
+  ~Subprocess() { child_.Terminate(SIGKILL); }
   Subprocess(const Subprocess&) = delete;
   Subprocess& operator=(const Subprocess&) = delete;
 
-  pid_t pid() const { return pid_; }
-  void Signal(int signal_number) const { ::kill(pid_, signal_number); }
+  pid_t pid() const { return child_.pid(); }
+  void Signal(int signal_number) const { child_.Signal(signal_number); }
 
   /// Waits for the child; kills it (and reports it as killed) after @p timeout.
   ProcessResult Wait(std::chrono::seconds timeout = std::chrono::seconds(120)) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
-    int status = 0;
-    for (;;) {
-      const pid_t r = ::waitpid(pid_, &status, WNOHANG);
-      if (r == pid_) break;
+    std::optional<ChildExit> exit;
+    while (!(exit = child_.TryWait())) {
       if (std::chrono::steady_clock::now() > deadline) {
-        ::kill(pid_, SIGKILL);
-        ::waitpid(pid_, &status, 0);
+        child_.Signal(SIGKILL);
+        exit = child_.Wait();
         break;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    reaped_ = true;
     ProcessResult result;
-    if (WIFEXITED(status)) result.exit_status = WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) result.term_signal = WTERMSIG(status);
+    result.exit_status = exit->exit_status.value_or(-1);
+    result.term_signal = exit->term_signal;
     result.out = ReadText(out_path_);
     result.err = ReadText(err_path_);
     return result;
@@ -130,9 +115,19 @@ class Subprocess {
  private:
   std::string out_path_;
   std::string err_path_;
-  pid_t pid_ = -1;
-  bool reaped_ = false;
+  ChildProcess child_;
 };
+
+/// Waits until @p happened() is true, checking every 10 ms; false if @p timeout passes first.
+template <typename Event>
+bool WaitFor(Event happened, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!happened()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
 
 /// Runs `formsim ARGS...` to the end.
 inline ProcessResult RunFormsim(const std::vector<std::string>& args,

@@ -1,15 +1,13 @@
 // `formsim export-model` writes a scene that MuJoCo itself loads from disk without a warning.
 
 #include <array>
-#include <cstdlib>
-#include <sys/wait.h>
-
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+
+#include "cli/subprocess.hpp"
 
 namespace fs = std::filesystem;
 
@@ -21,9 +19,11 @@ TEST(ExportModelTest, MujocoLoadsTheExportedSceneWithoutWarnings) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path xml = dir / "scene.xml";
-  const std::string cmd = std::string("'") + FORMSIM_BINARY + "' export-model '" + FORMSIM_SOURCE_DIR +
-                          "/scenarios/hexagon-cycle.yaml' --out '" + xml.string() + "' > /dev/null";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const reliability::ProcessResult r = reliability::RunFormsim(
+      {"export-model", std::string(FORMSIM_SOURCE_DIR) + "/scenarios/hexagon-cycle.yaml", "--out",
+       xml.string()},
+      dir.string());
+  ASSERT_EQ(r.exit_status, 0) << r.err;
   std::array<char, 1024> error{};
   mjModel* m = mj_loadXML(xml.c_str(), nullptr, error.data(), static_cast<int>(error.size()));
   ASSERT_NE(m, nullptr) << error.data();
@@ -43,15 +43,14 @@ TEST(ExportModelTest, ATeamTooLargeForOneModelIsAClearErrorAndWritesNothing) {
   const fs::path dir = fs::temp_directory_path() / "formsim_export_model_large_test";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const fs::path xml = dir / "scene.xml", err = dir / "stderr.txt";
-  const std::string cmd = std::string("'") + FORMSIM_BINARY + "' export-model '" + FORMSIM_SOURCE_DIR +
-                          "/scenarios/ring-3000.yaml' --out '" + xml.string() + "' > /dev/null 2> '" +
-                          err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_NE(WEXITSTATUS(status), 0);
-  std::ifstream in(err);
-  const std::string message((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const fs::path xml = dir / "scene.xml";
+  const reliability::ProcessResult r = reliability::RunFormsim(
+      {"export-model", std::string(FORMSIM_SOURCE_DIR) + "/scenarios/ring-3000.yaml", "--out",
+       xml.string()},
+      dir.string());
+  EXPECT_NE(r.exit_status, 0);
+  EXPECT_EQ(r.term_signal, 0);
+  const std::string& message = r.err;
   EXPECT_NE(message.find("export-model"), std::string::npos) << message;
   EXPECT_NE(message.find("3000 vehicles"), std::string::npos) << message;
   EXPECT_FALSE(fs::exists(xml));

@@ -214,14 +214,15 @@ TEST(VideoCliTest, InterruptedRunLeavesAPlayableVideo) {
   ASSERT_TRUE(FindExecutable("ffmpeg") && FindExecutable("ffprobe")) << "ffmpeg and ffprobe are needed (scripts/install-deps.sh)";
   TempDir tmp("video-sigint");
   const std::string video = tmp / "run.mp4";
+  const std::string frames = tmp / "frames";
   Subprocess child({FORMSIM_BINARY, "run", "--no-plots", "--resolution", "160x120", "--fps", "10",
-                    "--speed", "0.5", "--out", tmp / "out", "--video", video},
+                    "--speed", "0.5", "--out", tmp / "out", "--video", video, "--frames", frames},
                    tmp.path().string());
-  // Wait until frames are flowing (the partial file grows), then Ctrl-C.
-  for (int k = 0; k < 400 && !(fs::exists(video + ".partial") && fs::file_size(video + ".partial") > 0); ++k) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(25));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // The event: the third frame's PNG exists. The pipeline hands each frame to its sinks in order,
+  // the encoder first, so frames 0-2 have then reached ffmpeg. Then Ctrl-C.
+  const std::string third_frame = (fs::path(frames) / "frame_000002.png").string();
+  ASSERT_TRUE(reliability::WaitFor([&] { return fs::exists(third_frame); }, std::chrono::seconds(60)))
+      << "no third frame within 60 s; stderr:\n" << child.StderrSoFar();
   child.Signal(SIGINT);
   const ProcessResult r = child.Wait(std::chrono::seconds(60));
   EXPECT_EQ(r.exit_status, 130) << Describe(r);
