@@ -7,6 +7,8 @@
 #include <random>
 #include <sstream>
 
+#include <yaml-cpp/depthguard.h>
+
 #include "formsim/io/dynamic_keys.hpp"
 #include "formsim/core/format.hpp"
 
@@ -516,6 +518,10 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source,
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw ScenarioLoadError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
+                            std::to_string(e.mark.column + 1) + ": nested too deep (lists and maps inside each "
+                            "other beyond the YAML parser's limit)");
   } catch (const YAML::ParserException& e) {
     throw ScenarioLoadError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
                             std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
@@ -532,16 +538,7 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source,
 
 Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides,
                           const ScenarioContext& context) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw ScenarioLoadError(path + ": is a folder, not a scenario file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioLoadError(path + ": cannot open the scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ScenarioLoadError(path + ": cannot read the scenario file");
-  return LoadScenarioText(text.str(), path, overrides, context);
+  return LoadScenarioText(ReadInputFile(path, "scenario"), path, overrides, context);
 }
 
 Scenario LoadBuiltInScenario(const std::vector<std::string>& overrides,

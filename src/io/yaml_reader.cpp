@@ -1,6 +1,8 @@
 #include "formsim/io/yaml_reader.hpp"
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <cmath>
 #include <limits>
 
@@ -225,6 +227,46 @@ std::vector<double> YamlReader::Doubles(const YAML::Node& node, const std::strin
   std::vector<double> out;
   for (size_t i = 0; i < node.size(); ++i) out.push_back(Double(node[i], IndexKey(key, i)));
   return out;
+}
+
+namespace {
+
+// "4 MiB", "512 kiB" or "100 bytes": the cap as a person would say it.
+std::string HumanSize(std::uintmax_t bytes) {
+  if (bytes >= (1u << 20) && bytes % (1u << 20) == 0) return std::to_string(bytes >> 20) + " MiB";
+  if (bytes >= (1u << 10) && bytes % (1u << 10) == 0) return std::to_string(bytes >> 10) + " kiB";
+  return std::to_string(bytes) + " bytes";
+}
+
+}  // namespace
+
+std::string ReadInputFile(const std::string& path, const std::string& kind,
+                          std::uintmax_t max_bytes) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);  // stat: never opens, so never blocks
+  if (fs::is_directory(status)) throw ScenarioLoadError(path + ": is a folder, not a " + kind + " file");
+  if (fs::exists(status) && !fs::is_regular_file(status)) {
+    throw ScenarioLoadError(path + ": not a regular file (a " + kind +
+                            " must be a file, not a device, FIFO or socket)");
+  }
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > max_bytes) {
+    throw ScenarioLoadError(path + ": file is " + std::to_string(size) + " bytes, more than the " +
+                            HumanSize(max_bytes) + " a " + kind + " may be");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioLoadError(path + ": cannot open the " + kind + " file");
+  // Read at most one byte past the stat's size (or the cap): a file that grew is refused too.
+  std::string text(static_cast<size_t>(ec ? max_bytes : size) + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw ScenarioLoadError(path + ": cannot read the " + kind + " file");
+  text.resize(static_cast<size_t>(in.gcount()));
+  if (text.size() > max_bytes) {
+    throw ScenarioLoadError(path + ": file is more than the " + HumanSize(max_bytes) + " a " + kind +
+                            " may be");
+  }
+  return text;
 }
 
 }  // namespace formsim

@@ -10,8 +10,11 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
+
+#include <sys/stat.h>
 
 #include "cli/subprocess.hpp"
 
@@ -114,6 +117,8 @@ struct BadInput {
   std::string out = {};
   /// Runs `validate` (without --out and --no-plots) instead of `run`.
   bool validate = false;
+  /// Makes what the case needs in its temp folder (a FIFO, a big file) before the run.
+  std::function<void(const std::string& tmp)> prepare = {};
 };
 
 void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
@@ -343,6 +348,29 @@ std::vector<BadInput> Cases() {
   c.push_back({"missing_scenario_file", "", {"{tmp}/absent.yaml"}, "{tmp}/absent.yaml", "",
                "cannot open the scenario file", ""});
   c.push_back({"scenario_is_a_folder", "", {"{tmp}"}, "{tmp}", "", "is a folder", ""});
+
+  // --- Hostile files: refused before they are read (a device or a FIFO would be read forever),
+  // or before they are read whole (100 MiB, sparse: the size alone refuses it).
+  c.push_back({"scenario_is_dev_zero", "", {"/dev/zero"}, "/dev/zero", "", "", "not a regular file"});
+  BadInput fifo{"scenario_is_a_fifo", "", {"{tmp}/fifo.yaml"}, "{tmp}/fifo.yaml", "", "",
+                "not a regular file"};
+  fifo.prepare = [](const std::string& tmp) {
+    if (::mkfifo((tmp + "/fifo.yaml").c_str(), 0600) != 0) throw std::runtime_error("mkfifo failed");
+  };
+  c.push_back(std::move(fifo));
+  constexpr std::uintmax_t kBig = std::uintmax_t{100} << 20;
+  BadInput big{"scenario_larger_than_the_cap", "", {"{tmp}/big.yaml"}, "{tmp}/big.yaml", "", "",
+               "file is " + std::to_string(kBig) + " bytes, more than the 4 MiB a scenario may be"};
+  big.prepare = [kBig](const std::string& tmp) {
+    WriteText(tmp + "/big.yaml", "");
+    fs::resize_file(tmp + "/big.yaml", kBig);
+  };
+  c.push_back(std::move(big));
+  // 1000 lists inside each other (closed again, so that only the depth is wrong): yaml-cpp's
+  // depth guard stops it; the message names the file and says why.
+  c.push_back({"scenario_nested_too_deep",
+               Edit("name: bad-input-base", "name: " + std::string(1000, '[') + std::string(1000, ']')),
+               {}, "{tmp}/scenario.yaml", "", "", "nested too deep"});
   return c;
 }
 
@@ -355,6 +383,7 @@ TEST_P(BadInputTest, ExitsTwoWithOneLocatedLineAndWritesNothing) {
   const std::string out_dir = b.out.empty() ? tmp / "out" : Substitute(b.out, tmp.path().string());
   const bool has_file = !b.scenario.empty() || b.name == "empty_file";
   if (has_file) WriteText(scenario, b.scenario);
+  if (b.prepare) b.prepare(tmp.path().string());
 
   std::vector<std::string> args = {b.validate ? "validate" : "run"};
   if (has_file) args.push_back(scenario);

@@ -2,6 +2,7 @@
 /// @file
 /// Typed, located reading of YAML scenario nodes: every error names the file, line:column and key.
 
+#include <cstdint>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -24,6 +25,19 @@ class ScenarioLoadError : public std::runtime_error {
   /// @p text with '\n' as "\n", '\t' as "\t" and other control bytes as "\xNN".
   static std::string OneLine(const std::string& text);
 };
+
+/// The largest scenario file read: 4 MiB. The library's largest file is 3.4 kB; a team of 3000
+/// vehicles spelt out one per line is about 200 kB.
+constexpr std::uintmax_t kMaxScenarioFileBytes = std::uintmax_t{4} << 20;
+
+/// The whole text of an input file (a scenario, later a study), refused before it is opened if it
+/// is not a regular file (a FIFO or /dev/zero would be read forever) and before it is read if it
+/// is larger than @p max_bytes.
+/// @param kind the file's kind in messages ("scenario").
+/// @throws ScenarioLoadError "PATH: not a regular file ...", "PATH: file is N bytes, more than
+///         the 4 MiB a scenario may be", or "PATH: cannot open/read the scenario file".
+std::string ReadInputFile(const std::string& path, const std::string& kind,
+                          std::uintmax_t max_bytes = kMaxScenarioFileBytes);
 
 /// Reads values out of a YAML tree, remembering where each key came from so that errors found
 /// later (by Scenario::Validate) can still point at the line.
