@@ -119,18 +119,10 @@ TEST(CompareTest, TheVideoShowsTheDynamicRunWithKinematicGhosts) {
 namespace formsim {
 namespace {
 
-// Issue 5's check on the report's scenario: the rigid body engages later than the kinematic model
-// and its estimate strays further from the truth once the formation moves it. Measured: engagement
-// 10.0 s vs 60.8 s; peak |b_hat - b| after engagement 0 vs 0.0047 / 0.0020 / 0.0079 m/s.
-TEST(CompareTest, OnTheReportScenarioTheDynamicPlantEngagesLaterAndItsEstimateStraysMore) {
-  const CompareResult r = Compare({"kinematic", "dynamic"}, "dynamic");
-  for (const auto& v : r.comparison["vehicles"]) {
-    EXPECT_GT(v["engage_time_difference_s"]["dynamic"].get<double>(), 20.0) << v.dump();
-    EXPECT_GT(v["peak_bias_error_after_engage_mps"]["dynamic"].get<double>(),
-              v["peak_bias_error_after_engage_mps"]["kinematic"].get<double>() + 1e-3)
-        << v.dump();
-  }
-}
+// Issue 5's check on the report's scenario (the dynamic plant engages later, and its estimate
+// strays further after engagement) is mujoco_test's ReportScenarioTest, which flies the 400 s
+// dynamic run once for all its checks; here, the comparison's plumbing on the dynamic plant is
+// TheVideoShowsTheDynamicRunWithKinematicGhosts (10 s).
 
 }  // namespace
 }  // namespace formsim

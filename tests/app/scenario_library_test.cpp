@@ -189,9 +189,11 @@ TEST(ScenarioLibraryTest, EveryExpectationHasItsFile) {
   }
 }
 
-// The dynamic plant (MuJoCo quadrotors): these three must converge there too. Bias residuals
-// observed: 4.9e-5 (triangle, "report" inner loop), 1.6e-4 (hexagon) and 1.3e-4 m/s (ring,
-// "tuned" loop), from the vehicles' lag behind their commands; tolerance 2e-3 m/s.
+// The dynamic plant (MuJoCo quadrotors): these must converge there too. Bias residuals observed:
+// 1.6e-4 (hexagon) and 1.3e-4 m/s (ring, "tuned" loop), from the vehicles' lag behind their
+// commands; tolerance 2e-3 m/s. report-triangle (the built-in report scenario) is flown on the
+// dynamic plant once, by mujoco_test's ReportScenarioTest, with the same checks (edges within
+// 5 cm, bias within 2%).
 class DynamicLibraryTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(DynamicLibraryTest, Converges) {
@@ -202,8 +204,32 @@ TEST_P(DynamicLibraryTest, Converges) {
   EXPECT_TRUE(MatricesNear(f.true_biases_ne_mps, f.bias_estimates_ne_mps, 2e-3));
 }
 
+// What lets ReportScenarioTest (which flies ReportScenario()) stand for report-triangle.yaml on
+// the dynamic plant: the file is the built-in scenario, value for value.
+TEST(DynamicLibraryTest, ReportTriangleFileIsTheBuiltInReportScenario) {
+  const Scenario file = LoadScenarioFile((kLibraryDir / "report-triangle.yaml").string());
+  const Scenario built_in = ReportScenario();
+  EXPECT_EQ(file.duration_s, built_in.duration_s);
+  EXPECT_EQ(file.dt_s, built_in.dt_s);
+  EXPECT_EQ(file.edges, built_in.edges);
+  EXPECT_EQ(file.displacements_ne_m, built_in.displacements_ne_m);
+  EXPECT_EQ(file.initial_positions_ne_m(), built_in.initial_positions_ne_m());
+  ASSERT_EQ(file.vehicles.size(), built_in.vehicles.size());
+  for (size_t i = 0; i < file.vehicles.size(); ++i) {
+    EXPECT_EQ(file.vehicles[i].bias.initial_ne_mps, built_in.vehicles[i].bias.initial_ne_mps);
+  }
+  EXPECT_EQ(file.team.controller.gain_per_s, built_in.team.controller.gain_per_s);
+  EXPECT_EQ(file.team.estimator.fuse_every, built_in.team.estimator.fuse_every);
+  EXPECT_EQ(file.team.estimator.initial_covariance_diag, built_in.team.estimator.initial_covariance_diag);
+  EXPECT_EQ(file.team.engagement.min_time_s, built_in.team.engagement.min_time_s);
+  EXPECT_EQ(file.team.engagement.bias_rate_threshold_mps2,
+            built_in.team.engagement.bias_rate_threshold_mps2);
+  EXPECT_EQ(file.dynamic.airframe, built_in.dynamic.airframe);
+  EXPECT_EQ(file.dynamic.inner_loop, built_in.dynamic.inner_loop);
+}
+
 INSTANTIATE_TEST_SUITE_P(Library, DynamicLibraryTest,
-                         ::testing::Values("report-triangle", "hexagon-cycle", "ring-12"), TestName);
+                         ::testing::Values("hexagon-cycle", "ring-12"), TestName);
 
 // The benchmark team on the dynamic plant (3000 vehicles in shards of 4): 0.2 s of resting and
 // lifting off, to show that it builds and flies (a whole run: README, "Performance").

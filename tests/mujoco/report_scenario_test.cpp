@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <string>
 
 #include "formsim/mujoco/dynamic_plant.hpp"
 #include "formsim/plants/kinematic_plant.hpp"
@@ -133,6 +134,14 @@ TEST_F(ReportScenarioTest, EveryVehicleEngagesLaterThanOnTheKinematicPlant) {
       EXPECT_GT(*dynamic.engage_time_s[static_cast<size_t>(i)],
                 *kinematic.engage_time_s[static_cast<size_t>(i)])
           << plant << " vehicle " << i + 1;
+      // The comparison's claim (issue 5), once held by a 400 s run of its own in compare_test:
+      // the report loop's 10 s velocity lag delays engagement by far more than 20 s.
+      if (std::string(plant) == "report") {
+        EXPECT_GT(*dynamic.engage_time_s[static_cast<size_t>(i)] -
+                      *kinematic.engage_time_s[static_cast<size_t>(i)],
+                  20.0)
+            << "vehicle " << i + 1;
+      }
     }
   }
 }
