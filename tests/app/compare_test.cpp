@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include "cli/subprocess.hpp"
 #include "formsim/io/scenario_loader.hpp"
+#include "formsim/render/ffmpeg_encoder.hpp"
 #include "formsim/sim/inertia_budget.hpp"
 
 namespace fs = std::filesystem;
@@ -100,13 +102,15 @@ TEST(CompareTest, TheVideoShowsTheDynamicRunWithKinematicGhosts) {
   ASSERT_EQ(r.runs.size(), 2u);
   EXPECT_FALSE(r.warning.has_value()) << *r.warning;
   ASSERT_TRUE(fs::exists(video));
-  const std::string probe = "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-                            "stream=nb_read_frames -of csv=p=0 '" + video.string() + "' > '" +
-                            video.string() + ".frames'";
-  ASSERT_EQ(std::system(probe.c_str()), 0);
-  std::ifstream in(video.string() + ".frames");
-  int frames = 0;
-  in >> frames;
+  const std::optional<std::string> ffprobe = FindExecutable("ffprobe");
+  ASSERT_TRUE(ffprobe.has_value()) << "ffprobe is needed (scripts/install-deps.sh)";
+  reliability::Subprocess probe({*ffprobe, "-v", "error", "-select_streams", "v:0", "-count_frames",
+                                 "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0",
+                                 video.string()},
+                                video.parent_path().string());
+  const reliability::ProcessResult pr = probe.Wait();
+  ASSERT_EQ(pr.exit_status, 0) << pr.err;
+  const int frames = std::stoi(pr.out);
   EXPECT_EQ(frames, 21);  // 10 s at 5 simulated s per video s, 10 fps, both ends included
 }
 
@@ -116,18 +120,10 @@ TEST(CompareTest, TheVideoShowsTheDynamicRunWithKinematicGhosts) {
 namespace formsim {
 namespace {
 
-// Issue 5's check on the report's scenario: the rigid body engages later than the kinematic model
-// and its estimate strays further from the truth once the formation moves it. Measured: engagement
-// 10.0 s vs 60.8 s; peak |b_hat - b| after engagement 0 vs 0.0047 / 0.0020 / 0.0079 m/s.
-TEST(CompareTest, OnTheReportScenarioTheDynamicPlantEngagesLaterAndItsEstimateStraysMore) {
-  const CompareResult r = Compare({"kinematic", "dynamic"}, "dynamic");
-  for (const auto& v : r.comparison["vehicles"]) {
-    EXPECT_GT(v["engage_time_difference_s"]["dynamic"].get<double>(), 20.0) << v.dump();
-    EXPECT_GT(v["peak_bias_error_after_engage_mps"]["dynamic"].get<double>(),
-              v["peak_bias_error_after_engage_mps"]["kinematic"].get<double>() + 1e-3)
-        << v.dump();
-  }
-}
+// Issue 5's check on the report's scenario (the dynamic plant engages later, and its estimate
+// strays further after engagement) is mujoco_test's ReportScenarioTest, which flies the 400 s
+// dynamic run once for all its checks; here, the comparison's plumbing on the dynamic plant is
+// TheVideoShowsTheDynamicRunWithKinematicGhosts (10 s).
 
 }  // namespace
 }  // namespace formsim

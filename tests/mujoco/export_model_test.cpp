@@ -4,14 +4,15 @@
 #include <array>
 #include <cctype>
 #include <cstdlib>
-#include <sys/wait.h>
-
-#include <filesystem>
 #include <fstream>
+#include <sys/wait.h>
+#include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+
+#include "cli/subprocess.hpp"
 
 namespace fs = std::filesystem;
 
@@ -23,9 +24,11 @@ TEST(ExportModelTest, MujocoLoadsTheExportedSceneWithoutWarnings) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path xml = dir / "scene.xml";
-  const std::string cmd = std::string("'") + FORMSIM_BINARY + "' export-model '" + FORMSIM_SOURCE_DIR +
-                          "/scenarios/hexagon-cycle.yaml' --out '" + xml.string() + "' > /dev/null";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const reliability::ProcessResult r = reliability::RunFormsim(
+      {"export-model", std::string(FORMSIM_SOURCE_DIR) + "/scenarios/hexagon-cycle.yaml", "--out",
+       xml.string()},
+      dir.string());
+  ASSERT_EQ(r.exit_status, 0) << r.err;
   std::array<char, 1024> error{};
   mjModel* m = mj_loadXML(xml.c_str(), nullptr, error.data(), static_cast<int>(error.size()));
   ASSERT_NE(m, nullptr) << error.data();
@@ -62,11 +65,13 @@ TEST(ExportModelTest, TheExportedReportScenePassesMujocoTestxml) {
     fs::remove_all(dir);
     fs::create_directories(dir);
     const fs::path xml = dir / "scene.xml", out = dir / "testxml.txt";
-    const std::string export_cmd = std::string("'") + FORMSIM_BINARY + "' export-model '" +
-                                   FORMSIM_SOURCE_DIR + "/scenarios/report-triangle.yaml' --set " +
-                                   "dynamic.vehicle_collisions=" + collisions + " --out '" +
-                                   xml.string() + "' > /dev/null";
-    ASSERT_EQ(std::system(export_cmd.c_str()), 0) << export_cmd;
+    const reliability::ProcessResult exported = reliability::RunFormsim(
+        {"export-model", std::string(FORMSIM_SOURCE_DIR) + "/scenarios/report-triangle.yaml",
+         "--set", std::string("dynamic.vehicle_collisions=") + collisions, "--out", xml.string()},
+        dir.string());
+    ASSERT_EQ(exported.exit_status, 0) << exported.err;
+    // Through the shell, which finds mujoco-testxml on PATH and runs it in the folder it writes
+    // its _tempfile_.xml (and any MUJOCO_LOG.TXT) into; ChildProcess has no working folder.
     const std::string cmd = "cd '" + dir.string() + "' && mujoco-testxml scene.xml > '" +
                             out.string() + "' 2>&1";
     const int status = std::system(cmd.c_str());
@@ -96,15 +101,14 @@ TEST(ExportModelTest, ATeamTooLargeForOneModelIsAClearErrorAndWritesNothing) {
   const fs::path dir = fs::temp_directory_path() / "formsim_export_model_large_test";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const fs::path xml = dir / "scene.xml", err = dir / "stderr.txt";
-  const std::string cmd = std::string("'") + FORMSIM_BINARY + "' export-model '" + FORMSIM_SOURCE_DIR +
-                          "/scenarios/ring-3000.yaml' --out '" + xml.string() + "' > /dev/null 2> '" +
-                          err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_NE(WEXITSTATUS(status), 0);
-  std::ifstream in(err);
-  const std::string message((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const fs::path xml = dir / "scene.xml";
+  const reliability::ProcessResult r = reliability::RunFormsim(
+      {"export-model", std::string(FORMSIM_SOURCE_DIR) + "/scenarios/ring-3000.yaml", "--out",
+       xml.string()},
+      dir.string());
+  EXPECT_NE(r.exit_status, 0);
+  EXPECT_EQ(r.term_signal, 0);
+  const std::string& message = r.err;
   EXPECT_NE(message.find("export-model"), std::string::npos) << message;
   EXPECT_NE(message.find("3000 vehicles"), std::string::npos) << message;
   EXPECT_FALSE(fs::exists(xml));
