@@ -83,17 +83,22 @@ def parse_pair_key(text):
     return (min(i, j), max(i, j))
 
 
-def load_summary(path):
-    """summary.json -> dict with the fields the figures use, checked."""
+def read_json(path):
+    """The JSON document in @path; an InputError naming the file (and line) if it cannot be read."""
     try:
         with open(path, encoding="utf-8") as f:
-            data = json.load(f)
+            return json.load(f)
     except OSError as e:
         raise InputError(f"{path}: {e.strerror}") from None
     except json.JSONDecodeError as e:
         raise InputError(f"{path}:{e.lineno}: invalid JSON: {e.msg}") from None
     except UnicodeDecodeError:
         raise InputError(f"{path}: not UTF-8 text") from None
+
+
+def load_summary(path):
+    """summary.json -> dict with the fields the figures use, checked."""
+    data = read_json(path)
     if not isinstance(data, dict):
         raise InputError(f"{path}: expected a JSON object")
     s = _Summary(path, data)

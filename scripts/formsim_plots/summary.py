@@ -16,7 +16,7 @@ import math
 import os
 import sys
 
-from .data import load_summary
+from .data import load_summary, read_json
 from .errors import InputError
 
 PROG = "summarize_compare.py"
@@ -34,15 +34,7 @@ class _Json:
 
     def __init__(self, path):
         self.path = path
-        try:
-            with open(path, encoding="utf-8") as f:
-                self.data = json.load(f)
-        except OSError as e:
-            raise InputError(f"{path}: {e.strerror}") from None
-        except json.JSONDecodeError as e:
-            raise InputError(f"{path}:{e.lineno}: invalid JSON: {e.msg}") from None
-        except UnicodeDecodeError:
-            raise InputError(f"{path}: not UTF-8 text") from None
+        self.data = read_json(path)
 
     def at(self, *keys, kind=None):
         """data[k0][k1]...; kind "number" also allows null (a quantity not reached)."""
