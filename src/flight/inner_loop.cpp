@@ -29,6 +29,7 @@ InnerLoopParams ReportPreset() {
   // No take-off gate: the report's program ran its horizontal loop from t = 0, the vehicle held
   // on the ground until its thrust exceeded its weight (reference-implementation.md).
   p.takeoff_clearance_m = 0.0;
+  p.control_period_s = 0.01;  // its program stepped the controller with the rest, every 0.01 s
   p.drag_compensation = true;
   p.gravity_estimate = InnerLoopParams::GravityEstimate{};  // 9.8 m/s^2, 0.1, 5e-3
   return p;
@@ -47,6 +48,7 @@ InnerLoopParams TunedPreset() {
   p.takeoff_clearance_m = 0.05;
   p.drag_compensation = true;
   p.gravity_estimate.enabled = false;  // a tuned vehicle knows g
+  p.control_period_s = 0.0;            // at every physics step (500 Hz by default)
   return p;
 }
 

@@ -39,6 +39,15 @@ DynamicPlant::DynamicPlant(const DynamicPlantConfig& config,
   vehicles_per_shard_ = one_model ? std::max(n, 1) : config.vehicles_per_shard;
   const int shard_count = one_model ? 1 : (n + vehicles_per_shard_ - 1) / vehicles_per_shard_;
   const bool start_airborne = config.initial_altitude_m.has_value();
+  const double h = config.physics_timestep_s;
+  const double period_s = config.inner_loop.control_period_s;
+  control_every_ = std::max(1L, std::lround(period_s / h));
+  if (period_s > 0.0 &&
+      std::abs(static_cast<double>(control_every_) * h - period_s) > 1e-9 * period_s) {
+    throw std::invalid_argument("dynamic.control_period_s: must be 0 or a whole multiple of the "
+                                "physics timestep (" + std::to_string(h) + " s), got " +
+                                std::to_string(period_s));
+  }
   InnerLoopParams loop_params = config.inner_loop;
   if (!config.aerodynamic_drag) loop_params.drag_compensation = false;  // nothing to compensate
   shards_.reserve(static_cast<size_t>(shard_count));
@@ -99,29 +108,37 @@ void DynamicPlant::StepShard(Shard& shard, const TeamMatrix& v_ref_ne_mps, long 
   setpoint.altitude_m = config_.takeoff_altitude_m;
   const double h = team.timestep_s();
   for (long k = 0; k < substeps; ++k) {
+    // The inner loop runs every control_every_ physics steps and its commands are held between
+    // (a flight controller's rate); drag is physics, applied at every step.
+    const bool control_step = shard.physics_steps++ % control_every_ == 0;
     for (int j = 0; j < team.vehicle_count(); ++j) {
-      const VehicleState state = team.state(j);
-      setpoint.v_ref_W_xy_mps = XyFromNe(v_ref_ne_mps.row(first + j).transpose());
-      InnerLoop& loop = shard.loops[static_cast<size_t>(j)];
-      const InnerLoopOutput out = loop.Update(state, setpoint, h);
-      shard.airborne[static_cast<size_t>(j)] = loop.lifted_off();
-      Eigen::Vector4d thrusts_n = out.rotor_thrusts_n;
-      if (config_.ideal_attitude) {
-        // The body takes the desired attitude now; the collective is what the loop asked for
-        // along it, |F| = m |a_des + g e_z|, split evenly (no moment is needed).
-        team.SetAttitude(j, out.R_WD);
-        const double collective_n =
-            config_.airframe.mass_kg *
-            (out.a_des_W_mps2 + Eigen::Vector3d(0.0, 0.0, team.gravity_mps2())).norm();
-        thrusts_n.setConstant(collective_n / 4.0);
-      }
-      if (config_.ideal_motors) {
-        team.SetRotorThrusts(j, thrusts_n);
-      } else {
-        team.SetRotorCommands(j, thrusts_n);
+      if (control_step) {
+        const VehicleState state = team.state(j);
+        setpoint.v_ref_W_xy_mps = XyFromNe(v_ref_ne_mps.row(first + j).transpose());
+        InnerLoop& loop = shard.loops[static_cast<size_t>(j)];
+        const InnerLoopOutput out =
+            loop.Update(state, setpoint, h * static_cast<double>(control_every_));
+        shard.airborne[static_cast<size_t>(j)] = loop.lifted_off();
+        Eigen::Vector4d thrusts_n = out.rotor_thrusts_n;
+        if (config_.ideal_attitude) {
+          // The body takes the desired attitude now; the collective is what the loop asked for
+          // along it, |F| = m |a_des + g e_z|, split evenly (no moment is needed).
+          team.SetAttitude(j, out.R_WD);
+          const double collective_n =
+              config_.airframe.mass_kg *
+              (out.a_des_W_mps2 + Eigen::Vector3d(0.0, 0.0, team.gravity_mps2())).norm();
+          thrusts_n.setConstant(collective_n / 4.0);
+        }
+        if (config_.ideal_motors) {
+          team.SetRotorThrusts(j, thrusts_n);
+        } else {
+          team.SetRotorCommands(j, thrusts_n);
+        }
+      } else if (config_.ideal_motors) {
+        team.SetRotorThrusts(j, team.rotor_commands_n(j));  // the motors keep up at every step
       }
       if (config_.aerodynamic_drag) {
-        team.ApplyDrag(j, state);
+        team.ApplyDrag(j);
       } else {
         team.ClearAppliedForces(j);
       }

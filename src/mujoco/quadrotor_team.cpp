@@ -164,6 +164,21 @@ void QuadrotorTeam::ApplyDrag(int i, const VehicleState& s) {
   }
 }
 
+void QuadrotorTeam::ApplyDrag(int i) {
+  const mjtNum* dq = data_->qvel + vehicles_[static_cast<size_t>(i)].qvel;
+  VehicleState s;
+  s.v_W_mps = Eigen::Vector3d(dq[0], dq[1], dq[2]);
+  s.w_B_radps = Eigen::Vector3d(dq[3], dq[4], dq[5]);
+  ApplyDrag(i, s);  // uses the two velocities only
+}
+
+Eigen::Vector4d QuadrotorTeam::rotor_commands_n(int i) const {
+  const Vehicle& v = vehicles_[static_cast<size_t>(i)];
+  Eigen::Vector4d f;
+  for (int k = 0; k < 4; ++k) f[k] = data_->ctrl[v.actuators[static_cast<size_t>(k)]];
+  return f;
+}
+
 void QuadrotorTeam::Step() {
   for (int i = 0; i < vehicle_count(); ++i) ApplyDrag(i, state(i));
   StepPhysics();

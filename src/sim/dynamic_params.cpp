@@ -28,6 +28,7 @@ const ParamTable<DynamicParams, InnerLoopParams>& DynamicParamTable() {
     {"yaw_gain_per_s2", &D::yaw_gain_per_s2, "1/s^2", positive, "attitude K_R yaw", &FieldOf<&P::attitude, &A::yaw_gain_per_s2>},
     {"yaw_rate_gain_per_s", &D::yaw_rate_gain_per_s, "1/s", positive, "attitude K_w yaw", &FieldOf<&P::attitude, &A::yaw_rate_gain_per_s>},
     {"takeoff_clearance_m", &D::takeoff_clearance_m, "m", non_negative, "climb before the horizontal loop starts", &FieldOf<&P::takeoff_clearance_m>},
+    {"control_period_s", &D::control_period_s, "s", non_negative, "how often the inner loop runs (0: every physics step)", &FieldOf<&P::control_period_s>},
     {"measurement_noise_std_m", &D::measurement_noise_std_m, "m", non_negative, "replaces measurement.noise_std_m on the dynamic plant"},
     {"seed", &D::seed, "", ParamRange::Any(), "replaces measurement.seed on the dynamic plant"},
     // Causes of the inertia effect, each removable on its own (formsim compare --ablate).

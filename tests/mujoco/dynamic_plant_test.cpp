@@ -157,9 +157,10 @@ TEST_F(DynamicPlantTest, ReportAltitudeLoopFollowsItsClosedForm) {
   std::printf("[ residual ] altitude against the closed form: %.3g m (peak %.4f m)\n", worst_m,
               peak_m);
   EXPECT_GT(peak_m, 4.0) << "the integral term overshoots";
-  // Observed: 5.2e-5 m over 150 s (the 2 ms explicit steps of MuJoCo and of g_hat, against a
-  // continuous solution), on a climb of 1 m that overshoots by 1.9 cm; 0.5 mm is about 10x.
-  EXPECT_LT(worst_m, 5e-4);
+  // Observed: 1.8e-4 m over 150 s (the inner loop's commands held for 0.01 s, its control
+  // period, and the explicit steps of MuJoCo and of g_hat, against a continuous solution), on a
+  // climb of 1 m that overshoots by 1.9 cm; 2 mm is about 10x.
+  EXPECT_LT(worst_m, 2e-3);
 }
 
 // Removing every cause of the inertia effect at once leaves the horizontal velocity loop alone:
@@ -186,8 +187,9 @@ TEST_F(DynamicPlantTest, WithEveryCauseRemovedTheRigidBodyFliesLikeTheLaggedPlan
     EXPECT_NEAR(*dynamic.team().engage_time_s(i), *lagged.team().engage_time_s(i), 0.1 + 1e-9)
         << "vehicle " << i + 1;
   }
-  // Observed: 6.1e-4 m after 100 s, 60 of them in formation; 6 mm is about 10x.
-  EXPECT_LT(gap_m, 6e-3);
+  // Observed: 1.3e-3 m after 100 s, 60 of them in formation (the report preset's 0.01 s control
+  // period holds the set-point the lagged plant follows continuously); 1.3 cm is about 10x.
+  EXPECT_LT(gap_m, 1.3e-2);
 }
 
 // Each ablation does what its key says, and only that.

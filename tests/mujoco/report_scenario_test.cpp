@@ -136,7 +136,7 @@ TEST_F(ReportScenarioTest, EveryRunCompletes) {
 // The report loop climbs as the report's program did (reference-implementation.md, "Inner loop":
 // about 0.80 m at 10 s, 3.90 m at 46.6 s, an overshoot to 4.076 m at 66.6 s, 4.000 m at 400 s):
 // those are facts about another program, so the tolerances allow for its differences (rotor-speed
-// motor lag, 10 ms Euler steps): observed here 0.805, 3.892, 4.075 m at 66.5 s and 4.000 m.
+// motor lag): observed here 0.805, 3.893, 4.075 m at 66.8 s and 4.000 m.
 TEST_F(ReportScenarioTest, TakeOffClimbsLikeTheReportsProgram) {
   const RunRecord& report = Run("report");
   ASSERT_EQ(report.final_altitude_m.size(), 3u);
@@ -179,7 +179,7 @@ TEST_F(ReportScenarioTest, ReportPresetEngagesJustBeforeFiftySecondsAndEstimates
 }
 
 // The vehicle must first accelerate to the bias, so the estimate flattens later than on the
-// kinematic plant. Observed: kinematic 10.0 s; tuned 25.3 s; report 46.3 s (all three vehicles).
+// kinematic plant. Observed: kinematic 10.0 s; tuned 25.3 s; report 46.2 s (all three vehicles).
 TEST_F(ReportScenarioTest, EveryVehicleEngagesLaterThanOnTheKinematicPlant) {
   const RunRecord& kinematic = Run("kinematic");
   for (const char* plant : {"report", "tuned"}) {
@@ -204,7 +204,7 @@ TEST_F(ReportScenarioTest, EveryVehicleEngagesLaterThanOnTheKinematicPlant) {
 }
 
 // Report section III, Fig. 5: when the formation engages, the vehicle lags its new command and the
-// filter takes the lag for bias. With the report loop the estimates engage at 46.3 s near the top
+// filter takes the lag for bias. With the report loop the estimates engage at 46.2 s near the top
 // of their overshoot (0.104 m/s) and then part: observed peaks |b_hat - b| after engagement
 // 0.0105 (vehicle 1, above b), 0.0072 (vehicle 2, above) and 0.0057 m/s (vehicle 3, below b);
 // 0 on the kinematic plant, whose velocity is its command.
@@ -218,7 +218,7 @@ TEST_F(ReportScenarioTest, BiasEstimateMovesAfterEngagementAndReturns) {
     EXPECT_LT(kinematic.peak_bias_deviation[k], 1e-5) << "vehicle " << i + 1;
     peak = std::max(peak, report.peak_bias_deviation[k]);
     at_engagement = std::max(at_engagement, report.bias_deviation_at_engagement[k]);
-    // Observed at the end: 0.09995 m/s (-0.05%); the issue asks for the true bias within 2%.
+    // Observed at the end: 0.1005 m/s (+0.5%); the issue asks for the true bias within 2%.
     EXPECT_NEAR(report.final_bias_estimate[k], kTrueBias, 0.02 * kTrueBias) << "vehicle " << i + 1;
     EXPECT_LT(std::abs(report.final_bias_estimate[k] - kTrueBias),
               0.2 * report.peak_bias_deviation[k])

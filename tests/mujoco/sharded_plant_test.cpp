@@ -130,13 +130,12 @@ TEST_F(ShardedPlantTest, ShardsFlyAsOneModelOfTheWholeTeam) {
 }
 
 // The report preset has no gate (as the report's program): its horizontal loop tilts the vehicles
-// while they still sit on the ground, so friction acts too, and the iterative solver's answer
-// differs by its tolerance rather than by rounding. Observed: 4.5e-9 on the ground, 6.6e-7 by 8 s
-// (grown in flight); tolerances about 10x.
-TEST_F(ShardedPlantTest, WithFrictionOnTheGroundShardsAgreeToTheSolverTolerance) {
+// while they still sit on the ground, so friction acts too. Observed: 1.4e-16 on the ground,
+// 7.2e-13 by 8 s, rounding as above; the same tolerances.
+TEST_F(ShardedPlantTest, WithFrictionOnTheGroundShardsAgreeToRounding) {
   const ShardResidual r = OneModelAgainstShards(0.0);
-  EXPECT_LE(r.on_ground, 5e-8);
-  EXPECT_LE(r.after, 1e-5);
+  EXPECT_LE(r.on_ground, 1e-14);
+  EXPECT_LE(r.after, 5e-12);
 }
 
 // In the air nothing couples the vehicles of one model: shards agree with it to the last bit.

@@ -51,6 +51,10 @@ struct InnerLoopParams {
   /// The horizontal loop waits until the vehicle is this far above its start, m (>= 0; 0: it
   /// acts from the start, as in the report's program).
   double takeoff_clearance_m = 0.0;
+  /// How often the loop runs, s (>= 0; 0: at every physics step). The plant holds its rotor
+  /// commands in between. The report's program stepped everything, its controller included, at
+  /// 0.01 s (reference-implementation.md, "Vehicle").
+  double control_period_s = 0.01;
   /// Feed the airframe's modelled drag forward (the reference program compensated drag online).
   bool drag_compensation = true;
   /// The report program's online gravity estimate (reference-implementation.md, "Inner loop"):

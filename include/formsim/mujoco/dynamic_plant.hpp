@@ -139,6 +139,7 @@ class DynamicPlant final : public Plant {
     std::vector<bool> airborne;
     std::optional<PlantFault> fault;
     long fault_substep = 0;  ///< the physics step within Step() after which `fault` was found
+    long physics_steps = 0;  ///< physics steps taken so far (the inner loop's clock)
   };
 
   /// Runs @p substeps physics steps of shard k with the set-points of its rows of @p v_ref.
@@ -146,6 +147,7 @@ class DynamicPlant final : public Plant {
   void UpdatePositions();
 
   DynamicPlantConfig config_;
+  long control_every_ = 1;  ///< physics steps per inner-loop update
   int vehicle_count_ = 0;
   int vehicles_per_shard_ = 0;  ///< vehicles in every shard but perhaps the last
   std::vector<std::unique_ptr<Shard>> shards_;

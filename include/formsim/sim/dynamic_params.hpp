@@ -46,6 +46,7 @@ struct DynamicParams {
   std::optional<double> roll_pitch_rate_gain_per_s;
   std::optional<double> yaw_gain_per_s2;
   std::optional<double> yaw_rate_gain_per_s;
+  std::optional<double> control_period_s;            ///< inner-loop period, s (>= 0; 0: every physics step)
   std::optional<double> takeoff_clearance_m;
 
   /// Position sensor for dynamic runs (issue 3): when set, they replace measurement.noise_std_m and
