@@ -68,10 +68,10 @@ nlohmann::json BudgetJson(const InertiaBudgetEntry& e, const std::vector<std::st
 
 // The inertia budget of CompareRequest::ablate: the full dynamic plant, then one row per cause.
 nlohmann::json InertiaBudget(const Scenario& scenario, const CompareRequest& request,
+                             const std::vector<std::string>& labels,
                              const std::vector<RunMetrics>& plant_metrics, const fs::path& dir,
                              const std::atomic<bool>* stop, CompareResult& result) {
   nlohmann::json budget = nlohmann::json::array();
-  const std::vector<std::string> labels = Labels(request.plants);
   const auto dynamic = std::find(request.plants.begin(), request.plants.end(), "dynamic");
   if (dynamic != request.plants.end()) {
     const size_t r = static_cast<size_t>(dynamic - request.plants.begin());
@@ -185,7 +185,7 @@ CompareResult CompareScenario(const Scenario& scenario, const CompareRequest& re
     };
   }
   if (request.ablate && result.runs.size() == request.plants.size()) {
-    c["inertia_budget"] = InertiaBudget(scenario, request, metrics, dir, stop, result);
+    c["inertia_budget"] = InertiaBudget(scenario, request, labels, metrics, dir, stop, result);
   }
   const RecordedRun& reference = recorders.front().run();
   nlohmann::json vehicles = nlohmann::json::array();

@@ -134,9 +134,7 @@ void DynamicPlant::StepShard(Shard& shard, const TeamMatrix& v_ref_ne_mps, long 
         } else {
           team.SetRotorCommands(j, thrusts_n);
         }
-      } else if (config_.ideal_motors) {
-        team.SetRotorThrusts(j, team.rotor_commands_n(j));  // the motors keep up at every step
-      }
+      }  // ideal motors stay at their command in between: MuJoCo's filter has act = ctrl
       if (config_.aerodynamic_drag) {
         team.ApplyDrag(j);
       } else {

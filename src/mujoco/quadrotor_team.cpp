@@ -172,13 +172,6 @@ void QuadrotorTeam::ApplyDrag(int i) {
   ApplyDrag(i, s);  // uses the two velocities only
 }
 
-Eigen::Vector4d QuadrotorTeam::rotor_commands_n(int i) const {
-  const Vehicle& v = vehicles_[static_cast<size_t>(i)];
-  Eigen::Vector4d f;
-  for (int k = 0; k < 4; ++k) f[k] = data_->ctrl[v.actuators[static_cast<size_t>(k)]];
-  return f;
-}
-
 void QuadrotorTeam::Step() {
   for (int i = 0; i < vehicle_count(); ++i) ApplyDrag(i, state(i));
   StepPhysics();

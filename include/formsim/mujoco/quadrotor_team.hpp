@@ -77,8 +77,6 @@ class QuadrotorTeam {
   void ApplyDrag(int i, const VehicleState& s);
   /// The same for vehicle i's present state, read from qvel alone.
   void ApplyDrag(int i);
-  /// The rotor thrust commands last set (the actuators' controls), N.
-  Eigen::Vector4d rotor_commands_n(int i) const;
   /// Clears vehicle i's applied generalised forces (no drag).
   void ClearAppliedForces(int i);
   /// One mj_step with the drag and commands as they are.
