@@ -6,6 +6,7 @@ add_library(formsim_app
   export_model.cpp
   plot.cpp
   video.cpp
+  sweep.cpp
 )
 target_link_libraries(formsim_app PUBLIC formsim_io formsim_mujoco formsim_render)
 target_compile_definitions(formsim_app PRIVATE FORMSIM_SOURCE_DATA_DIR="${FORMSIM_SOURCE_DATA_DIR}")

@@ -124,6 +124,14 @@ std::vector<std::string> PlotRun(const std::string& run_dir) {
   return RunPlotScript("plot_run.py", {run_dir});
 }
 
+std::vector<std::string> PlotStudy(const std::string& study_dir) {
+  return RunPlotScript("plot_study.py", {study_dir});
+}
+
+bool IsStudyFolder(const std::string& dir) {
+  return ::access((dir + "/study.json").c_str(), F_OK) == 0;
+}
+
 void PlotComparison(const std::string& out_dir,
                     const std::vector<std::pair<std::string, std::string>>& label_dirs) {
   if (label_dirs.empty()) throw std::invalid_argument("PlotComparison: no runs to compare");

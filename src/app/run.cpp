@@ -137,17 +137,21 @@ RunResult RunScenario(const Scenario& scenario, const RunRequest& request,
   WriteFileAtomically((dir / "scenario.resolved.yaml").string(), ScenarioToYaml(scenario));
 
   Simulation simulation(scenario, std::move(plant));
-  RunStatistics statistics(airframe_span_m);  // every outer step, on every plant
-  TimeseriesRecorder timeseries((dir / "timeseries.csv").string(), scenario, simulation.plant());
+  // Every outer step, on every plant; the figures of merit at the timeseries' instants.
+  RunStatistics statistics(airframe_span_m, scenario.output.log_every);
+  std::optional<TimeseriesRecorder> timeseries;
+  if (request.timeseries) {
+    timeseries.emplace((dir / "timeseries.csv").string(), scenario, simulation.plant());
+  }
   ProgressLine progress(scenario.duration_s);
   simulation.AddObserver(&statistics);
-  simulation.AddObserver(&timeseries);
+  if (timeseries) simulation.AddObserver(&*timeseries);
   if (request.progress) simulation.AddObserver(&progress);
   for (StepObserver* o : request.observers) simulation.AddObserver(o);
   if (video) simulation.AddObserver(video.get());  // closes its video in OnFinish, also when stopped
 
   result.outcome = simulation.Run(stop);
-  timeseries.Commit();
+  if (timeseries) timeseries->Commit();
   result.summary = MakeSummary(simulation, result.outcome, statistics);
   if (const auto contacts = AirframeContactWarning(statistics.airframe_contacts())) {
     result.contact_warning = *contacts + " on the " + request.plant +
@@ -175,7 +179,8 @@ RunResult RunScenario(const Scenario& scenario, const RunRequest& request,
     }
   }
   nlohmann::json& files = result.summary["files"];
-  files = nlohmann::json::array({"scenario.resolved.yaml", "timeseries.csv"});
+  files = nlohmann::json::array({"scenario.resolved.yaml"});
+  if (timeseries) files.push_back("timeseries.csv");
   for (const std::string& f : result.figures) files.push_back(fs::path(f).filename().string());
   files.push_back("summary.json");
   WriteFileAtomically((dir / "summary.json").string(), result.summary.dump(2) + "\n");

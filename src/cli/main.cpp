@@ -19,6 +19,7 @@
 #include "formsim/app/plant_factory.hpp"
 #include "formsim/app/plot.hpp"
 #include "formsim/app/run.hpp"
+#include "formsim/app/sweep.hpp"
 #include "formsim/io/scenario_loader.hpp"
 
 namespace {
@@ -128,8 +129,31 @@ int main(int argc, char** argv) {
 
   // plot
   std::string plot_dir;
-  CLI::App* plot = app.add_subcommand("plot", "Write the PNG figures of a run folder");
-  plot->add_option("run_dir", plot_dir, "Run folder written by formsim run")->required();
+  CLI::App* plot = app.add_subcommand("plot", "Write the PNG figures of a run or study folder");
+  plot->add_option("run_dir", plot_dir, "Run folder (formsim run) or study folder (formsim sweep)")->required();
+
+  // sweep
+  formsim::SweepRequest sweep_request;
+  std::optional<std::string> sweep_shard;
+  bool sweep_no_plots = false;
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "Fly every run of a study (grid x random samples x plants) and tabulate them");
+  sweep->add_option("study", sweep_request.study_path, "Study file (YAML)")->required();
+  sweep->add_option("--out", sweep_request.out_dir, "Study folder (shards may share it)")
+      ->required();
+  sweep->add_option("--jobs", sweep_request.jobs, "Runs flown at a time (default: the CPUs)")
+      ->check(CLI::Range(1, 4096));
+  sweep->add_option("--shard", sweep_shard,
+                    "I/N: fly runs k with k mod N == I (I from 0); default from "
+                    "SLURM_ARRAY_TASK_ID/_MIN/_COUNT");
+  sweep->add_flag("--resume", sweep_request.resume, "Skip runs that already have a result");
+  sweep->add_flag("--collect", sweep_request.collect,
+                  "Only build runs.csv and the figures from the results there are; exit 4 "
+                  "naming the runs still missing");
+  sweep->add_flag("--list", sweep_request.list,
+                  "Print one shell command per run (for GNU parallel) and exit");
+  sweep->add_option("--run-id", sweep_request.run_id, "Fly this one run of the study");
+  sweep->add_flag("--no-plots", sweep_no_plots, "Do not draw the study figures");
 
   // compare
   std::optional<std::string> compare_scenario;
@@ -237,8 +261,27 @@ int main(int argc, char** argv) {
       return status == 0 && result.warning ? 1 : status;
     }
     if (*plot) {
-      for (const std::string& f : formsim::PlotRun(plot_dir)) std::cout << f << "\n";
+      const std::vector<std::string> figures = formsim::IsStudyFolder(plot_dir)
+                                                   ? formsim::PlotStudy(plot_dir)
+                                                   : formsim::PlotRun(plot_dir);
+      for (const std::string& f : figures) std::cout << f << "\n";
       return 0;
+    }
+    if (*sweep) {
+      if (sweep_shard) sweep_request.shard = formsim::ParseShard(*sweep_shard, "--shard");
+      if (static_cast<int>(sweep_request.collect) + static_cast<int>(sweep_request.list) +
+              static_cast<int>(sweep_request.run_id.has_value()) > 1) {
+        return Fail(2, "sweep: --collect, --list and --run-id exclude each other");
+      }
+      sweep_request.plots = !sweep_no_plots;
+      sweep_request.progress = ::isatty(STDERR_FILENO) != 0;
+      // --list names this very program, so that its commands run the same build.
+      char self[4096];
+      const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
+      sweep_request.program = n > 0 ? std::string(self, static_cast<size_t>(n)) : argv[0];
+      InstallSignalHandlers();
+      const int status = formsim::Sweep(sweep_request, &g_stop, std::cout, std::cerr);
+      return status == 130 ? 128 + (g_signal > 0 ? g_signal : 2) : status;
     }
   } catch (const formsim::ScenarioLoadError& e) {
     return Fail(2, e.what());

@@ -9,5 +9,6 @@ add_library(formsim_io
   child_process.cpp
   airframe_loader.cpp
   palette_loader.cpp
+  study_loader.cpp
 )
 target_link_libraries(formsim_io PUBLIC formsim_sim formsim_flight formsim_model yaml-cpp nlohmann_json::nlohmann_json)

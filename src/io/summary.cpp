@@ -3,6 +3,7 @@
 #include "formsim/io/json_util.hpp"
 
 #include "formsim/io/timeseries_recorder.hpp"
+#include "formsim/sim/comparison.hpp"
 
 namespace formsim {
 namespace {
@@ -57,6 +58,10 @@ nlohmann::json MakeSummary(const Simulation& sim, const RunOutcome& outcome,
     v["fusions_rejected"] = team.filter(i).fusions_rejected();
     v["mean_nees"] = OrNull(stats.mean_nees(i));
     v["mean_nis"] = OrNull(stats.mean_nis(i));
+    const std::optional<Vector2d> engage_error = stats.bias_error_at_engage_ne_mps(i);
+    v["bias_error_at_engage_ne_mps"] = engage_error ? Pair(*engage_error) : nlohmann::json(nullptr);
+    v["bias_error_at_engage_ratio"] = OrNull(stats.bias_error_at_engage_ratio(i));
+    v["peak_bias_error_after_engage_mps"] = OrNull(stats.peak_bias_error_after_engage_mps(i));
     vehicles.push_back(v);
   }
   j["vehicles"] = vehicles;
@@ -77,6 +82,8 @@ nlohmann::json MakeSummary(const Simulation& sim, const RunOutcome& outcome,
   nlohmann::json edge_errors = nlohmann::json::array();
   for (int k = 0; k < e.rows(); ++k) edge_errors.push_back(e.row(k).norm());
   j["edge_errors_final_m"] = edge_errors;
+  j["formed_edge_tolerance_m"] = kFormedEdgeTolerance_m;
+  j["formed_time_s"] = OrNull(stats.formed_time_s());
 
   if (const auto c = stats.min_separation()) {
     j["min_separation_m"] = c->distance_m;

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstring>
+#include <mutex>
 #include <stdexcept>
 
 namespace formsim {
@@ -50,7 +51,14 @@ MjModelPtr CompileMjcf(const std::string& xml) {
   const int index = mj_findFileVFS(vfs.get(), name);
   std::memcpy(vfs->filedata[index], xml.data(), xml.size());
   std::array<char, 1024> error{};
-  MjModelPtr model(mj_loadXML(name, vfs.get(), error.data(), static_cast<int>(error.size())));
+  // A study flies runs on worker threads, each with its own models; compiling is the one step
+  // that goes through MuJoCo's parser and compiler state, so it is done one model at a time.
+  static std::mutex compile_mutex;
+  MjModelPtr model;
+  {
+    const std::lock_guard<std::mutex> lock(compile_mutex);
+    model.reset(mj_loadXML(name, vfs.get(), error.data(), static_cast<int>(error.size())));
+  }
   if (!model)
     throw std::runtime_error(std::string("MuJoCo cannot compile the model: ") + error.data());
   // A compiled model with text in the error buffer compiled with a warning: ours must be clean.

@@ -1,21 +1,72 @@
 #include "formsim/sim/run_statistics.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
+#include "formsim/sim/comparison.hpp"
+
 namespace formsim {
 
-RunStatistics::RunStatistics(std::optional<double> airframe_span_m)
-    : airframe_span_m_(airframe_span_m) {
+RunStatistics::RunStatistics(std::optional<double> airframe_span_m, int sample_every)
+    : airframe_span_m_(airframe_span_m), sample_every_(sample_every) {
   if (airframe_span_m && !(std::isfinite(*airframe_span_m) && *airframe_span_m > 0.0)) {
     throw std::invalid_argument("airframe_span_m: must be finite and > 0");
   }
+  if (sample_every < 1) throw std::invalid_argument("sample_every: must be >= 1");
+}
+
+void RunStatistics::Sample(const StepView& view) {
+  last_sampled_step_ = view.step;
+  const FormationTeam& team = view.team;
+  const int n = team.vehicle_count();
+  peak_bias_errors_mps_.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    if (!team.engage_time_s(i)) continue;  // latched: engaged now means engaged at or before t
+    const double error = (team.bias_estimates_ne_mps().row(i) - view.true_biases_ne_mps.row(i))
+                             .cwiseAbs()
+                             .maxCoeff();
+    std::optional<double>& peak = peak_bias_errors_mps_[static_cast<size_t>(i)];
+    peak = std::max(peak.value_or(0.0), error);
+  }
+  // Edge errors e_j = p_head - p_tail - delta_j (eq. 18), without a temporary matrix.
+  const ConsensusController& controller = team.controller();
+  const TeamMatrix& p = view.plant.positions_ne_m();
+  const TeamMatrix& delta = controller.formation().displacements_ne_m();
+  const std::vector<Edge>& edges = controller.graph().edges();
+  double worst_m = 0.0;
+  for (size_t j = 0; j < edges.size(); ++j) {
+    const double e = (p.row(edges[j].head) - p.row(edges[j].tail) - delta.row(static_cast<int>(j)))
+                         .norm();
+    worst_m = std::max(worst_m, e);
+  }
+  if (!edges.empty() && worst_m > kFormedEdgeTolerance_m) {
+    formed_time_s_.reset();
+  } else if (!formed_time_s_) {
+    formed_time_s_ = view.t_s;
+  }
+}
+
+void RunStatistics::OnFinish(const StepView& last, const RunOutcome&) {
+  if (last.step != last_sampled_step_) Sample(last);
 }
 
 void RunStatistics::OnStep(const StepView& view) {
   last_true_biases_ne_mps_ = view.true_biases_ne_mps;
   const int n = view.team.vehicle_count();
+  engage_bias_errors_ne_mps_.resize(static_cast<size_t>(n));
+  engage_bias_error_ratios_.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    std::optional<Vector2d>& at_engage = engage_bias_errors_ne_mps_[static_cast<size_t>(i)];
+    if (!at_engage && view.team.engage_time_s(i)) {
+      at_engage = (view.team.bias_estimates_ne_mps().row(i) - view.true_biases_ne_mps.row(i))
+                      .transpose();
+      const double b = view.true_biases_ne_mps.row(i).norm();
+      if (b > 0.0) engage_bias_error_ratios_[static_cast<size_t>(i)] = at_engage->norm() / b;
+    }
+  }
+  if (view.step % sample_every_ == 0) Sample(view);
   const TeamMatrix& p = view.plant.positions_ne_m();
   if (n >= 2) {
     // One sweep gives the closest pair and, with a span, every pair below it.
@@ -59,6 +110,21 @@ std::optional<double> RunStatistics::mean_nis(int vehicle) const {
 std::optional<double> RunStatistics::mean_nees(int vehicle) const {
   if (fusions_ == 0) return std::nullopt;
   return nees_sum_[static_cast<size_t>(vehicle)] / static_cast<double>(fusions_);
+}
+
+std::optional<Vector2d> RunStatistics::bias_error_at_engage_ne_mps(int vehicle) const {
+  if (static_cast<size_t>(vehicle) >= engage_bias_errors_ne_mps_.size()) return std::nullopt;
+  return engage_bias_errors_ne_mps_[static_cast<size_t>(vehicle)];
+}
+
+std::optional<double> RunStatistics::bias_error_at_engage_ratio(int vehicle) const {
+  if (static_cast<size_t>(vehicle) >= engage_bias_error_ratios_.size()) return std::nullopt;
+  return engage_bias_error_ratios_[static_cast<size_t>(vehicle)];
+}
+
+std::optional<double> RunStatistics::peak_bias_error_after_engage_mps(int vehicle) const {
+  if (static_cast<size_t>(vehicle) >= peak_bias_errors_mps_.size()) return std::nullopt;
+  return peak_bias_errors_mps_[static_cast<size_t>(vehicle)];
 }
 
 std::optional<std::string> AirframeContactWarning(const std::vector<ContactInterval>& contacts) {

@@ -27,4 +27,12 @@ std::vector<std::string> PlotRun(const std::string& run_dir);
 void PlotComparison(const std::string& out_dir,
                     const std::vector<std::pair<std::string, std::string>>& label_dirs);
 
+/// Writes a study folder's figures (study_*.png; see scripts/formsim_plots/study.py) from its
+/// study.json, runs.csv and vehicles.csv through `scripts/plot_study.py`; returns the paths.
+/// @throws std::runtime_error with the script's one-line message on failure.
+std::vector<std::string> PlotStudy(const std::string& study_dir);
+
+/// Whether @p dir is a study folder (holds study.json) rather than a run folder.
+bool IsStudyFolder(const std::string& dir);
+
 }  // namespace formsim

@@ -45,6 +45,7 @@ struct RunRequest {
   std::optional<std::string> out_dir;  ///< --out; default runs/<scenario>-<plant>-<time>
   bool force = false;                  ///< --force: reuse an existing run folder
   bool plots = true;                   ///< --no-plots clears it
+  bool timeseries = true;              ///< false: no timeseries.csv (a study's summary-only runs)
   bool progress = false;               ///< a progress line on stderr (when it is a terminal)
   /// Extra observers of the simulation loop (not owned), e.g. a comparison's recorder.
   std::vector<StepObserver*> observers;

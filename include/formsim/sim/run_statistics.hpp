@@ -15,15 +15,25 @@ namespace formsim {
 
 /// Observes every step (every outer step, not only the logged rows): minimum separation (true
 /// positions), the intervals in which pairs are closer than an airframe's span, the intervals in
-/// which the plant's own contact model has pairs touching, NEES and NIS averages per vehicle.
+/// which the plant's own contact model has pairs touching, NEES and NIS averages per vehicle, and
+/// each vehicle's bias error at the step it engaged.
+///
+/// At the sampled instants (every `sample_every` steps and the last instant, the instants of
+/// timeseries.csv when it is the scenario's `output.log_every`), it also keeps the figures of
+/// merit `formsim compare` computes from the recorded trajectory (ComputeMetrics, same
+/// definitions): the peak |b_hat - b| (largest axis) from each vehicle's engagement on, and the
+/// first instant from which every edge error stays within kFormedEdgeTolerance_m.
 class RunStatistics final : public StepObserver {
  public:
   /// @param airframe_span_m rotor tip to rotor tip (m): two vehicles whose horizontal centre
   ///        distance is below it would touch. Without it, no airframe contacts are tracked.
-  /// @throws std::invalid_argument unless the span is finite and > 0.
-  explicit RunStatistics(std::optional<double> airframe_span_m = std::nullopt);
+  /// @param sample_every the sampled instants' spacing in steps (>= 1).
+  /// @throws std::invalid_argument unless the span is finite and > 0 and sample_every >= 1.
+  explicit RunStatistics(std::optional<double> airframe_span_m = std::nullopt,
+                         int sample_every = 1);
 
   void OnStep(const StepView& view) override;
+  void OnFinish(const StepView& last, const RunOutcome& outcome) override;
 
   /// Closest approach over the run (empty for a one-vehicle team).
   std::optional<ClosestPair> min_separation() const { return min_separation_; }
@@ -42,8 +52,22 @@ class RunStatistics final : public StepObserver {
   /// Averages over the fusions of the run; empty before the first fusion.
   std::optional<double> mean_nis(int vehicle) const;
   std::optional<double> mean_nees(int vehicle) const;
+  /// b_hat - b (m/s, [north, east]) at the step the vehicle engaged; empty if it never did.
+  std::optional<Vector2d> bias_error_at_engage_ne_mps(int vehicle) const;
+  /// |b_hat - b| / |b| (Euclidean norms) at the step the vehicle engaged: the relative error of
+  /// the estimate the engagement rule accepted. Empty if it never engaged or b was zero then.
+  std::optional<double> bias_error_at_engage_ratio(int vehicle) const;
+  /// Largest |b_hat - b| (either axis, m/s) over the sampled instants from the vehicle's
+  /// engagement on; empty if it never engaged.
+  std::optional<double> peak_bias_error_after_engage_mps(int vehicle) const;
+  /// First sampled instant from which every edge error norm stays <= kFormedEdgeTolerance_m to
+  /// the last instant observed; empty if the last sampled instant was not within it.
+  std::optional<double> formed_time_s() const { return formed_time_s_; }
 
  private:
+  /// Updates the sampled metrics at the instant @p view.
+  void Sample(const StepView& view);
+
   std::optional<double> airframe_span_m_;
   SeparationTracker tracker_;
   std::vector<ClosestPair> close_pairs_;  ///< scratch: the pairs below the span now
@@ -56,6 +80,12 @@ class RunStatistics final : public StepObserver {
   std::vector<double> nis_sum_;
   std::vector<double> nees_sum_;
   long fusions_ = 0;
+  int sample_every_ = 1;
+  long last_sampled_step_ = -1;
+  std::vector<std::optional<Vector2d>> engage_bias_errors_ne_mps_;
+  std::vector<std::optional<double>> engage_bias_error_ratios_;
+  std::vector<std::optional<double>> peak_bias_errors_mps_;
+  std::optional<double> formed_time_s_;
 };
 
 /// The one-line warning a run prints when it has airframe contacts, e.g. "2 airframe contacts
