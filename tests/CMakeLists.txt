@@ -36,11 +36,11 @@ formsim_add_test(sim_test
 
 formsim_add_test(io_test
   SOURCES io/scenario_loader_test.cpp io/dynamic_keys_test.cpp io/outputs_test.cpp
-          io/child_process_test.cpp io/airframe_loader_test.cpp
+          io/child_process_test.cpp io/airframe_loader_test.cpp io/study_loader_test.cpp
   LIBS formsim_io)
 
 formsim_add_test(cli_test
-  SOURCES cli/cli_test.cpp
+  SOURCES cli/cli_test.cpp cli/sweep_test.cpp
   LIBS formsim_io)
 add_dependencies(cli_test formsim)
 

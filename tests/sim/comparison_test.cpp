@@ -1,6 +1,12 @@
 #include "formsim/sim/comparison.hpp"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
+
+#include "formsim/plants/lagged_plant.hpp"
+#include "formsim/sim/run_statistics.hpp"
+#include "formsim/sim/simulation.hpp"
 
 namespace formsim {
 namespace {
@@ -46,6 +52,68 @@ TEST(ComparisonTest, TrajectoryDistanceOfARunToItselfIsZeroAndToAShiftIsTheShift
   const TrajectoryDifference shifted = CompareTrajectories(a, Synthetic({1, 1, 1}, 0.25));
   EXPECT_DOUBLE_EQ(shifted.rms_all_m, 0.25);
   EXPECT_DOUBLE_EQ(shifted.max_m[1], 0.25);
+}
+
+// RunStatistics keeps the figures of merit while the run goes (summary.json, a study's rows);
+// ComputeMetrics derives them afterwards from the recorded trajectory (formsim compare). Sampled
+// at the same instants, the two definitions must agree to the bit, on a run where all of them are
+// non-trivial: the report's scenario on a 10 s velocity lag (estimates swing after engagement).
+TEST(ComparisonTest, RunStatisticsKeepsWhatComputeMetricsDerives) {
+  Scenario s = ReportScenario();
+  s.duration_s = 300.0;  // long enough for every edge to come within 5 cm (lagged: 232 s)
+  const int every = s.output.log_every;
+  Simulation sim(s, std::make_unique<LaggedPlant>(s.initial_positions_ne_m(), LaggedParams{10.0}));
+  RunStatistics stats(std::nullopt, every);
+  TrajectoryRecorder recorder(every);
+  sim.AddObserver(&stats);
+  sim.AddObserver(&recorder);
+  ASSERT_EQ(sim.Run().status, RunStatus::kCompleted);
+  const RunMetrics m = ComputeMetrics(recorder.run());
+  ASSERT_TRUE(m.formed_time_s.has_value());
+  ASSERT_TRUE(stats.formed_time_s().has_value());
+  EXPECT_EQ(*stats.formed_time_s(), *m.formed_time_s);
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(m.peak_bias_error_after_engage_mps[static_cast<size_t>(i)].has_value()) << i;
+    ASSERT_TRUE(stats.peak_bias_error_after_engage_mps(i).has_value()) << i;
+    EXPECT_EQ(*stats.peak_bias_error_after_engage_mps(i),
+              *m.peak_bias_error_after_engage_mps[static_cast<size_t>(i)])
+        << "vehicle " << i + 1;
+    EXPECT_GT(*stats.peak_bias_error_after_engage_mps(i), 0.0);
+  }
+}
+
+// The estimate's error at the engaging step, b_hat - b, against the filter's own estimate at that
+// step; its ratio to |b| is what the study's false-trigger rate counts.
+TEST(ComparisonTest, RunStatisticsRecordsTheEstimateErrorAtEngagement) {
+  Scenario s = ReportScenario();
+  s.duration_s = 60.0;
+  // Probes b_hat at the step each vehicle engages (observers run in order: this one first).
+  class AtEngage final : public StepObserver {
+   public:
+    void OnStep(const StepView& v) override {
+      for (int i = 0; i < 3; ++i) {
+        if (!seen[i] && v.team.engage_time_s(i)) {
+          seen[i] = true;
+          error[i] = (v.team.bias_estimates_ne_mps().row(i) - v.true_biases_ne_mps.row(i)).transpose();
+        }
+      }
+    }
+    bool seen[3] = {false, false, false};
+    Vector2d error[3];
+  } probe;
+  Simulation sim(s, std::make_unique<LaggedPlant>(s.initial_positions_ne_m(), LaggedParams{10.0}));
+  RunStatistics stats;
+  sim.AddObserver(&probe);
+  sim.AddObserver(&stats);
+  ASSERT_EQ(sim.Run().status, RunStatus::kCompleted);
+  const double b = std::sqrt(0.1 * 0.1 + 0.1 * 0.1);  // the report's bias, both axes 0.1 m/s
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(probe.seen[i]);
+    ASSERT_TRUE(stats.bias_error_at_engage_ne_mps(i).has_value());
+    EXPECT_EQ(*stats.bias_error_at_engage_ne_mps(i), probe.error[i]);
+    ASSERT_TRUE(stats.bias_error_at_engage_ratio(i).has_value());
+    EXPECT_DOUBLE_EQ(*stats.bias_error_at_engage_ratio(i), probe.error[i].norm() / b);
+  }
 }
 
 }  // namespace
