@@ -13,9 +13,11 @@ vehicles.csv (one row per run and vehicle); written into the folder, 1500 x 900 
   study_samples.png         without a grid key of two values: each metric's distribution over
                             the runs, per plant
 
-The metrics: engage_time_s_max, peak_excursion_mps, time_to_5cm_s, edge_error_final_max_m,
-min_separation_m (columns of runs.csv) and the false-trigger rate: of the vehicles that engaged,
-the fraction whose estimate was off by more than 10% at engagement (vehicles.csv false_trigger).
+The metrics: engage_time_s_max, peak_excursion_mps, time_to_5cm_s, min_separation_m (columns of
+runs.csv), the largest relative estimate error at engagement over the run's vehicles
+(vehicles.csv bias_error_at_engage_ratio) and the false-trigger rate: of the vehicles that
+engaged, the fraction whose estimate was off by more than 10% at engagement (vehicles.csv
+false_trigger).
 Runs whose status is not "completed" are left out.
 """
 
@@ -42,7 +44,7 @@ METRICS = (
     ("engage_time_s_max", "last engagement [s]"),
     ("peak_excursion_mps", "peak |b_hat - b| after engagement [m/s]"),
     ("time_to_5cm_s", "every edge within 5 cm from [s]"),
-    ("edge_error_final_max_m", "largest final edge error [m]"),
+    ("engage_error_ratio_max", "largest |b_hat - b| / |b| at engagement"),
     ("min_separation_m", "closest pass [m]"),
     ("false_trigger_rate", "false-trigger rate (error > 10% at engagement)"),
 )
@@ -58,6 +60,8 @@ def read_csv(path):
 
 
 def number(text):
+    if isinstance(text, float):
+        return text
     try:
         return float(text) if text not in ("", None) else math.nan
     except ValueError:
@@ -76,9 +80,13 @@ def load_study(study_dir):
     runs = read_csv(os.path.join(study_dir, "runs.csv"))
     vehicles_path = os.path.join(study_dir, "vehicles.csv")
     vehicles = read_csv(vehicles_path) if os.path.exists(vehicles_path) else []
-    # Per run: (false triggers, vehicles engaged with a known error).
+    # Per run: (false triggers, vehicles engaged with a known error), largest error ratio.
     triggers = {}
+    ratios = {}
     for v in vehicles:
+        ratio = number(v.get("bias_error_at_engage_ratio"))
+        if math.isfinite(ratio):
+            ratios[v["run_id"]] = max(ratios.get(v["run_id"], ratio), ratio)
         if v.get("false_trigger") in ("0", "1"):
             t = triggers.setdefault(v["run_id"], [0, 0])
             t[0] += v["false_trigger"] == "1"
@@ -86,6 +94,7 @@ def load_study(study_dir):
     for r in runs:
         t = triggers.get(r["run_id"], [0, 0])
         r["_triggers"] = t
+        r["engage_error_ratio_max"] = ratios.get(r["run_id"], math.nan)
     return study, [r for r in runs if r.get("status") == "completed"]
 
 
