@@ -82,6 +82,28 @@ TEST(ComparisonTest, RunStatisticsKeepsWhatComputeMetricsDerives) {
   }
 }
 
+// A team that starts in formation and leaves it: every edge is within 5 cm at t = 0, then an
+// uncompensated bias difference pulls vehicle 3 away for good, so neither definition may call the
+// team formed.
+TEST(ComparisonTest, RunStatisticsForgetsAFormationThatWasLeft) {
+  Scenario s = ReportScenario();
+  s.duration_s = 60.0;
+  s.team.compensate = false;
+  s.vehicles[0].initial_position_ne_m = Vector2d(0.0, 0.0);
+  s.vehicles[1].initial_position_ne_m = Vector2d(0.0, 4.0);
+  s.vehicles[2].initial_position_ne_m = Vector2d(3.464, 2.0);  // edges 1-3 and 3-2 exact
+  s.vehicles[2].bias.initial_ne_mps = Vector2d(0.05, 0.1);
+  Simulation sim(s, std::make_unique<LaggedPlant>(s.initial_positions_ne_m(), LaggedParams{10.0}));
+  RunStatistics stats(std::nullopt, s.output.log_every);
+  TrajectoryRecorder recorder(s.output.log_every);
+  sim.AddObserver(&stats);
+  sim.AddObserver(&recorder);
+  ASSERT_EQ(sim.Run().status, RunStatus::kCompleted);
+  ASSERT_LE(recorder.run().edge_error_norms_m.front().maxCoeff(), kFormedEdgeTolerance_m);
+  EXPECT_FALSE(ComputeMetrics(recorder.run()).formed_time_s.has_value());
+  EXPECT_FALSE(stats.formed_time_s().has_value());
+}
+
 // The estimate's error at the engaging step, b_hat - b, against the filter's own estimate at that
 // step; its ratio to |b| is what the study's false-trigger rate counts.
 TEST(ComparisonTest, RunStatisticsRecordsTheEstimateErrorAtEngagement) {
