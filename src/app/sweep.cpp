@@ -360,6 +360,22 @@ std::vector<std::string> WriteTables(const Study& study, const std::vector<Study
   return missing;
 }
 
+/// @throws UsageError if @p out_dir holds a study.json of another study (other runs, columns,
+/// keep or scenario file) than @p study_text.
+void CheckSameStudy(const fs::path& out_dir, const std::string& study_text) {
+  std::error_code ec;
+  if (!fs::exists(out_dir / "study.json", ec)) return;
+  std::ifstream in(out_dir / "study.json");
+  const nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
+  const nlohmann::json now = nlohmann::json::parse(study_text);
+  for (const char* key : {"runs", "columns", "keep", "scenario"}) {
+    if (!old.is_object() || old.value(key, nlohmann::json()) != now[key]) {
+      throw UsageError("--out " + out_dir.string() + ": holds another study (its study.json " +
+                       "differs in '" + key + "'); use another folder");
+    }
+  }
+}
+
 }  // namespace
 
 std::pair<long, long> ParseShard(const std::string& text, const std::string& option) {
@@ -474,6 +490,7 @@ int Sweep(const SweepRequest& request, const std::atomic<bool>* stop, std::ostre
 
   if (request.collect) {
     if (!fs::is_directory(out_dir)) throw UsageError("--out " + out_dir.string() + ": no such study folder");
+    CheckSameStudy(out_dir, study_text);
     const std::vector<std::string> missing = WriteTables(study, runs, out_dir);
     WriteSharedFile(out_dir / "study.json", study_text);
     int status = 0;
@@ -510,18 +527,9 @@ int Sweep(const SweepRequest& request, const std::atomic<bool>* stop, std::ostre
 
   // The folder: a new one, or one holding this very study (shards share it).
   std::error_code ec;
-  if (fs::exists(out_dir / "study.json", ec)) {
-    std::ifstream in(out_dir / "study.json");
-    const nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
-    const nlohmann::json now = nlohmann::json::parse(study_text);
-    if (!old.is_object() || old.value("runs", nlohmann::json()) != now["runs"] ||
-        old.value("columns", nlohmann::json()) != now["columns"] ||
-        old.value("keep", nlohmann::json()) != now["keep"] ||
-        old.value("scenario", nlohmann::json()) != now["scenario"]) {
-      throw UsageError("--out " + out_dir.string() +
-                       ": holds another study (its study.json differs); use another folder");
-    }
-  } else if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
+  CheckSameStudy(out_dir, study_text);
+  if (!fs::exists(out_dir / "study.json", ec) && fs::exists(out_dir, ec) &&
+      !fs::is_directory(out_dir, ec)) {
     throw UsageError("--out " + out_dir.string() + ": exists and is not a folder");
   }
   fs::create_directories(out_dir / "runs", ec);

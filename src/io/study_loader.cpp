@@ -189,7 +189,9 @@ Study LoadStudyText(const std::string& text, const std::string& source,
       if (!fs::is_regular_file(p, ec)) {
         r.Fail(root["scenario"], "scenario", "no such scenario file: " + p.string());
       }
-      study.scenario_path = p.lexically_normal().string();
+      // Absolute, so that study.json reads the same whichever folder a shard or a --list command
+      // starts in and however it names the study file.
+      study.scenario_path = fs::absolute(p, ec).lexically_normal().string();
     }
 
     if (!root["plants"]) r.Fail(root, "plants", "missing (the plants to fly each run on)");

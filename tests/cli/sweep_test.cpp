@@ -213,9 +213,16 @@ TEST(SweepTest, ThreeShardsIntoOneFolderThenCollectGiveTheTableOfOneSweep) {
 // files --collect reads.
 TEST(SweepTest, ListPrintsOneCommandPerRunThatCollectReads) {
   const TempDir dir("sweep-list");
-  WriteText(dir / "study.yaml",
-            "plants: [kinematic, lagged]\nset: {duration_s: 20}\ngrid: {controller.gain: [0.01, 0.03]}\n");
-  const ProcessResult list = Formsim({"sweep", dir / "study.yaml", "--out", dir / "out", "--list"});
+  // A scenario named relative to the study file; the commands name the study by its absolute
+  // path, the sweeps here by a path relative to the working folder: both must see one study.
+  fs::create_directories(dir.path() / "sub");
+  WriteText(dir / "sub/base.yaml", ReadText(std::string(FORMSIM_SOURCE_DIR) + "/scenarios/report-triangle.yaml"));
+  WriteText(dir / "sub/study.yaml",
+            "scenario: base.yaml\nplants: [kinematic, lagged]\nset: {duration_s: 20}\n"
+            "grid: {controller.gain: [0.01, 0.03]}\n");
+  const std::string study = fs::relative(dir.path() / "sub/study.yaml").string();
+  ASSERT_FALSE(fs::path(study).is_absolute());
+  const ProcessResult list = Formsim({"sweep", study, "--out", dir / "out", "--list"});
   ASSERT_EQ(list.exit_status, 0) << list.err;
   EXPECT_FALSE(fs::exists(dir / "out"));  // listing writes nothing
   std::vector<std::string> lines;
@@ -232,14 +239,19 @@ TEST(SweepTest, ListPrintsOneCommandPerRunThatCollectReads) {
     ASSERT_EQ(r.exit_status, 0) << line << "\n" << r.err;
   }
   const ProcessResult collect =
-      Formsim({"sweep", dir / "study.yaml", "--out", dir / "out", "--collect", "--no-plots"});
+      Formsim({"sweep", study, "--out", dir / "out", "--collect", "--no-plots"});
   ASSERT_EQ(collect.exit_status, 0) << collect.err;
-  ASSERT_EQ(Formsim({"sweep", dir / "study.yaml", "--out", dir / "whole", "--no-plots"}).exit_status, 0);
+  const ProcessResult whole = Formsim({"sweep", study, "--out", dir / "whole", "--no-plots"});
+  ASSERT_EQ(whole.exit_status, 0) << whole.err;
   EXPECT_EQ(WithoutWallTime(ReadRows(dir / "out/runs.csv")),
             WithoutWallTime(ReadRows(dir / "whole/runs.csv")));
+  // A sweep into the folder the commands filled sees the same study (and re-flies nothing).
+  const ProcessResult again = Formsim({"sweep", study, "--out", dir / "out", "--resume", "--no-plots"});
+  ASSERT_EQ(again.exit_status, 0) << again.err;
+  EXPECT_NE(again.err.find("0 runs flown"), std::string::npos) << again.err;
   // With --resume, only runs without a result are listed: none.
   const ProcessResult rest =
-      Formsim({"sweep", dir / "study.yaml", "--out", dir / "out", "--list", "--resume"});
+      Formsim({"sweep", study, "--out", dir / "out", "--list", "--resume"});
   EXPECT_EQ(rest.out, "");
 }
 

@@ -47,8 +47,8 @@ struct Study {
   std::string source;       ///< the study file's path, as given
   std::string name;
   std::string description;
-  /// The scenario file, resolved against the study file's folder; empty: the built-in report
-  /// scenario.
+  /// The scenario file, resolved against the study file's folder and made absolute; empty: the
+  /// built-in report scenario.
   std::optional<std::string> scenario_path;
   std::vector<std::string> plants;
   /// Fixed overrides, `KEY=VALUE`, in file order.
