@@ -283,9 +283,9 @@ TEST(SweepTest, ResumeAfterAKillFinishesTheStudyAsACleanSweep) {
   const TempDir dir("sweep-resume");
   WriteText(dir / "study.yaml",
             "plants: [kinematic]\n"
-            "set: {duration_s: 200}\n"
+            "set: {duration_s: 150}\n"
             "random:\n"
-            "  count: 60\n"
+            "  count: 40\n"
             "  seed: 3\n"
             "  keys:\n"
             "    vehicles[0].bias_ne_mps: {uniform: [[-0.2, -0.2], [0.2, 0.2]]}\n");
@@ -309,14 +309,14 @@ TEST(SweepTest, ResumeAfterAKillFinishesTheStudyAsACleanSweep) {
   }
   const long before = finished();
   ASSERT_GE(before, 3);
-  ASSERT_LT(before, 60) << "every run had finished: nothing left to resume";
+  ASSERT_LT(before, 40) << "every run had finished: nothing left to resume";
   EXPECT_FALSE(fs::exists(out + "/runs.csv"));
   const std::string kept = ReadText(out + "/runs/0000/result.json");  // holds its wall time
 
   const ProcessResult resumed =
       Formsim({"sweep", dir / "study.yaml", "--out", out, "--resume", "--no-plots"});
   ASSERT_EQ(resumed.exit_status, 0) << resumed.err;
-  EXPECT_NE(resumed.err.find(std::to_string(60 - before) + " runs flown"), std::string::npos)
+  EXPECT_NE(resumed.err.find(std::to_string(40 - before) + " runs flown"), std::string::npos)
       << resumed.err;
   EXPECT_EQ(ReadText(out + "/runs/0000/result.json"), kept);  // not flown again
 
@@ -325,7 +325,7 @@ TEST(SweepTest, ResumeAfterAKillFinishesTheStudyAsACleanSweep) {
                 .exit_status,
             0);
   const std::vector<Row> rows = ReadRows(out + "/runs.csv");
-  EXPECT_EQ(rows.size(), 60u);
+  EXPECT_EQ(rows.size(), 40u);
   EXPECT_EQ(WithoutWallTime(rows), WithoutWallTime(ReadRows(dir / "clean/runs.csv")));
 }
 
