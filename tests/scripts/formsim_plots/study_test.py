@@ -1,0 +1,67 @@
+#!/usr/bin/python3
+"""Tests of scripts/formsim_plots/study.py's numbers (no drawing): the per-grid-point summaries
+and the false-trigger rate, from a synthetic study folder whose values are chosen by hand."""
+
+import json
+import math
+import os
+import sys
+import tempfile
+import unittest
+
+sys.dont_write_bytecode = True
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), *[os.pardir] * 3,
+                                "scripts"))
+from formsim_plots import study  # noqa: E402
+
+
+class WilsonTest(unittest.TestCase):
+    def test_interval_holds_the_fraction_and_stays_in_zero_one(self):
+        for k, n in [(0, 10), (3, 10), (10, 10), (19, 120)]:
+            p, lo, hi = study.wilson(k, n)
+            self.assertEqual(p, k / n)
+            self.assertTrue(0.0 <= lo <= p <= hi <= 1.0, (k, n, lo, p, hi))
+        # Closed form for k = 0: upper bound z^2 / (n + z^2).
+        z = 1.96
+        self.assertAlmostEqual(study.wilson(0, 10)[2], z * z / (10 + z * z), places=12)
+        self.assertTrue(math.isnan(study.wilson(0, 0)[0]))
+
+
+class StudyFolderTest(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="study-test-")
+        with open(os.path.join(self.dir, "study.json"), "w") as f:
+            json.dump({"name": "t", "plants": ["lagged"], "counts": {"samples": 3},
+                       "grid": [{"key": "k", "values": ["1", "2"]}]}, f)
+        with open(os.path.join(self.dir, "runs.csv"), "w") as f:
+            f.write("run_id,plant,k,status,engage_time_s_max,peak_excursion_mps\n"
+                    "0000,lagged,1,completed,10,0.5\n"
+                    "0001,lagged,1,completed,30,\n"
+                    "0002,lagged,1,completed,20,0.1\n"
+                    "0003,lagged,2,invalid,,\n")
+        with open(os.path.join(self.dir, "vehicles.csv"), "w") as f:
+            f.write("run_id,plant,vehicle,engage_time_s,bias_error_at_engage_ratio,false_trigger\n"
+                    "0000,lagged,1,10,0.05,0\n"
+                    "0000,lagged,2,10,0.2,1\n"
+                    "0001,lagged,1,30,0.3,1\n"
+                    "0001,lagged,2,,,\n"
+                    "0002,lagged,1,20,0.01,0\n")
+
+    def test_only_completed_runs_are_summarized(self):
+        _, runs = study.load_study(self.dir)
+        self.assertEqual([r["run_id"] for r in runs], ["0000", "0001", "0002"])
+
+    def test_median_and_band_over_samples_skip_empty_cells(self):
+        _, runs = study.load_study(self.dir)
+        self.assertEqual(study.summarize(runs, "engage_time_s_max"), (20.0, 10.0, 30.0))
+        self.assertEqual(study.summarize(runs, "peak_excursion_mps"), (0.3, 0.1, 0.5))
+
+    def test_false_trigger_rate_counts_engaged_vehicles_only(self):
+        _, runs = study.load_study(self.dir)
+        p, _, _ = study.summarize(runs, study.FALSE_TRIGGER)
+        self.assertEqual(p, 2 / 4)  # two of the four vehicles with a ratio; one never engaged
+        self.assertEqual([r["engage_error_ratio_max"] for r in runs], [0.2, 0.3, 0.01])
+
+
+if __name__ == "__main__":
+    unittest.main()
