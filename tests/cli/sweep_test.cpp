@@ -329,6 +329,33 @@ TEST(SweepTest, ResumeAfterAKillFinishesTheStudyAsACleanSweep) {
   EXPECT_EQ(WithoutWallTime(rows), WithoutWallTime(ReadRows(dir / "clean/runs.csv")));
 }
 
+// MuJoCo runs on the sweep's worker threads: each run has its own models (compiled one at a time),
+// so two at once fly exactly what `formsim run` flies alone (keep: all keeps the timeseries).
+TEST(SweepTest, DynamicRunsOnTwoThreadsEqualFormsimRunByteForByte) {
+  const TempDir dir("sweep-dynamic");
+  WriteText(dir / "study.yaml",
+            "plants: [dynamic]\nset: {duration_s: 3}\n"
+            "grid: {dynamic.inner_loop: [report, tuned, report, tuned]}\nkeep: all\n");
+  const ProcessResult r =
+      Formsim({"sweep", dir / "study.yaml", "--out", dir / "out", "--jobs", "2", "--no-plots"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const std::vector<Row> rows = ReadRows(dir / "out/runs.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  for (const Row& row : rows) {
+    EXPECT_EQ(row.at("status"), "completed");
+    const fs::path run_dir = dir.path() / "out/runs" / row.at("run_id");
+    const std::string alone = dir / ("alone-" + row.at("run_id"));
+    const ProcessResult run = Formsim({"run", (run_dir / "scenario.resolved.yaml").string(),
+                                       "--plant", "dynamic", "--out", alone, "--no-plots"});
+    ASSERT_EQ(run.exit_status, 0) << run.err;
+    const std::string expected = ReadText(alone + "/timeseries.csv");
+    EXPECT_FALSE(expected.empty());
+    EXPECT_TRUE(ReadText((run_dir / "timeseries.csv").string()) == expected) << row.at("run_id");
+  }
+  // Runs 0 and 2 are the same settings, flown while another run shared the process.
+  EXPECT_EQ(ReadText(dir / "out/runs/0000/timeseries.csv"), ReadText(dir / "out/runs/0002/timeseries.csv"));
+}
+
 struct BadStudyCase {
   const char* study;
   const char* message;  // expected in stderr, after "formsim: "
