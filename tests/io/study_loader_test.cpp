@@ -45,7 +45,7 @@ TEST(StudyLoaderTest, GridTimesSamplesTimesPlantsInTheDocumentedOrder) {
     EXPECT_EQ(r.cells[1], bias == 0 ? "0.1 0" : "0 0.1");  // a vector in one cell, space-separated
     // The same samples at every grid point and on every plant (common random numbers).
     EXPECT_EQ(r.overrides[3], runs[sample * 2].overrides[3]);
-    char id[8];
+    char id[24];
     std::snprintf(id, sizeof(id), "%04zu", k);
     EXPECT_EQ(r.run_id, id);
   }
