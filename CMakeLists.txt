@@ -38,10 +38,30 @@ find_package(Threads REQUIRED)
 find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 
+# The Python API (issue 16), on by default when pybind11 is found for Debian's python3 (never a
+# python3 earlier on PATH: that may be another interpreter, without numpy).
+set(FORMSIM_PYTHON_EXECUTABLE "/usr/bin/python3" CACHE FILEPATH "The Python the formsim module is built for")
+set(Python3_EXECUTABLE "${FORMSIM_PYTHON_EXECUTABLE}")
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+option(FORMSIM_BUILD_PYTHON "Build the formsim Python module (python/)" ${pybind11_FOUND})
+if(FORMSIM_BUILD_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "FORMSIM_BUILD_PYTHON needs pybind11 for ${FORMSIM_PYTHON_EXECUTABLE} (python3-pybind11)")
+  endif()
+  # The extension is a shared object that links the project's static libraries.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # Where the binary finds models/ and scripts/ at run time (overridable with FORMSIM_DATA_DIR).
 set(FORMSIM_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(src)
+if(FORMSIM_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(FORMSIM_BUILD_TESTS)
   find_package(GTest REQUIRED)

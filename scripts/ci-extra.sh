@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # CI stages after the normal build and test run (scripts/setup.sh test runs this when it is
 # executable):
-#   1. an AddressSanitizer + UBSan build (g++) that runs the whole ctest suite;
+#   1. an AddressSanitizer + UBSan build (g++) that runs the whole ctest suite (without the Python
+#      module: an extension under ASan needs libasan preloaded into python3; the release build's
+#      ctest runs the Python suite);
 #   2. the libFuzzer target on the scenario loader (clang), for a bounded time, on a seed corpus
 #      made from scenarios/*.yaml and tests/fuzz/regressions/.
 # Either failing fails CI. Each stage prints its wall time.
@@ -32,7 +34,7 @@ asan_stage() {
   cmake -S . -B "$asan_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFORMSIM_SANITIZE=ON \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-    -DFORMSIM_BUILD_BENCH=OFF >/dev/null
+    -DFORMSIM_BUILD_BENCH=OFF -DFORMSIM_BUILD_PYTHON=OFF >/dev/null
   timed "sanitizer build" cmake --build "$asan_dir" -j "$jobs"
   # Leaks are errors too (detect_leaks), except the third-party ones listed, with reasons, in
   # tests/sanitizers/lsan.supp. Any sanitizer report fails the test that printed it.
@@ -45,7 +47,8 @@ asan_stage() {
 fuzz_stage() {
   say "libFuzzer build in $fuzz_dir"
   CC=clang CXX=clang++ cmake -S . -B "$fuzz_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DFORMSIM_BUILD_FUZZ=ON -DFORMSIM_BUILD_TESTS=OFF -DFORMSIM_BUILD_BENCH=OFF >/dev/null
+    -DFORMSIM_BUILD_FUZZ=ON -DFORMSIM_BUILD_TESTS=OFF -DFORMSIM_BUILD_BENCH=OFF \
+    -DFORMSIM_BUILD_PYTHON=OFF >/dev/null
   timed "fuzzer build" cmake --build "$fuzz_dir" -j "$jobs" --target scenario_loader_fuzz
   # The corpus grows across runs in the build folder; the seeds are always read again.
   local corpus="$fuzz_dir/corpus" seeds="$fuzz_dir/seeds" artifacts="$fuzz_dir/artifacts/"

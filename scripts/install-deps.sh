@@ -15,6 +15,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   ffmpeg                            # video encoding (ffmpeg, ffprobe)
   python3-matplotlib python3-numpy  # figures (formsim plot)
+  python3-dev python3-pybind11 python3-pytest  # the Python module (python/) and its tests
   clang libclang-rt-14-dev          # libFuzzer and its sanitizer runtimes (scripts/ci-extra.sh)
 )
 

@@ -102,3 +102,26 @@ foreach(module cli figure summary)
   add_test(NAME formsim_plots.${module}
            COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/scripts/formsim_plots/${module}_test.py)
 endforeach()
+
+# The Python API (issue 16): the pytest suite in tests/python and the examples in
+# examples/python, run by Debian's interpreter against the module in <build>/python.
+if(FORMSIM_BUILD_PYTHON)
+  set(_formsim_py_env
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+    "FORMSIM_BINARY=$<TARGET_FILE:formsim>"
+    "MPLBACKEND=Agg")
+  add_test(NAME python.pytest
+           COMMAND ${FORMSIM_PYTHON_EXECUTABLE} -B -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${_formsim_py_env}" TIMEOUT 300)
+  # Arguments: the gain study writes its figure into the build folder, not a new temp folder.
+  set(_args_report "")
+  set(_args_saturated_consensus "")
+  set(_args_gain_study "${CMAKE_CURRENT_BINARY_DIR}/python-examples")
+  foreach(example report saturated_consensus gain_study)
+    add_test(NAME python.example.${example}
+             COMMAND ${FORMSIM_PYTHON_EXECUTABLE} -B
+                     ${PROJECT_SOURCE_DIR}/examples/python/${example}.py ${_args_${example}})
+    set_tests_properties(python.example.${example} PROPERTIES ENVIRONMENT "${_formsim_py_env}" TIMEOUT 120)
+  endforeach()
+endif()

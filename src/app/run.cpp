@@ -110,46 +110,69 @@ std::string PrepareRunFolder(const std::optional<std::string>& requested, const 
   return dir;
 }
 
-RunResult RunScenario(const Scenario& scenario, const RunRequest& request,
-                      const std::atomic<bool>* stop) {
+struct RunSession::Parts {
+  Parts(const Scenario& s, const RunRequest& r)
+      : request(r), models(DataDir() + "/models", s.dynamic.airframe) {}
+  RunRequest request;
+  ModelFiles models;
+  std::unique_ptr<VideoRecorder> video;
+  std::unique_ptr<RunStatistics> statistics;
+  std::unique_ptr<TimeseriesRecorder> timeseries;
+  std::unique_ptr<ProgressLine> progress;
+  bool finished = false;
+};
+
+RunSession::RunSession(const Scenario& scenario, const RunRequest& request)
+    : parts_(std::make_unique<Parts>(scenario, request)) {
   // The scenario is resolved here, once: the plant, the contact report and the video get configs,
   // and share one reading of the model files (every run needs the airframe's span).
-  ModelFiles models(DataDir() + "/models", scenario.dynamic.airframe);
+  Parts& p = *parts_;
   std::unique_ptr<Plant> plant;
   try {
-    plant = MakePlant(scenario, request.plant, models);
+    plant = MakePlant(scenario, request.plant, p.models);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--plant ") + request.plant + ": " + e.what());
   }
   double airframe_span_m = 0.0;
   try {
-    airframe_span_m = models.airframe().span_m();
+    airframe_span_m = p.models.airframe().span_m();
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("dynamic.airframe: ") + e.what());
   }
   // The video's checks (ffmpeg on PATH, camera, paths, OSMesa) come before anything is written.
-  std::unique_ptr<VideoRecorder> video;
-  if (request.video.enabled()) video = PrepareVideo(scenario, request.plant, request.video, models);
-  RunResult result;
-  result.out_dir = PrepareRunFolder(request.out_dir, scenario, request.plant, request.force);
-  const fs::path dir(result.out_dir);
+  if (request.video.enabled()) p.video = PrepareVideo(scenario, request.plant, request.video, p.models);
+  out_dir_ = PrepareRunFolder(request.out_dir, scenario, request.plant, request.force);
+  const fs::path dir(out_dir_);
 
   WriteFileAtomically((dir / "scenario.resolved.yaml").string(), ScenarioToYaml(scenario));
 
-  Simulation simulation(scenario, std::move(plant));
-  RunStatistics statistics(airframe_span_m);  // every outer step, on every plant
-  TimeseriesRecorder timeseries((dir / "timeseries.csv").string(), scenario, simulation.plant());
-  ProgressLine progress(scenario.duration_s);
-  simulation.AddObserver(&statistics);
-  simulation.AddObserver(&timeseries);
-  if (request.progress) simulation.AddObserver(&progress);
-  for (StepObserver* o : request.observers) simulation.AddObserver(o);
-  if (video) simulation.AddObserver(video.get());  // closes its video in OnFinish, also when stopped
+  simulation_ = std::make_unique<Simulation>(scenario, std::move(plant));
+  if (request.formation_law) simulation_->SetFormationLaw(request.formation_law);
+  p.statistics = std::make_unique<RunStatistics>(airframe_span_m);  // every outer step, on every plant
+  p.timeseries = std::make_unique<TimeseriesRecorder>((dir / "timeseries.csv").string(), scenario,
+                                                      simulation_->plant());
+  p.progress = std::make_unique<ProgressLine>(scenario.duration_s);
+  simulation_->AddObserver(p.statistics.get());
+  simulation_->AddObserver(p.timeseries.get());
+  if (request.progress) simulation_->AddObserver(p.progress.get());
+  for (StepObserver* o : request.observers) simulation_->AddObserver(o);
+  if (p.video) simulation_->AddObserver(p.video.get());  // closes its video in OnFinish, also when stopped
+}
 
-  result.outcome = simulation.Run(stop);
-  timeseries.Commit();
-  result.summary = MakeSummary(simulation, result.outcome, statistics);
-  if (const auto contacts = AirframeContactWarning(statistics.airframe_contacts())) {
+RunSession::~RunSession() = default;
+
+RunResult RunSession::Finish(const std::atomic<bool>* stop) {
+  Parts& p = *parts_;
+  if (p.finished) throw std::logic_error("RunSession::Finish called twice");
+  p.finished = true;
+  const RunRequest& request = p.request;
+  const fs::path dir(out_dir_);
+  RunResult result;
+  result.out_dir = out_dir_;
+  result.outcome = simulation_->Finish();
+  p.timeseries->Commit();
+  result.summary = MakeSummary(*simulation_, result.outcome, *p.statistics);
+  if (const auto contacts = AirframeContactWarning(p.statistics->airframe_contacts())) {
     result.contact_warning = *contacts + " on the " + request.plant +
                              " plant; see airframe_contacts in " +
                              (dir / "summary.json").string();
@@ -169,8 +192,8 @@ RunResult RunScenario(const Scenario& scenario, const RunRequest& request,
     }
     std::remove(draft.c_str());
   }
-  if (video) {
-    for (const std::string& e : video->errors()) {
+  if (p.video) {
+    for (const std::string& e : p.video->errors()) {
       result.warning = (result.warning ? *result.warning + "; " : std::string()) + e;
     }
   }
@@ -180,6 +203,15 @@ RunResult RunScenario(const Scenario& scenario, const RunRequest& request,
   files.push_back("summary.json");
   WriteFileAtomically((dir / "summary.json").string(), result.summary.dump(2) + "\n");
   return result;
+}
+
+RunResult RunScenario(const Scenario& scenario, const RunRequest& request,
+                      const std::atomic<bool>* stop) {
+  RunSession session(scenario, request);
+  Simulation& simulation = session.simulation();
+  simulation.Start();
+  simulation.Advance(scenario.step_count(), stop);
+  return session.Finish(stop);
 }
 
 int ExitStatus(const RunOutcome& outcome, int signal_number) {

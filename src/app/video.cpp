@@ -96,15 +96,10 @@ void CheckVideoRequest(const Scenario& scenario, const VideoRequest& request) {
   if (request.still_path) CheckWritableFile("--still", *request.still_path);
 }
 
-std::unique_ptr<VideoRecorder> PrepareVideo(const Scenario& scenario, const std::string& plant_name,
-                                            const VideoRequest& request, ModelFiles& models) {
-  CheckVideoRequest(scenario, request);
+TeamRendererConfig VideoRendererConfig(const Scenario& scenario, const std::string& plant_name,
+                                       const VideoRequest& request, ModelFiles& models,
+                                       KinematicTrack* track_out) {
   const double interval_s = VideoSpeed(scenario, request) / request.fps;
-  std::vector<std::unique_ptr<FrameSink>> sinks;
-  if (request.video_path) sinks.push_back(std::make_unique<VideoSink>(EncoderOptions(request)));
-  if (request.frames_dir) sinks.push_back(std::make_unique<PngSequenceSink>(*request.frames_dir));
-  if (request.still_path) sinks.push_back(std::make_unique<StillSink>(*request.still_path));
-
   TeamRendererConfig config;
   try {
     config.airframe = models.airframe();  // read once a run: a dynamic plant has read them already
@@ -141,6 +136,22 @@ std::unique_ptr<VideoRecorder> PrepareVideo(const Scenario& scenario, const std:
   box.center_ne_m.x() += 0.12 * box.half_size_ne_m.x();
   box.half_size_ne_m.x() *= 1.25;
   config.framing = box;
+
+  if (track_out != nullptr) *track_out = track;
+  return config;
+}
+
+std::unique_ptr<VideoRecorder> PrepareVideo(const Scenario& scenario, const std::string& plant_name,
+                                            const VideoRequest& request, ModelFiles& models) {
+  CheckVideoRequest(scenario, request);
+  const double interval_s = VideoSpeed(scenario, request) / request.fps;
+  std::vector<std::unique_ptr<FrameSink>> sinks;
+  if (request.video_path) sinks.push_back(std::make_unique<VideoSink>(EncoderOptions(request)));
+  if (request.frames_dir) sinks.push_back(std::make_unique<PngSequenceSink>(*request.frames_dir));
+  if (request.still_path) sinks.push_back(std::make_unique<StillSink>(*request.still_path));
+
+  KinematicTrack track;
+  TeamRendererConfig config = VideoRendererConfig(scenario, plant_name, request, models, &track);
 
   std::vector<TeamMatrix> ghosts;
   if (request.ghost) {

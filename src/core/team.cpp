@@ -1,5 +1,8 @@
 #include "formsim/core/team.hpp"
 
+#include <stdexcept>
+#include <string>
+
 namespace formsim {
 
 FormationTeam::FormationTeam(ConsensusController controller, TeamParams params)
@@ -42,6 +45,15 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
   }
   edge_errors_ = controller_.EdgeErrors(measured_positions_ne_m);
   u_formation_ = controller_.CommandFromErrors(edge_errors_);
+  if (law_) {  // a replaceable formation law (issue 16): replaces the consensus command only
+    engaged_.resize(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) engaged_[static_cast<size_t>(i)] = supervisors_[static_cast<size_t>(i)].engaged();
+    law_(step_index, t_s, measured_positions_ne_m, engaged_, u_formation_);
+    if (u_formation_.rows() != n || u_formation_.cols() != 2) {
+      throw std::invalid_argument("formation law at step " + std::to_string(step_index) +
+                                  ": the command must be N x 2");
+    }
+  }
   for (int i = 0; i < n; ++i) {
     if (!supervisors_[static_cast<size_t>(i)].engaged()) u_formation_.row(i).setZero();
   }

@@ -18,6 +18,21 @@
 namespace formsim {
 namespace {
 
+ScenarioErrorLocation MarkLocation(const std::string& source, const YAML::Mark& mark) {
+  ScenarioErrorLocation where;
+  where.file = source;
+  where.line = mark.line + 1;
+  where.column = mark.column + 1;
+  return where;
+}
+
+ScenarioErrorLocation OptionLocation(const std::string& option) {
+  ScenarioErrorLocation where;
+  where.option = option;
+  where.key = option.substr(0, option.find('='));
+  return where;
+}
+
 // ---------------------------------------------------------------------------------------------
 // --set overrides
 
@@ -29,7 +44,7 @@ struct PathSegment {
 // "a.b[2].c" or "a.b.2.c" -> [a, b, 2, c]. Empty segments ("a..b", "a.", ".a") are errors.
 std::vector<PathSegment> ParseKeyPath(const std::string& key, const std::string& option) {
   auto fail = [&](const std::string& problem) -> void {
-    throw ScenarioLoadError("--set " + option + ": malformed key '" + key + "': " + problem);
+    throw ScenarioLoadError("--set " + option + ": malformed key '" + key + "': " + problem, OptionLocation(option));
   };
   auto index = [&](const std::string& digits) {
     // A list never has a billion entries; this also keeps std::stol from overflowing.
@@ -85,17 +100,17 @@ std::string CanonicalKey(const std::vector<PathSegment>& path) {
 void ApplyOverride(YAML::Node& root, const std::string& option, YamlReader& reader) {
   const size_t eq = option.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw ScenarioLoadError("--set " + option + ": expected KEY=VALUE");
+    throw ScenarioLoadError("--set " + option + ": expected KEY=VALUE", OptionLocation(option));
   }
   if (eq + 1 == option.size()) {
-    throw ScenarioLoadError("--set " + option + ": no value after '=' (expected KEY=VALUE)");
+    throw ScenarioLoadError("--set " + option + ": no value after '=' (expected KEY=VALUE)", OptionLocation(option));
   }
   const std::vector<PathSegment> path = ParseKeyPath(option.substr(0, eq), option);
   YAML::Node value;
   try {
     value = YAML::Load(option.substr(eq + 1));
   } catch (const YAML::Exception& e) {
-    throw ScenarioLoadError("--set " + option + ": value is not valid YAML: " + e.msg);
+    throw ScenarioLoadError("--set " + option + ": value is not valid YAML: " + e.msg, OptionLocation(option));
   }
   YAML::Node node = root;
   for (size_t i = 0; i < path.size(); ++i) {
@@ -104,7 +119,7 @@ void ApplyOverride(YAML::Node& root, const std::string& option, YamlReader& read
     if (s.name.empty()) {
       if (!node.IsSequence() || s.index >= static_cast<long>(node.size())) {
         throw ScenarioLoadError("--set " + option + ": " + CanonicalKey(path) +
-                                ": no list entry " + std::to_string(s.index) + " to set");
+                                ": no list entry " + std::to_string(s.index) + " to set", OptionLocation(option));
       }
       if (last) {
         node[static_cast<size_t>(s.index)] = value;
@@ -116,7 +131,7 @@ void ApplyOverride(YAML::Node& root, const std::string& option, YamlReader& read
       if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
       if (!node.IsMap()) {
         throw ScenarioLoadError("--set " + option + ": " + CanonicalKey(path) +
-                                ": its parent is not a mapping");
+                                ": its parent is not a mapping", OptionLocation(option));
       }
       if (last) {
         if (value.IsNull()) {
@@ -511,10 +526,12 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source,
   } catch (const YAML::DeepRecursion& e) {
     throw ScenarioLoadError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
                             std::to_string(e.mark.column + 1) + ": nested too deep (lists and maps inside each "
-                            "other beyond the YAML parser's limit)");
+                            "other beyond the YAML parser's limit)",
+                            MarkLocation(source, e.mark));
   } catch (const YAML::ParserException& e) {
     throw ScenarioLoadError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
-                            std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+                            std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg,
+                            MarkLocation(source, e.mark));
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   for (const std::string& o : overrides) ApplyOverride(root, o, reader);
@@ -522,7 +539,8 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source,
     return ReadScenario(reader, root, context);
   } catch (const YAML::Exception& e) {
     throw ScenarioLoadError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
-                            std::to_string(e.mark.column + 1) + ": " + e.msg);
+                            std::to_string(e.mark.column + 1) + ": " + e.msg,
+                            MarkLocation(source, e.mark));
   }
 }
 

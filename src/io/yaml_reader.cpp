@@ -74,9 +74,14 @@ const std::string* YamlReader::OverrideOf(const std::string& key) const {
   }
 }
 
-std::string YamlReader::Where(const YAML::Mark* mark, const std::string& key) const {
+ScenarioErrorLocation YamlReader::Locate(const YAML::Mark* mark, const std::string& key) const {
+  ScenarioErrorLocation where;
+  where.key = key;
   // The longest overridden prefix of key wins: its value came from the command line.
-  if (const std::string* option = OverrideOf(key)) return "--set " + *option;
+  if (const std::string* option = OverrideOf(key)) {
+    where.option = *option;
+    return where;
+  }
   const bool located = mark != nullptr && mark->line >= 0;
   // A node that --set created has no place in the file: blame the option that created it
   // (`--set controler.gain=1` creates the misspelt section "controler").
@@ -84,37 +89,50 @@ std::string YamlReader::Where(const YAML::Mark* mark, const std::string& key) co
     for (const auto& [k, option] : overrides_) {
       if (k.compare(0, key.size(), key) == 0 &&
           (k.size() == key.size() || k[key.size()] == '.' || k[key.size()] == '[')) {
-        return "--set " + option;
+        where.option = option;
+        return where;
       }
     }
   }
+  where.file = source_;
   if (located) {
-    return source_ + ":" + std::to_string(mark->line + 1) + ":" + std::to_string(mark->column + 1);
+    where.line = mark->line + 1;
+    where.column = mark->column + 1;
+    return where;
   }
   // No better place (an empty document, a default that conflicts with a value in the file):
   // the start of the file, so that every message has the same "file:line:col" shape.
-  return source_ + ":1:1";
+  where.line = 1;
+  where.column = 1;
+  return where;
+}
+
+void YamlReader::Throw(const YAML::Mark* mark, const std::string& key,
+                       const std::string& problem) const {
+  const ScenarioErrorLocation where = Locate(mark, key);
+  const std::string place = !where.option.empty()
+                                ? "--set " + where.option
+                                : where.file + ":" + std::to_string(where.line) + ":" +
+                                      std::to_string(where.column);
+  throw ScenarioLoadError(place + ": " + (key.empty() ? "scenario" : key) + ": " + problem, where);
 }
 
 void YamlReader::Fail(const YAML::Node& node, const std::string& key,
                       const std::string& problem) const {
   const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
-  throw ScenarioLoadError(Where(&mark, key) + ": " + (key.empty() ? "scenario" : key) + ": " + problem);
+  Throw(&mark, key, problem);
 }
 
 void YamlReader::FailKey(const std::string& key, const std::string& problem) const {
   for (std::string k = key;;) {
-    if (auto it = marks_.find(k); it != marks_.end()) {
-      throw ScenarioLoadError(Where(&it->second, key) + ": " + key + ": " + problem);
-    }
+    if (auto it = marks_.find(k); it != marks_.end()) Throw(&it->second, key, problem);
     const size_t cut = k.find_last_of(".[");
     if (cut == std::string::npos) break;
     k = k.substr(0, cut);
   }
   // Nothing of the key is in the file (a default): point at the document itself.
   const auto root = marks_.find("");
-  throw ScenarioLoadError(Where(root == marks_.end() ? nullptr : &root->second, key) + ": " + key +
-                          ": " + problem);
+  Throw(root == marks_.end() ? nullptr : &root->second, key, problem);
 }
 
 void YamlReader::Remember(const YAML::Node& node, const std::string& key) {

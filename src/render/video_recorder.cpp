@@ -72,6 +72,24 @@ VehiclePhase PhaseOf(const StepView& view, int i) {
                                                              : VehiclePhase::kEstimating;
 }
 
+void FillTeamFrame(const StepView& view, const TeamRendererConfig& config,
+                   SeparationTracker& contact_sweep, TeamFrame& frame) {
+  const int n = view.plant.vehicle_count();
+  frame.t_s = view.t_s;
+  if (std::optional<std::vector<VehiclePose>> poses = view.plant.poses_W()) {
+    frame.poses_W = std::move(*poses);
+  } else {
+    frame.poses_W = LevelPoses(view.plant.positions_ne_m(), config.nominal_altitude_m);
+  }
+  frame.bias_estimates_ne_mps = view.team.bias_estimates_ne_mps();
+  frame.true_biases_ne_mps = view.true_biases_ne_mps;
+  frame.edge_errors_ne_m = view.team.edge_errors_ne_m();
+  frame.phases.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) frame.phases[static_cast<size_t>(i)] = PhaseOf(view, i);
+  frame.contacts.clear();
+  if (n >= 2) contact_sweep.Sweep(view.plant.positions_ne_m(), config.airframe.span_m(), frame.contacts);
+}
+
 VideoRecorder::VideoRecorder(std::unique_ptr<TeamRenderer> renderer, std::unique_ptr<FramePipeline> pipeline,
                              FrameSchedule schedule, std::vector<TeamMatrix> ghosts)
     : renderer_(std::move(renderer)),
@@ -85,27 +103,11 @@ VideoRecorder::~VideoRecorder() = default;
 void VideoRecorder::RenderAndPush(const StepView& view, int copies) {
   if (render_error_) return;
   const auto start = std::chrono::steady_clock::now();
-  const int n = view.plant.vehicle_count();
-  frame_.t_s = view.t_s;
-  if (std::optional<std::vector<VehiclePose>> poses = view.plant.poses_W()) {
-    frame_.poses_W = std::move(*poses);
-  } else {
-    frame_.poses_W = LevelPoses(view.plant.positions_ne_m(), nominal_altitude_m_);
-  }
+  FillTeamFrame(view, renderer_->config(), contact_sweep_, frame_);
   frame_.ghost_poses_W.clear();
   if (!ghosts_.empty()) {
     const size_t j = std::min(static_cast<size_t>(std::max(0L, schedule_.next_frame() - 1)), ghosts_.size() - 1);
     frame_.ghost_poses_W = LevelPoses(ghosts_[j], nominal_altitude_m_);
-  }
-  frame_.bias_estimates_ne_mps = view.team.bias_estimates_ne_mps();
-  frame_.true_biases_ne_mps = view.true_biases_ne_mps;
-  frame_.edge_errors_ne_m = view.team.edge_errors_ne_m();
-  frame_.phases.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) frame_.phases[static_cast<size_t>(i)] = PhaseOf(view, i);
-  frame_.contacts.clear();
-  if (n >= 2) {
-    contact_sweep_.Sweep(view.plant.positions_ne_m(), renderer_->config().airframe.span_m(),
-                         frame_.contacts);
   }
   try {
     RgbImage image = pipeline_->TakeBuffer();

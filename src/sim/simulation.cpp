@@ -41,69 +41,99 @@ Simulation::Simulation(const Scenario& scenario, std::unique_ptr<Plant> plant)
 }
 
 RunOutcome Simulation::Run(const std::atomic<bool>* stop) {
-  const auto start = std::chrono::steady_clock::now();
-  const long K = scenario_.step_count();
-  const double dt = scenario_.dt_s;
-  const int n = plant_->vehicle_count();
+  Start();
+  Advance(scenario_.step_count(), stop);
+  return Finish();
+}
 
+void Simulation::Start() {
+  start_time_ = std::chrono::steady_clock::now();
+  const int n = plant_->vehicle_count();
   sensor_.Reset();
   for (BiasProcess& b : biases_) b.Reset();
   team_.Reset(scenario_.initial_positions_ne_m());
+  true_biases_.resize(n, 2);
+  measured_.resize(n, 2);
+  v_ref_.resize(n, 2);
+  outcome_ = RunOutcome{};
+  ended_ = false;
+  k_ = 0;
+  ObserveStep();
+}
 
-  TeamMatrix true_biases(n, 2);
-  TeamMatrix measured(n, 2);
-  TeamMatrix v_ref(n, 2);
-  RunOutcome outcome;
-  auto view_at = [&](long k) {
-    return StepView{k, static_cast<double>(k) * dt, *plant_, team_, measured, true_biases, v_ref};
-  };
-
-  long k = 0;
-  for (;; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    for (int i = 0; i < n; ++i) {
-      if (k > 0) biases_[static_cast<size_t>(i)].Advance(t, dt);
-      true_biases.row(i) = biases_[static_cast<size_t>(i)].value_ne_mps().transpose();
-    }
-    measured = sensor_.Measure(plant_->positions_ne_m());
-    v_ref = team_.Command(k, t, measured) + true_biases;
-    const StepView view = view_at(k);
-    for (StepObserver* o : observers_) o->OnStep(view);
-    outcome.steps = k;
-    outcome.sim_time_s = t;
-    // A non-finite command (an overflowing gain, say) must never reach a plant. Observers have
-    // seen it, so the outputs end with the row that shows it.
-    if (!v_ref.allFinite()) {
-      int bad = 0;
-      while (bad + 1 < n && v_ref.row(bad).allFinite()) ++bad;
-      outcome.status = RunStatus::kDiverged;
-      outcome.message = "non-finite velocity command at t = " + std::to_string(t) + " s";
-      outcome.vehicle = bad;
-      break;
-    }
-    if (k == K) break;
-    if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
-      outcome.status = RunStatus::kInterrupted;
-      outcome.message = "interrupted at t = " + std::to_string(t) + " s";
-      break;
-    }
-    team_.Predict(dt);
-    if (std::optional<PlantFault> fault = plant_->Step(v_ref, dt)) {
-      outcome.status = RunStatus::kDiverged;
-      outcome.message = fault->message;
-      outcome.vehicle = fault->vehicle;
-      // The plant is now at t + dt: the last instant observers see (OnFinish) is that one.
-      ++k;
-      outcome.steps = k;
-      outcome.sim_time_s = static_cast<double>(k) * dt;
-      break;
-    }
+void Simulation::ObserveStep() {
+  const long k = k_;
+  const double dt = scenario_.dt_s;
+  const int n = plant_->vehicle_count();
+  const double t = static_cast<double>(k) * dt;
+  for (int i = 0; i < n; ++i) {
+    if (k > 0) biases_[static_cast<size_t>(i)].Advance(t, dt);
+    true_biases_.row(i) = biases_[static_cast<size_t>(i)].value_ne_mps().transpose();
   }
-  outcome.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const StepView last = view_at(k);
-  for (StepObserver* o : observers_) o->OnFinish(last, outcome);
-  return outcome;
+  measured_ = sensor_.Measure(plant_->positions_ne_m());
+  v_ref_ = team_.Command(k, t, measured_) + true_biases_;
+  const StepView v = view();
+  for (StepObserver* o : observers_) o->OnStep(v);
+  outcome_.steps = k;
+  outcome_.sim_time_s = t;
+  // A non-finite command (an overflowing gain, say) must never reach a plant. Observers have
+  // seen it, so the outputs end with the row that shows it.
+  if (!v_ref_.allFinite()) {
+    int bad = 0;
+    while (bad + 1 < n && v_ref_.row(bad).allFinite()) ++bad;
+    outcome_.status = RunStatus::kDiverged;
+    outcome_.message = "non-finite velocity command at t = " + std::to_string(t) + " s";
+    outcome_.vehicle = bad;
+    ended_ = true;
+  }
+}
+
+long Simulation::Advance(long max_steps, const std::atomic<bool>* stop) {
+  const long K = scenario_.step_count();
+  const double dt = scenario_.dt_s;
+  long taken = 0;
+  while (!ended_ && taken < max_steps) {
+    if (k_ == K) {
+      ended_ = true;  // completed
+      break;
+    }
+    if (stop != nullptr && stop->load(std::memory_order_relaxed)) break;
+    team_.Predict(dt);
+    ++taken;
+    if (std::optional<PlantFault> fault = plant_->Step(v_ref_, dt)) {
+      outcome_.status = RunStatus::kDiverged;
+      outcome_.message = fault->message;
+      outcome_.vehicle = fault->vehicle;
+      // The plant is now at t + dt: the last instant observers see (OnFinish) is that one.
+      ++k_;
+      outcome_.steps = k_;
+      outcome_.sim_time_s = static_cast<double>(k_) * dt;
+      ended_ = true;
+      break;
+    }
+    ++k_;
+    ObserveStep();
+  }
+  // The last step reached is the end of the run, whether or not another Advance() asks for more.
+  if (!ended_ && k_ == K) ended_ = true;
+  return taken;
+}
+
+void Simulation::Interrupt(const std::string& message) {
+  if (ended_) return;
+  outcome_.status = RunStatus::kInterrupted;
+  outcome_.message =
+      message.empty() ? "interrupted at t = " + std::to_string(t_s()) + " s" : message;
+  ended_ = true;
+}
+
+RunOutcome Simulation::Finish() {
+  Interrupt();
+  outcome_.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
+  const StepView last = view();
+  for (StepObserver* o : observers_) o->OnFinish(last, outcome_);
+  return outcome_;
 }
 
 }  // namespace formsim

@@ -154,5 +154,63 @@ TEST(FormationTeamTest, OnTheStepOfEngagementTheCommandUsesThisStepsEstimate) {
   FAIL() << "vehicle 1 never engaged";
 }
 
+// A FormationLaw (issue 16) replaces step 3's consensus command only: it sees the step, t, the
+// measured positions and the engagement flags; vehicles not engaged still get zero, and bias
+// compensation (step 4) still applies. The vehicles engage at different steps (fixture), so
+// both rules are checked on one vehicle engaged and the other not.
+TEST(FormationTeamTest, FormationLawReplacesTheConsensusCommandOnly) {
+  const Fixture f;
+  FormationTeam team = f.Make();
+  TeamMatrix y = Start();
+  team.Reset(y);
+  long calls = 0;
+  const TeamMatrix law_u = (TeamMatrix(2, 2) << 0.25, -0.5, 0.75, 1.0).finished();
+  team.SetFormationLaw([&](long step, double t_s, const TeamMatrix& measured,
+                           const std::vector<bool>& engaged, TeamMatrix& u) {
+    EXPECT_EQ(step, calls);
+    EXPECT_EQ(t_s, static_cast<double>(step) * kDt);
+    EXPECT_EQ(measured, y);
+    ASSERT_EQ(engaged.size(), 2u);
+    EXPECT_EQ(engaged[0], team.engaged(0));
+    EXPECT_EQ(engaged[1], team.engaged(1));
+    // On entry: the consensus command of this step (eq. 25).
+    EXPECT_EQ(u, ConsensusController(f.graph, Formation(f.graph, f.delta), f.params.controller)
+                     .Command(measured));
+    u = law_u;
+    ++calls;
+  });
+  const TeamMatrix b_true = TeamMatrix::Constant(2, 2, 0.1);
+  bool seen_mixed = false;
+  for (long k = 0; k < 60; ++k) {
+    const TeamMatrix u_sent = team.Command(k, static_cast<double>(k) * kDt, y);
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::RowVector2d expected = team.engaged(i) ? Eigen::RowVector2d(law_u.row(i)) : Eigen::RowVector2d::Zero();
+      EXPECT_EQ(team.u_formation_ne_mps().row(i), expected) << "k = " << k << ", vehicle " << i;
+      EXPECT_EQ(u_sent.row(i), expected - team.bias_estimates_ne_mps().row(i)) << "k = " << k;
+    }
+    seen_mixed = seen_mixed || team.engaged(0) != team.engaged(1);
+    team.Predict(kDt);
+    y += kDt * (u_sent + b_true);
+  }
+  EXPECT_EQ(calls, 60);
+  EXPECT_TRUE(seen_mixed) << "the fixture should engage the vehicles at different steps";
+  EXPECT_TRUE(team.engaged(0) && team.engaged(1));
+}
+
+TEST(FormationTeamTest, FormationLawOfTheWrongSizeIsRefusedNamingTheStep) {
+  const Fixture f;
+  FormationTeam team = f.Make();
+  team.Reset(Start());
+  team.SetFormationLaw([](long, double, const TeamMatrix&, const std::vector<bool>&, TeamMatrix& u) {
+    u = TeamMatrix::Zero(3, 2);
+  });
+  try {
+    team.Command(7, 0.7, Start());
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("step 7"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace formsim

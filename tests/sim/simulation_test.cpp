@@ -197,5 +197,70 @@ TEST(ScenarioTest, OutOfRangeDynamicGainIsRejectedWithItsKey) {
   }
 }
 
+/// Records every step's positions, commands and estimates, and the instant OnFinish saw.
+class Tape final : public StepObserver {
+ public:
+  void OnStep(const StepView& v) override {
+    steps.push_back(v.step);
+    rows.push_back(v.plant.positions_ne_m());
+    rows.push_back(v.team.u_sent_ne_mps());
+    rows.push_back(v.team.bias_estimates_ne_mps());
+  }
+  void OnFinish(const StepView& last, const RunOutcome&) override { finished_at = last.step; }
+  std::vector<long> steps;
+  std::vector<TeamMatrix> rows;
+  long finished_at = -1;
+};
+
+// Start/Advance/Finish (the Python API's stepping) is the same loop as Run(): chunks of any size,
+// including ones that stop exactly at the end, give the same steps, bit for bit.
+TEST(SimulationTest, SteppingInPiecesIsTheRunBitForBit) {
+  Scenario s = ReportScenario();
+  s.duration_s = 30.0;
+  s.measurement.noise_std_m = 0.01;  // the sensor's random stream must advance identically too
+  Simulation whole(s, std::make_unique<KinematicPlant>(s.initial_positions_ne_m()));
+  Tape a;
+  whole.AddObserver(&a);
+  const RunOutcome oa = whole.Run();
+  for (long chunk : {1L, 7L, 1000L, 3000L}) {
+    Simulation pieces(s, std::make_unique<KinematicPlant>(s.initial_positions_ne_m()));
+    Tape b;
+    pieces.AddObserver(&b);
+    pieces.Start();
+    EXPECT_EQ(pieces.step(), 0);
+    long taken = 0;
+    while (!pieces.ended()) taken += pieces.Advance(chunk);
+    EXPECT_EQ(taken, s.step_count());
+    EXPECT_EQ(pieces.Advance(5), 0);  // nothing after the end
+    const RunOutcome ob = pieces.Finish();
+    EXPECT_EQ(ob.status, RunStatus::kCompleted);
+    EXPECT_EQ(ob.steps, oa.steps);
+    EXPECT_EQ(b.steps, a.steps) << "chunk " << chunk;
+    ASSERT_EQ(b.rows.size(), a.rows.size());
+    for (size_t i = 0; i < a.rows.size(); ++i) ASSERT_EQ(b.rows[i], a.rows[i]) << "chunk " << chunk << " row " << i;
+    EXPECT_EQ(b.finished_at, a.finished_at);
+  }
+}
+
+// A stop flag pauses Advance() without ending the run; Interrupt() (or Finish()) ends it there.
+TEST(SimulationTest, AStopFlagPausesAdvanceAndFinishEndsTheRunAsInterrupted) {
+  const Scenario s = ReportScenario();
+  Simulation sim(s, std::make_unique<KinematicPlant>(s.initial_positions_ne_m()));
+  std::atomic<bool> stop{false};
+  StopAt observer(250, &stop);
+  sim.AddObserver(&observer);
+  sim.Start();
+  EXPECT_EQ(sim.Advance(1000, &stop), 250);
+  EXPECT_FALSE(sim.ended());
+  stop = false;
+  EXPECT_EQ(sim.Advance(100, &stop), 100);
+  EXPECT_EQ(sim.step(), 350);
+  const RunOutcome o = sim.Finish();
+  EXPECT_EQ(o.status, RunStatus::kInterrupted);
+  EXPECT_EQ(o.steps, 350);
+  EXPECT_NEAR(o.sim_time_s, 3.5, 1e-12);
+  EXPECT_EQ(observer.finished_at_, 350);
+}
+
 }  // namespace
 }  // namespace formsim

@@ -3,6 +3,7 @@
 /// `formsim run`: a scenario on a plant, written to a run folder.
 
 #include <atomic>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -49,6 +50,8 @@ struct RunRequest {
   /// Extra observers of the simulation loop (not owned), e.g. a comparison's recorder.
   std::vector<StepObserver*> observers;
   VideoRequest video;
+  /// Replaces the consensus command (FormationTeam::SetFormationLaw); empty: the report's law.
+  FormationLaw formation_law;
 };
 
 struct RunResult {
@@ -75,6 +78,33 @@ std::string UnusedFolderName(const std::string& base);
 /// cannot be created.
 std::string PrepareRunFolder(const std::optional<std::string>& requested, const Scenario& scenario,
                              const std::string& plant, bool force);
+
+/// One run in progress, in the pieces RunScenario() is made of, for callers that step the
+/// simulation themselves (the Python API): the constructor does everything before the loop
+/// (plant, video checks, folder, scenario.resolved.yaml, observers), simulation() is the loop, and
+/// Finish() everything after it (timeseries.csv, figures, summary.json).
+class RunSession {
+ public:
+  /// @throws UsageError for a bad plant or folder; std::runtime_error for I/O failures.
+  RunSession(const Scenario& scenario, const RunRequest& request);
+  ~RunSession();
+  RunSession(const RunSession&) = delete;
+  RunSession& operator=(const RunSession&) = delete;
+
+  /// The loop, with the run's observers attached; Start() it, Advance() it, then call Finish().
+  Simulation& simulation() { return *simulation_; }
+  const std::string& out_dir() const { return out_dir_; }
+
+  /// Ends the simulation (Simulation::Finish()) if it has not been finished, then writes the
+  /// outputs. @p stop as for RunScenario (no figures once it is set). Call once.
+  RunResult Finish(const std::atomic<bool>* stop = nullptr);
+
+ private:
+  struct Parts;
+  std::unique_ptr<Parts> parts_;
+  std::unique_ptr<Simulation> simulation_;
+  std::string out_dir_;
+};
 
 /// Runs @p scenario as @p request says. Files in the folder, in order of writing:
 /// scenario.resolved.yaml, timeseries.csv (rows appended while running), figures, summary.json

@@ -29,6 +29,14 @@ inline constexpr int kVideoQueueFrames = 3;
 std::unique_ptr<VideoRecorder> PrepareVideo(const Scenario& scenario, const std::string& plant_name,
                                             const VideoRequest& request, ModelFiles& models);
 
+/// The renderer's configuration PrepareVideo uses for @p request (camera, size, the top view
+/// framed around the kinematic and, off the kinematic plant, the lagged run of the scenario),
+/// without ghosts; @p track_out, when given, receives the kinematic run at the frame times. Also
+/// used for single frames (the Python API's Simulation.render). @throws UsageError.
+TeamRendererConfig VideoRendererConfig(const Scenario& scenario, const std::string& plant_name,
+                                       const VideoRequest& request, ModelFiles& models,
+                                       KinematicTrack* track_out = nullptr);
+
 /// The checks of PrepareVideo that need neither a renderer nor the run: the options' ranges, ffmpeg
 /// on PATH (for --video) and that the output paths can be written. `formsim compare` makes them
 /// before its first run. @throws UsageError naming the option.

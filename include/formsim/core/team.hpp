@@ -2,6 +2,7 @@
 /// @file
 /// The outer layer of every vehicle: bias filter, engagement supervisor and consensus command.
 
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -20,6 +21,19 @@ struct TeamParams {
   bool compensate = true;
 };
 
+/// A formation command that replaces the consensus law in step 3 of FormationTeam (issue 16: a
+/// user's own law, e.g. from Python). Called once per outer step with
+///  - @p step_index and @p t_s (s) of the step,
+///  - @p measured_positions_ne_m, N x 2 (m, North/East), the positions the team measured at t,
+///  - @p engaged, one flag per vehicle, after the engagement rule at t,
+/// it writes u_formation (N x 2, m/s, North/East) into @p u_formation_ne_mps, which holds the
+/// consensus command -k B (B^T y - delta) on entry. The rows of vehicles not engaged are zeroed
+/// after it, and bias compensation follows, as for the built-in law.
+using FormationLaw = std::function<void(long step_index, double t_s,
+                                        const TeamMatrix& measured_positions_ne_m,
+                                        const std::vector<bool>& engaged,
+                                        TeamMatrix& u_formation_ne_mps)>;
+
 /// The team's outer layer (one agent per vehicle), independent of the plant.
 ///
 /// One outer step at step k (t = k dt), with the positions y measured at t, is Command(k, t, y)
@@ -27,8 +41,9 @@ struct TeamParams {
 ///  1. every vehicle fuses y_i into its filter if k > 0 and k is a multiple of fuse_every, and its
 ///     supervisor records the new bias estimate (the rate is taken over that fusion interval);
 ///  2. every supervisor applies the engagement rule at t (latched);
-///  3. the consensus command u_formation = -k B (B^T y - delta) is formed (eq. 25); a vehicle that
-///     has not engaged gets zero instead of its row;
+///  3. the consensus command u_formation = -k B (B^T y - delta) is formed (eq. 25), or the
+///     FormationLaw's command when one is set; a vehicle that has not engaged gets zero instead
+///     of its row;
 ///  4. u_sent = u_formation - b_hat (bias compensation, section III), or u_formation if disabled;
 ///  5. Predict(dt): every filter predicts to t + dt with u_sent (eq. 2): its input is what was sent.
 /// The plant then applies v_ref = u_sent + b for one step. Between the two calls the filters hold
@@ -43,6 +58,11 @@ class FormationTeam {
 
   /// Steps 1-4 of the class comment; returns u_sent (N x 2, m/s).
   const TeamMatrix& Command(long step_index, double t_s, const TeamMatrix& measured_positions_ne_m);
+
+  /// Replaces the consensus command of step 3 by @p law from the next Command() on (an empty
+  /// function restores the consensus law). Edge errors and V are still those of eq. 16.
+  void SetFormationLaw(FormationLaw law) { law_ = std::move(law); }
+  bool has_formation_law() const { return static_cast<bool>(law_); }
 
   /// Step 5: every filter predicts over dt with the u_sent of the last Command().
   void Predict(double dt_s);
@@ -82,6 +102,8 @@ class FormationTeam {
   TeamMatrix bias_estimates_;
   std::vector<double> last_nis_;
   bool fused_this_step_ = false;
+  FormationLaw law_;            ///< empty: the consensus law
+  std::vector<bool> engaged_;   ///< the law's input, kept to avoid an allocation per step
 };
 
 }  // namespace formsim

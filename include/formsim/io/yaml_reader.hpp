@@ -14,16 +14,33 @@
 
 namespace formsim {
 
+/// Where a scenario input error is, for callers that want the parts of the message (the Python
+/// API's ScenarioError): a place in a file, or the `--set` option, and the key.
+struct ScenarioErrorLocation {
+  std::string file;    ///< the source named in the message (a path, or a built-in text's name); empty for --set
+  int line = 0;        ///< 1-based; 0: unknown
+  int column = 0;      ///< 1-based; 0: unknown
+  std::string option;  ///< the `--set KEY=VALUE` option blamed; empty if none
+  std::string key;     ///< the scenario key (dotted path); empty if none
+};
+
 /// A scenario input error; what() is the one-line message "SOURCE:LINE:COL: KEY: problem"
 /// (or "--set KEY=VALUE: KEY: problem" for an override).
 class ScenarioLoadError : public std::runtime_error {
  public:
   /// Control characters in @p message (a newline in a key, a byte quoted by yaml-cpp) are
   /// escaped, so the message is always one line.
-  explicit ScenarioLoadError(const std::string& message) : std::runtime_error(OneLine(message)) {}
+  explicit ScenarioLoadError(const std::string& message, ScenarioErrorLocation where = {})
+      : std::runtime_error(OneLine(message)), where_(std::move(where)) {}
+
+  /// The parts of the message, as far as they are known.
+  const ScenarioErrorLocation& where() const { return where_; }
 
   /// @p text with '\n' as "\n", '\t' as "\t" and other control bytes as "\xNN".
   static std::string OneLine(const std::string& text);
+
+ private:
+  ScenarioErrorLocation where_;
 };
 
 /// The largest scenario file read: 4 MiB. The library's largest file is 3.4 kB; a team of 3000
@@ -83,7 +100,11 @@ class YamlReader {
   const std::string& source() const { return source_; }
 
  private:
-  std::string Where(const YAML::Mark* mark, const std::string& key) const;
+  /// The place an error about @p key at @p mark is blamed on.
+  ScenarioErrorLocation Locate(const YAML::Mark* mark, const std::string& key) const;
+  /// Throws "PLACE: KEY: problem" (KEY "scenario" when empty).
+  [[noreturn]] void Throw(const YAML::Mark* mark, const std::string& key,
+                          const std::string& problem) const;
   /// The `--set` option of the longest overridden prefix of @p key, or null.
   const std::string* OverrideOf(const std::string& key) const;
 

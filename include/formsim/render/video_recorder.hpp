@@ -53,6 +53,12 @@ KinematicTrack RecordTrack(const Scenario& scenario, std::unique_ptr<Plant> plan
 /// The phase of vehicle @p i at a step (take-off, estimating, in formation).
 VehiclePhase PhaseOf(const StepView& view, int i);
 
+/// The frame the renderer draws for a step (everything but the ghosts, which stay as they were):
+/// poses (Plant::poses_W(), or level at config.nominal_altitude_m), estimates, true biases, edge
+/// errors, phases and the pairs below the airframe's span (found by @p contact_sweep).
+void FillTeamFrame(const StepView& view, const TeamRendererConfig& config,
+                   SeparationTracker& contact_sweep, TeamFrame& frame);
+
 class VideoRecorder final : public StepObserver {
  public:
   /// @param ghosts positions for the renderer's ghosts, per frame (empty: none).

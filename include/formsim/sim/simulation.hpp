@@ -3,6 +3,7 @@
 /// One run: the scenario's team (outer layer) in closed loop with a plant.
 
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -54,6 +55,10 @@ class StepObserver {
 ///   true biases b(t_k); y = sensor(plant positions); u_sent = team.Command(k, t_k, y);
 ///   v_ref = u_sent + b; observers see step k; if k < K: team.Predict(dt), plant.Step(v_ref, dt).
 /// So observers see K + 1 instants, t = 0 .. duration, and the plant takes K steps.
+///
+/// Run() flies the whole loop. The same loop in pieces, for callers that step it themselves (the
+/// Python API): Start() (step 0), Advance(n) (n plant steps, each followed by its observed step),
+/// Finish() (OnFinish, the outcome). Run() is exactly Start(); Advance(all, stop); Finish().
 class Simulation {
  public:
   /// @throws ScenarioError if the scenario is invalid; std::invalid_argument if the plant's team
@@ -62,23 +67,62 @@ class Simulation {
 
   void AddObserver(StepObserver* observer) { observers_.push_back(observer); }
 
+  /// Replaces the team's consensus command by @p law (FormationTeam::SetFormationLaw).
+  void SetFormationLaw(FormationLaw law) { team_.SetFormationLaw(std::move(law)); }
+
   /// Runs to the end, until *stop becomes true (checked at every step boundary: kInterrupted), or
   /// until a command is non-finite or the plant reports a fault such as a non-finite state
   /// (kDiverged). OnFinish sees the instant the run reached, RunOutcome::sim_time_s: after a
   /// plant fault that is the faulty state at t + dt.
   RunOutcome Run(const std::atomic<bool>* stop = nullptr);
 
+  /// Resets the sensor, biases, team (and the wall clock) and takes step 0: observers see t = 0.
+  void Start();
+  /// Takes up to @p max_steps plant steps (each: Predict, plant step, the next observed step).
+  /// Returns early when the run ends (the last step reached: kCompleted; a non-finite command or
+  /// a plant fault: kDiverged) or when *stop is true at a step boundary; the latter leaves the run
+  /// open (Interrupt() ends it). @returns the plant steps taken. Call after Start().
+  long Advance(long max_steps, const std::atomic<bool>* stop = nullptr);
+  /// Ends an open run at its current step as kInterrupted, with @p message (default
+  /// "interrupted at t = ... s"). Does nothing once the run has ended.
+  void Interrupt(const std::string& message = "");
+  /// Observers' OnFinish at the instant the run reached; @returns the outcome. An open run
+  /// (neither completed nor diverged) is first Interrupt()ed. Call once, after Start().
+  RunOutcome Finish();
+
+  /// True once the run has ended (completed, diverged or interrupted).
+  bool ended() const { return ended_; }
+  /// The step the run is at (observers have seen it), and its time k dt.
+  long step() const { return k_; }
+  double t_s() const { return static_cast<double>(k_) * scenario_.dt_s; }
+  /// What observers saw at the current step (valid after Start()).
+  StepView view() const {
+    return StepView{k_, t_s(), *plant_, team_, measured_, true_biases_, v_ref_};
+  }
+  const RunOutcome& outcome() const { return outcome_; }
+
   const Scenario& scenario() const { return scenario_; }
   const Plant& plant() const { return *plant_; }
   const FormationTeam& team() const { return team_; }
 
  private:
+  /// The first half of step k_: biases, measurement, command, observers, the finiteness check.
+  void ObserveStep();
+
   Scenario scenario_;
   std::unique_ptr<Plant> plant_;
   FormationTeam team_;
   PositionSensor sensor_;
   std::vector<BiasProcess> biases_;
   std::vector<StepObserver*> observers_;
+  // The loop's state between Start() and Finish().
+  long k_ = 0;
+  bool ended_ = false;
+  TeamMatrix true_biases_;
+  TeamMatrix measured_;
+  TeamMatrix v_ref_;
+  RunOutcome outcome_;
+  std::chrono::steady_clock::time_point start_time_{};
 };
 
 /// The scenario's team, ready to Reset().

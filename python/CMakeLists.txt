@@ -1,0 +1,36 @@
+# The Python API (issue 16): the package formsim, built into <build>/python/formsim so that
+# `PYTHONPATH=<build>/python /usr/bin/python3 -c "import formsim"` works after the build, and
+# installed by `cmake --install` where Debian's python3 finds it.
+#
+# python/formsim/__init__.py   the documented API (pure Python over the extension)
+# python/formsim/__init__.pyi  type stubs for editors
+# python/formsim_module.cpp    the extension formsim._formsim (pybind11 over app::RunSession)
+
+set(FORMSIM_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/formsim")
+
+pybind11_add_module(_formsim MODULE formsim_module.cpp)
+target_link_libraries(_formsim PRIVATE formsim_app)
+set_target_properties(_formsim PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY "${FORMSIM_PYTHON_PACKAGE_DIR}"
+  # The app layer keeps its symbols hidden from other extensions loaded into the same process.
+  CXX_VISIBILITY_PRESET hidden)
+
+set(FORMSIM_PYTHON_FILES __init__.py __init__.pyi py.typed)
+foreach(f IN LISTS FORMSIM_PYTHON_FILES)
+  # configure_file re-runs when the source changes, so the build folder always has the current copy.
+  configure_file(formsim/${f} "${FORMSIM_PYTHON_PACKAGE_DIR}/${f}" COPYONLY)
+endforeach()
+
+# Debian's python3 reads /usr/lib/python3/dist-packages (prefix /usr) and
+# /usr/local/lib/python3.X/dist-packages (prefix /usr/local, CMake's default).
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(_formsim_site "lib/python3/dist-packages")
+else()
+  set(_formsim_site "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages")
+endif()
+set(FORMSIM_PYTHON_INSTALL_DIR "${_formsim_site}" CACHE STRING
+    "Where cmake --install puts the formsim Python package (relative to the prefix)")
+install(TARGETS _formsim LIBRARY DESTINATION "${FORMSIM_PYTHON_INSTALL_DIR}/formsim")
+foreach(f IN LISTS FORMSIM_PYTHON_FILES)
+  install(FILES "${FORMSIM_PYTHON_PACKAGE_DIR}/${f}" DESTINATION "${FORMSIM_PYTHON_INSTALL_DIR}/formsim")
+endforeach()

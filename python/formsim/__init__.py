@@ -1,0 +1,359 @@
+"""formsim from Python: formation control of rotorcraft with biased velocity commands.
+
+The same simulation as the ``formsim`` program (the C++ core, through pybind11), with numpy in
+and out:
+
+>>> import formsim
+>>> run = formsim.run(formsim.load_scenario())          # the report's scenario, kinematic plant
+>>> run.summary["pair_distances_final_m"]                 # the triangle's sides, m
+>>> run.timeseries["p_north_1"]                           # a float64 numpy array, one per row
+
+Conventions (as in the CLI's outputs):
+
+- Horizontal vectors are ``[north, east]`` pairs (``_ne`` in names); arrays of a team are N x 2
+  with column 0 North and column 1 East. Units are in the names: ``_m`` (metres), ``_mps`` (m/s),
+  ``_s`` (seconds).
+- Vehicle ids are 1..N in file order (row i of an N x 2 array is vehicle i + 1); graph edges are
+  ``(tail, head)`` by id and a displacement is head minus tail.
+- Time ``t`` is simulated seconds from the start of the run; one outer step is ``dt_s``.
+
+Entry points: :func:`load_scenario`, :class:`Scenario`, :func:`run`, :class:`Run`,
+:class:`Simulation`, :class:`ScenarioError`. A custom formation law is a callable
+``formation_law(t, positions, engaged) -> u`` (see :func:`run`).
+"""
+
+import json
+import math
+import os
+import shutil
+import tempfile
+
+import numpy as np
+
+from . import _formsim
+from ._formsim import ScenarioError
+
+__all__ = ["load_scenario", "Scenario", "run", "Run", "Simulation", "ScenarioError", "PLANTS"]
+
+#: The plants a scenario can fly on (``formsim run --plant``).
+PLANTS = tuple(_formsim._plant_names())
+
+
+def _yaml_value(value, key):
+    """A Python value as the YAML text of a ``--set KEY=VALUE`` override."""
+    if value is None:
+        return "null"
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        v = float(value)
+        if math.isnan(v):
+            return ".nan"
+        if math.isinf(v):
+            return ".inf" if v > 0 else "-.inf"
+        return repr(v)  # the shortest text that reads back as the same double
+    if isinstance(value, str):
+        return value
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_yaml_value(v, key) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k}: {_yaml_value(v, key)}" for k, v in value.items()) + "}"
+    raise TypeError(f"override {key!r}: cannot express a {type(value).__name__} in YAML")
+
+
+def _override_options(overrides):
+    if overrides is None:
+        return []
+    if not isinstance(overrides, dict):
+        raise TypeError("overrides must be a dict of --set keys to values, e.g. {'controller.gain': 0.03}")
+    options = []
+    for key, value in overrides.items():
+        if not isinstance(key, str):
+            raise TypeError(f"override key {key!r}: must be a str such as 'controller.gain'")
+        options.append(f"{key}={_yaml_value(value, key)}")
+    return options
+
+
+class Scenario:
+    """A validated scenario: what ``formsim run`` flies (read-only; change it with
+    :meth:`with_overrides`).
+
+    Attributes:
+        name (str): the run name (used in folder names and titles).
+        vehicle_count (int): N, the number of vehicles (ids 1..N).
+        edges (list[tuple[int, int]]): the graph's edges ``(tail, head)``, vehicle ids 1..N.
+        displacements_ne_m (numpy.ndarray): E x 2, the desired displacement of each edge,
+            head minus tail, [North, East] in m.
+        initial_positions_ne_m (numpy.ndarray): N x 2, [North, East] in m.
+        controller_gain (float): k of the consensus law u = -k B (B^T p - delta), in 1/s.
+        duration_s (float): the run's length, s.
+        dt_s (float): the outer-loop step (filter, engagement, formation law, logging), s.
+        step_count (int): outer steps of a run, round(duration_s / dt_s).
+        path (str | None): the file it was read from (None: the built-in report scenario).
+        overrides (dict): the overrides applied to that file, in order.
+    """
+
+    def __init__(self, _cpp, _path, _overrides):
+        self._cpp = _cpp
+        self._path = _path
+        self._overrides = dict(_overrides)
+
+    name = property(lambda self: self._cpp.name)
+    vehicle_count = property(lambda self: self._cpp.vehicle_count)
+    edges = property(lambda self: [tuple(e) for e in self._cpp.edges])
+    displacements_ne_m = property(lambda self: self._cpp.displacements_ne_m)
+    initial_positions_ne_m = property(lambda self: self._cpp.initial_positions_ne_m)
+    controller_gain = property(lambda self: self._cpp.controller_gain)
+    duration_s = property(lambda self: self._cpp.duration_s)
+    dt_s = property(lambda self: self._cpp.dt_s)
+    step_count = property(lambda self: self._cpp.step_count)
+    path = property(lambda self: self._path)
+    overrides = property(lambda self: dict(self._overrides))
+
+    def to_yaml(self):
+        """The scenario as YAML with every key explicit (``scenario.resolved.yaml``): reading it
+        back gives the same scenario."""
+        return self._cpp.to_yaml()
+
+    def with_overrides(self, overrides):
+        """A new Scenario: this one's file (or the built-in scenario) read again with this one's
+        overrides followed by ``overrides`` (a dict of ``--set`` keys to Python values, e.g.
+        ``{"controller.gain": 0.03, "vehicles[1].bias_ne_mps": [0.2, 0]}``; ``None`` removes a
+        key). Raises :class:`ScenarioError` naming the override for a bad value."""
+        merged = dict(self._overrides)
+        merged.update(overrides or {})
+        return load_scenario(self._path, merged)
+
+    def _for_plant(self, plant):
+        # The CLI checks a scenario against the plant it is about to fly on (its dt_s against the
+        # dynamic plant's physics step): read it again with that plant's rules, so that an error
+        # points at the line as the CLI's does.
+        if not isinstance(plant, str) or plant not in PLANTS:
+            raise ValueError(f"plant {plant!r}: expected one of {', '.join(PLANTS)}")
+        return _formsim._load(self._path, _override_options(self._overrides), [plant])
+
+    def __repr__(self):
+        src = self._path or "<built-in report scenario>"
+        return (f"<formsim.Scenario {self.name!r} from {src}: {self.vehicle_count} vehicles, "
+                f"{len(self.edges)} edges, {self.duration_s} s at dt {self.dt_s} s>")
+
+
+def load_scenario(path=None, overrides=None):
+    """Reads and validates a scenario, as ``formsim validate`` does.
+
+    Args:
+        path: a scenario YAML file; None gives the built-in report scenario (report-triangle:
+            three vehicles, path graph 1-3-2, equilateral triangle of side 4 m, k = 0.015 1/s,
+            400 s at dt 0.01 s).
+        overrides: a dict of ``--set`` keys to Python values, e.g. ``{"controller.gain": 0.03,
+            "vehicles[1].bias_ne_mps": [0.2, 0]}`` (lists for [North, East] pairs; None removes
+            a key). They go through the same validation as the CLI's ``--set``.
+
+    Returns:
+        Scenario
+
+    Raises:
+        ScenarioError: a bad file or override, with the CLI's message and .file, .line, .column,
+            .key.
+    """
+    if path is not None:
+        path = os.fspath(path)
+    return Scenario(_formsim._load(path, _override_options(overrides), []), path, overrides or {})
+
+
+def _timeseries(out_dir):
+    names, table = _formsim._read_timeseries(os.path.join(out_dir, "timeseries.csv"))
+    return {name: np.ascontiguousarray(table[:, j]) for j, name in enumerate(names)}
+
+
+class Run:
+    """The result of a run (of :func:`run` or :meth:`Simulation.finish`).
+
+    Attributes:
+        summary (dict): the run's ``summary.json`` as a dict (the same object: see the README's
+            "Outputs" for its keys, e.g. ``pair_distances_final_m``, ``edge_errors_final_m``,
+            ``vehicles[i]["engage_time_s"]``).
+        status (str): "completed", "interrupted" or "diverged".
+        message (str): why a run diverged or was interrupted ("" if it completed).
+        timeseries (dict[str, numpy.ndarray]): ``timeseries.csv``, column name -> float64 array
+            (one value per logged row; an empty cell, e.g. ``bias_rate_i`` before it is known, is
+            NaN). Columns: ``t_s``; per vehicle i ``p_north_i``, ``p_east_i`` (true position, m),
+            ``bhat_north_i``, ``bhat_east_i`` (bias estimate, m/s), ``u_north_i``, ``u_east_i``
+            (command sent, m/s), ``engaged_i`` (0/1); ``V`` (m^2); ``d_i_j`` (pair distances, m);
+            ``vref_*``, ``bias_rate_i``, ``b_north_i``, ``b_east_i``, ``enorm_j`` and the plant's
+            columns.
+        out_dir (str | None): the run folder, when one was asked for (``out=``).
+        figures (list[str]): the PNG figures written (``plots=True``).
+        warning (str | None): a non-fatal problem (a figure that failed, say).
+        contact_warning (str | None): pairs closer than the airframe span.
+    """
+
+    def __init__(self, result, timeseries, out_dir):
+        self.summary = json.loads(result["summary_json"])
+        self.status = result["status"]
+        self.message = result["message"]
+        self.timeseries = timeseries
+        self.out_dir = out_dir
+        self.figures = list(result["figures"]) if out_dir else []
+        self.warning = result["warning"]
+        self.contact_warning = result["contact_warning"]
+
+    def __repr__(self):
+        return (f"<formsim.Run {self.status}: {self.summary.get('sim_time_s')} s on the "
+                f"{self.summary.get('plant')} plant>")
+
+
+class Simulation:
+    """A run stepped from Python: look at the team between steps, render it, finish it.
+
+    ``Simulation(scenario, plant="kinematic", formation_law=None, out=None, plots=False,
+    force=False)`` resets the team and takes step 0 (t = 0). Each :meth:`step` is one outer step
+    of ``scenario.dt_s`` s: the plant moves under the commands of the previous step, then the team
+    measures, fuses, applies the engagement rule and forms its commands. :meth:`finish` ends the
+    run (as "interrupted" if it had not reached ``duration_s``) and returns a :class:`Run`; with
+    ``out`` its folder is the CLI's.
+
+    Attributes (of the current step):
+        t (float): simulated time, s.
+        step_index (int): outer steps taken.
+        done (bool): the run has ended (its last step reached, or it diverged).
+        positions (numpy.ndarray): N x 2, the positions the vehicles measured, [North, East] m
+            (the true ones plus the scenario's measurement noise).
+        true_positions (numpy.ndarray): N x 2, the plant's positions, [North, East] m.
+        bias_estimates (numpy.ndarray): N x 2, each vehicle's filter estimate of its bias, m/s.
+        true_biases (numpy.ndarray): N x 2, the true biases, m/s.
+        commands (numpy.ndarray): N x 2, u_sent (after bias compensation), m/s.
+        engaged (numpy.ndarray): N booleans, formation control engaged.
+        status (str): "running", or how the run ended.
+    """
+
+    def __init__(self, scenario, plant="kinematic", formation_law=None, out=None, plots=False,
+                 force=False, video=None):
+        if not isinstance(scenario, Scenario):
+            raise TypeError("scenario must be a formsim.Scenario (formsim.load_scenario())")
+        if formation_law is not None and not callable(formation_law):
+            raise TypeError("formation_law must be a callable law(t, positions, engaged) -> N x 2")
+        cpp = scenario._for_plant(plant)
+        self._temp = None
+        self._session = None
+        if out is None:
+            self._temp = tempfile.mkdtemp(prefix="formsim-")
+            out_dir = self._temp
+        else:
+            out_dir = os.fspath(out)
+        self._out = None if out is None else out_dir
+        self.scenario = scenario
+        self.plant = plant
+        try:
+            self._session = _formsim._Session(cpp, plant, out_dir, bool(force), bool(plots),
+                                              None if video is None else os.fspath(video),
+                                              formation_law)
+        except BaseException:
+            self._cleanup()
+            raise
+
+    def _cleanup(self):
+        if self._temp is not None:
+            shutil.rmtree(self._temp, ignore_errors=True)
+            self._temp = None
+
+    def __del__(self):
+        self._cleanup()
+
+    def step(self, n=1):
+        """Takes up to ``n`` outer steps (fewer when the run ends); returns how many it took.
+        Releases the GIL while it runs. Ctrl-C raises KeyboardInterrupt and leaves the simulation
+        where it was (step() or finish() may follow)."""
+        n = int(n)
+        if n < 0:
+            raise ValueError("n must be >= 0")
+        return self._session.advance(n)
+
+    def run_to_end(self):
+        """Steps until the run ends; returns the steps taken."""
+        return self._session.advance(-1)
+
+    t = property(lambda self: self._session.t_s, doc="Simulated time of the current step, s.")
+    step_index = property(lambda self: self._session.step, doc="Outer steps taken.")
+    done = property(lambda self: self._session.ended, doc="True once the run has ended.")
+    status = property(lambda self: self._session.status, doc='"running", or how the run ended.')
+    positions = property(lambda self: self._session.positions,
+                         doc="N x 2 measured positions [North, East], m.")
+    true_positions = property(lambda self: self._session.true_positions,
+                              doc="N x 2 true (plant) positions [North, East], m.")
+    bias_estimates = property(lambda self: self._session.bias_estimates,
+                              doc="N x 2 bias estimates [North, East], m/s.")
+    true_biases = property(lambda self: self._session.true_biases,
+                           doc="N x 2 true biases [North, East], m/s.")
+    commands = property(lambda self: self._session.u_sent,
+                        doc="N x 2 commands sent (after bias compensation) [North, East], m/s.")
+    engaged = property(lambda self: self._session.engaged,
+                       doc="N booleans: formation control engaged.")
+
+    def render(self, camera="top", size=(640, 480)):
+        """An image of the current state, drawn by the video's renderer (off-screen OpenGL):
+        airframes, trails (of the frames rendered so far), graph edges coloured by their error,
+        the text overlay and the live plots.
+
+        Args:
+            camera: "top" (North up, East right), "chase" or a camera of the MuJoCo scene.
+            size: (width, height) in pixels.
+
+        Returns:
+            numpy.ndarray of shape (height, width, 3), dtype uint8, RGB, row 0 at the top.
+        """
+        width, height = (int(v) for v in size)
+        return self._session.render(str(camera), width, height)
+
+    def finish(self):
+        """Ends the run (status "interrupted" if it had not reached duration_s), writes its folder
+        (scenario.resolved.yaml, timeseries.csv, figures if asked for, summary.json) and returns
+        the :class:`Run`."""
+        try:
+            result = self._session.finish()
+            timeseries = _timeseries(result["out_dir"])
+        finally:
+            self._cleanup()
+        return Run(result, timeseries, self._out)
+
+
+def run(scenario, plant="kinematic", out=None, plots=False, video=None, formation_law=None,
+        force=False):
+    """Flies a scenario to its end, as ``formsim run`` does, and returns a :class:`Run`.
+
+    Args:
+        scenario: a :class:`Scenario` (from :func:`load_scenario`).
+        plant: "kinematic" (the report's model p' = u + b), "lagged" (first-order velocity lag)
+            or "dynamic" (rigid-body quadrotors in MuJoCo).
+        out: a run folder to write, the same folder the CLI writes (``--out``): it must not exist
+            or be empty, unless ``force``. None: nothing is kept.
+        plots: write the six PNG figures into ``out`` (matplotlib; a second or two).
+        video: an MP4 file to write (``--video``; needs ffmpeg).
+        formation_law: None for the report's consensus law, or a callable
+            ``formation_law(t, positions, engaged) -> u`` called once per outer step, with t in s,
+            ``positions`` the N x 2 measured positions [North, East] in m and ``engaged`` N
+            booleans; it returns u_formation, N x 2 in m/s [North, East], which replaces the
+            consensus command -k B (B^T p - delta). The engagement rule, bias compensation and
+            the plant stay as they are: vehicles not yet engaged still get zero. A wrong shape
+            or a non-finite value raises ValueError naming the step; an exception in the law
+            propagates (the folder then has no summary.json).
+        force: reuse a non-empty ``out`` folder (``--force``).
+
+    The loop runs without the GIL (a Python law takes it for each call). Ctrl-C raises
+    KeyboardInterrupt; with ``out`` the folder is written first, with status "interrupted".
+
+    Raises:
+        ScenarioError: the scenario breaks the plant's rules (dt_s on the dynamic plant).
+        ValueError: a bad plant, folder or video option (the CLI's message).
+    """
+    sim = Simulation(scenario, plant, formation_law, out=out, plots=plots, force=force, video=video)
+    try:
+        sim.run_to_end()
+    except KeyboardInterrupt:
+        sim.finish()  # the folder ends as "interrupted", as the CLI's does
+        raise
+    return sim.finish()
