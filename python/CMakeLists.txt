@@ -8,7 +8,9 @@
 
 set(FORMSIM_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/formsim")
 
-pybind11_add_module(_formsim MODULE formsim_module.cpp)
+# NO_EXTRAS: no link-time optimisation (it doubled the link on 2 cores for nothing measurable:
+# the loop is in the static libraries, compiled without LTO anyway).
+pybind11_add_module(_formsim MODULE NO_EXTRAS formsim_module.cpp)
 target_link_libraries(_formsim PRIVATE formsim_app)
 set_target_properties(_formsim PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${FORMSIM_PYTHON_PACKAGE_DIR}"

@@ -11,6 +11,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <charconv>
 #include <chrono>
@@ -23,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "formsim/app/data_dir.hpp"
 #include "formsim/app/plant_factory.hpp"
 #include "formsim/app/run.hpp"
 #include "formsim/app/video.hpp"

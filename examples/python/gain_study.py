@@ -20,7 +20,7 @@ import formsim  # noqa: E402
 
 out_dir = sys.argv[1] if len(sys.argv) > 1 else tempfile.mkdtemp(prefix="formsim-gain-study-")
 os.makedirs(out_dir, exist_ok=True)
-base = formsim.load_scenario().with_overrides({"duration_s": 200})
+base = formsim.load_scenario()  # 400 s
 
 fig, ax = plt.subplots(figsize=(8, 4.5))
 print(f"{'k (1/s)':>8} {'predicted (1/s)':>16} {'measured (1/s)':>15} {'V(end) (m^2)':>13}")
@@ -28,8 +28,9 @@ for k in (0.01, 0.015, 0.03, 0.06):
     run = formsim.run(base.with_overrides({"controller.gain": k}))
     t, V = run.timeseries["t_s"], run.timeseries["V"]
     engaged = run.timeseries["engaged_1"] == 1
-    # Fit log V from 20 s after engagement while V is well above rounding (V > 1e-12 m^2).
-    fit = engaged & (t > t[engaged][0] + 20.0) & (V > 1e-12)  # past the faster mode (k lambda_3)
+    # Fit log V over the second half of the engaged time (the faster mode, k lambda_3, has died
+    # out) while V is well above rounding (V > 1e-12 m^2).
+    fit = engaged & (t > t[engaged][0] + 0.5 * (t[-1] - t[engaged][0])) & (V > 1e-12)
     slope = np.polyfit(t[fit], np.log(V[fit]), 1)[0]
     predicted = run.summary["predicted_decay_rate_per_s"]
     print(f"{k:8.3f} {predicted:16.4f} {-slope / 2:15.4f} {V[-1]:13.3e}")

@@ -233,6 +233,7 @@ class Simulation:
 
     def __init__(self, scenario, plant="kinematic", formation_law=None, out=None, plots=False,
                  force=False, video=None):
+        self._temp = None
         if not isinstance(scenario, Scenario):
             raise TypeError("scenario must be a formsim.Scenario (formsim.load_scenario())")
         if formation_law is not None and not callable(formation_law):
@@ -257,7 +258,7 @@ class Simulation:
             raise
 
     def _cleanup(self):
-        if self._temp is not None:
+        if getattr(self, "_temp", None) is not None:
             shutil.rmtree(self._temp, ignore_errors=True)
             self._temp = None
 

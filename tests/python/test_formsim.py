@@ -33,16 +33,28 @@ def test_run_reproduces_the_cli_numbers_exactly(formsim_binary, tmp_path, builti
         np.testing.assert_array_equal(builtin_run.timeseries[name], column, err_msg=name)
 
 
-def test_report_side_lengths_reach_the_formation(builtin_run):
-    # The report's triangle has sides of 4 m (3.464^2 + 2^2 = 16.0); after 400 s the edge errors
-    # decay as exp(-k lambda_2 t) = exp(-0.015 * 1 * 390) ~ 3e-3 of the initial ~2 m, so every
-    # side is within 1 cm of its target (the third, non-edge side follows from the other two).
+def test_report_side_lengths_reach_the_formation(report_scenario, builtin_run):
+    # After engagement at t_e = 10 s (kinematic plant, exact filter model) the edge errors obey
+    # |e(t)| <= |e(t_e)| exp(-k lambda_2 (t - t_e)) (report eq. 19-25); before it the compensated
+    # bias leaves the vehicles where they started, so |e(t_e)| is the initial error. A side that
+    # is an edge is within |e| of its target; the third side within the sum of the two.
     s = builtin_run.summary
     assert builtin_run.status == "completed"
+    sc = report_scenario
+    p0 = sc.initial_positions_ne_m
+    decay = math.exp(-sc.controller_gain * s["graph"]["algebraic_connectivity"] * (sc.duration_s - 10.0))
+    bounds, lengths = {}, {}
+    for (tail, head), delta in zip(sc.edges, sc.displacements_ne_m):
+        pair = "-".join(map(str, sorted((tail, head))))
+        bounds[pair] = np.linalg.norm(p0[head - 1] - p0[tail - 1] - delta) * decay
+        lengths[pair] = np.linalg.norm(delta)  # 3.99991 m: the report's 3.464 is 2 sqrt(3) rounded
     assert set(s["pair_distances_final_m"]) == {"1-2", "1-3", "2-3"}
     for pair, d in s["pair_distances_final_m"].items():
-        assert d == pytest.approx(s["target_distances_m"][pair], abs=0.01)
-        assert s["target_distances_m"][pair] == pytest.approx(math.hypot(3.464, 2.0), abs=1e-12)
+        assert s["target_distances_m"][pair] == pytest.approx(4.0, abs=1e-4)
+        if pair in bounds:
+            assert abs(d - lengths[pair]) <= bounds[pair], pair
+        else:
+            assert abs(d - 4.0) <= sum(bounds.values()) + 1e-4, pair
 
 
 def test_run_with_out_writes_the_cli_folder(formsim_binary, tmp_path):
@@ -217,11 +229,15 @@ def test_bad_override_names_the_option():
         formsim.load_scenario().with_overrides({"estimator.fuse_evry": 3})
 
 
-def test_plant_rules_are_checked_at_run():
+def test_plant_rules_are_checked_at_run(formsim_binary, tmp_path):
     s = formsim.load_scenario(overrides={"dt_s": 0.003})  # not a multiple of the 2 ms physics step
     with pytest.raises(formsim.ScenarioError) as info:
         formsim.Simulation(s, plant="dynamic")
-    assert info.value.key == "dynamic.physics_timestep_s"
+    assert (info.value.key, info.value.option) == ("dt_s", "dt_s=0.003")
+    cli = run_cli(formsim_binary, "run", "--plant", "dynamic", "--set", "dt_s=0.003",
+                  "--out", str(tmp_path / "never"))
+    assert cli.returncode == 2 and not (tmp_path / "never").exists()
+    assert cli.stderr.strip() == "formsim: " + str(info.value)
     with pytest.raises(ValueError, match="plant 'wobbly'"):
         formsim.run(s, plant="wobbly")
 
@@ -260,20 +276,22 @@ def test_state_between_steps(report_scenario):
 
 
 def test_dynamic_plant_steps(report_scenario):
-    sim = formsim.Simulation(report_scenario.with_overrides({"duration_s": 2}), plant="dynamic")
+    sim = formsim.Simulation(report_scenario.with_overrides({"duration_s": 3}), plant="dynamic")
     start = sim.true_positions
-    sim.step(100)
-    assert sim.t == pytest.approx(1.0)
+    sim.step(200)
+    assert sim.t == pytest.approx(2.0)
     p = sim.true_positions
-    assert p.shape == (3, 2)
-    # The report preset's 10 s velocity lag: after 1 s a vehicle has moved well under the
-    # kinematic plant's 0.1 m/s * 1 s * sqrt(2) = 0.14 m, but it has moved.
-    moved = np.linalg.norm(p - start, axis=1)
-    assert np.all(moved < 0.14) and np.all(moved > 0.0)
+    assert p.shape == (3, 2) and np.isfinite(p).all()
+    # Inertia: the report preset's 10 s velocity lag (and the ground until lift-off at about
+    # 1.3 s) keeps every vehicle well behind the kinematic plant, which would have moved
+    # 0.1 m/s * sqrt(2) * 2 s = 0.28 m by now.
+    assert np.all(np.linalg.norm(p - start, axis=1) < 0.1 * math.sqrt(2) * 2.0)
     sim.step(1000)
     run = sim.finish()
-    assert run.status == "completed" and sim.t == pytest.approx(2.0)
-    assert "alt_1" in run.timeseries  # the dynamic plant's own columns
+    assert run.status == "completed" and run.summary["sim_time_s"] == pytest.approx(3.0)
+    # The dynamic plant's own columns: the vehicles climb towards the 4 m take-off altitude.
+    alt = run.timeseries["alt_1"]
+    assert alt[-1] > alt[0] + 0.05
 
 
 # --- GIL, interrupt, render ----------------------------------------------------------------------
