@@ -179,7 +179,7 @@ TEST(FormationTeamTest, FormationLawReplacesTheConsensusCommandOnly) {
     u = law_u;
     ++calls;
   });
-  const TeamMatrix b_true = TeamMatrix::Constant(2, 2, 0.1);
+  const TeamMatrix b_true = (TeamMatrix(2, 2) << 0.1, 0.1, -0.05, -0.05).finished();  // as in the first test
   bool seen_mixed = false;
   for (long k = 0; k < 60; ++k) {
     const TeamMatrix u_sent = team.Command(k, static_cast<double>(k) * kDt, y);

@@ -307,19 +307,26 @@ def test_run_releases_the_gil(report_scenario):
     thread = threading.Thread(target=count)
     thread.start()
     try:
-        time.sleep(0.05)
+        time.sleep(0.02)
+        before = counter[0]
+        time.sleep(0.2)  # the main thread sleeps (no GIL): the thread's own rate on this machine
+        free_rate = (counter[0] - before) / 0.2
+        # run() is Simulation(...).run_to_end() and finish(); the loop is the same advance() as
+        # step(), timed here alone, without the Python around it (loading, reading the CSV).
+        sim = formsim.Simulation(report_scenario.with_overrides({"duration_s": 2000}))
         before = counter[0]
         t0 = time.perf_counter()
-        formsim.run(report_scenario.with_overrides({"duration_s": 2000}))  # 200000 steps
-        elapsed = time.perf_counter() - t0
+        sim.run_to_end()  # 200000 steps
+        loop_s = time.perf_counter() - t0
         during = counter[0] - before
+        sim.finish()
     finally:
         stop.set()
         thread.join()
-    # Holding the GIL, run() would let the thread in only at the interpreter's 5 ms switch
-    # checks before and after it (a handful of increments); released, it counts all along.
-    assert elapsed > 0.05
-    assert during > 10000, (during, elapsed)
+    # Holding the GIL through the loop, the thread would count only until the interpreter's
+    # next switch (5 ms, about 1% of the loop); released, it counts through the loop, sharing the
+    # cores with it. A fifth of its free rate leaves room for a loaded machine.
+    assert during > 0.2 * free_rate * loop_s, (during, free_rate, loop_s)
 
 
 def test_ctrl_c_interrupts_the_run_and_writes_the_folder(report_scenario, tmp_path):
