@@ -371,3 +371,22 @@ def test_help_shows_units_and_frames():
     for doc in (formsim.run.__doc__, formsim.Simulation.__doc__, formsim.load_scenario.__doc__):
         assert "North" in doc
     assert "m/s" in formsim.run.__doc__ and "N x 2" in formsim.Simulation.__doc__
+
+
+def test_the_stubs_name_what_the_package_has():
+    import ast
+    stub = ast.parse(open(os.path.join(os.path.dirname(formsim.__file__), "__init__.pyi")).read())
+    top = {n.name for n in stub.body if isinstance(n, (ast.ClassDef, ast.FunctionDef))}
+    assert set(formsim.__all__) - {"PLANTS"} <= top
+    scenario = formsim.load_scenario(overrides={"duration_s": 0.1})
+    try:
+        formsim.load_scenario(overrides={"dt_s": -1})
+    except formsim.ScenarioError as e:
+        error = e
+    instances = {"Scenario": scenario, "Run": formsim.run(scenario), "ScenarioError": error,
+                 "Simulation": formsim.Simulation(scenario)}
+    for cls in (n for n in stub.body if isinstance(n, ast.ClassDef)):
+        members = {n.name for n in cls.body if isinstance(n, ast.FunctionDef)}
+        members |= {n.target.id for n in cls.body if isinstance(n, ast.AnnAssign)}
+        for name in members - {"__init__"}:
+            assert hasattr(instances[cls.name], name), f"{cls.name}.{name}: in the stubs, not in the package"
