@@ -357,4 +357,7 @@ def run(scenario, plant="kinematic", out=None, plots=False, video=None, formatio
     except KeyboardInterrupt:
         sim.finish()  # the folder ends as "interrupted", as the CLI's does
         raise
+    except BaseException:
+        sim._cleanup()  # the temporary folder goes now, not when the traceback is dropped
+        raise
     return sim.finish()
