@@ -297,8 +297,8 @@ class Simulation:
 
     def render(self, camera="top", size=(640, 480)):
         """An image of the current state, drawn by the video's renderer (off-screen OpenGL):
-        airframes, trails (of the frames rendered so far), graph edges coloured by their error,
-        the text overlay and the live plots.
+        airframes, graph edges coloured by their error, the desired formation, the text overlay;
+        the trails and the live plots accumulate over the frames rendered so far (as in a video).
 
         Args:
             camera: "top" (North up, East right), "chase" or a camera of the MuJoCo scene.
