@@ -14,6 +14,7 @@ add_library(formsim_core
   core/team.cpp
   core/format.cpp
   core/generators.cpp
+  core/safety_filter.cpp
 )
 target_include_directories(formsim_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(formsim_core PUBLIC Eigen3::Eigen)
