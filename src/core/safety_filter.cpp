@@ -248,6 +248,10 @@ void SafetyParams::Validate() const {
                                 FormatNumber(sensing_radius_m));
   }
   if (max_speed_mps) positive("max_speed_mps", *max_speed_mps);
+  if (max_neighbours < 1) {
+    throw std::invalid_argument("safety.max_neighbours must be >= 1, got " +
+                                std::to_string(max_neighbours));
+  }
   if (!std::isfinite(stall_fraction) || stall_fraction <= 0.0 || stall_fraction >= 1.0) {
     throw std::invalid_argument("safety.stall_fraction must be in (0, 1), got " +
                                 FormatNumber(stall_fraction));
@@ -284,6 +288,7 @@ SafetyFilter::SafetyFilter(SafetyParams params, int vehicle_count)
   bucket_start_.assign(buckets + 1, 0);
   sorted_.assign(n, 0);
   neighbours_.reserve(64);
+  by_distance_.reserve(64);
   planes_.reserve(64);
   active_.assign(n, 0);
   min_barrier_m2_ = kInf;
@@ -372,10 +377,25 @@ void SafetyFilter::Apply(const TeamMatrix& positions_ne_m, const TeamMatrix& v_n
     const double w = disturbance_mps != nullptr ? (*disturbance_mps)[static_cast<std::size_t>(i)] : 0.0;
     const Vector2d pi = positions_ne_m.row(i).transpose();
     for (const int j : neighbours_) {
+      min_barrier_m2_ = std::min(min_barrier_m2_, (pi - positions_ne_m.row(j).transpose()).squaredNorm() - r2);
+    }
+    if (static_cast<int>(neighbours_.size()) > params_.max_neighbours) {
+      // Keep the closest max_neighbours (ties by id, so the choice is deterministic).
+      by_distance_.clear();
+      for (const int j : neighbours_) {
+        by_distance_.emplace_back((pi - positions_ne_m.row(j).transpose()).squaredNorm(), j);
+      }
+      const auto cap = static_cast<std::ptrdiff_t>(params_.max_neighbours);
+      std::nth_element(by_distance_.begin(), by_distance_.begin() + cap - 1, by_distance_.end());
+      neighbours_.resize(static_cast<std::size_t>(cap));
+      for (std::ptrdiff_t k = 0; k < cap; ++k) {
+        neighbours_[static_cast<std::size_t>(k)] = by_distance_[static_cast<std::size_t>(k)].second;
+      }
+    }
+    for (const int j : neighbours_) {
       const Vector2d pij = pi - positions_ne_m.row(j).transpose();
       double d = pij.norm();
       const double h = d * d - r2;
-      min_barrier_m2_ = std::min(min_barrier_m2_, h);
       Vector2d u;
       if (d < min_distance) {
         u = Vector2d(i < j ? 1.0 : -1.0, 0.0);

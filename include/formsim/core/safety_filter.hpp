@@ -7,6 +7,7 @@
 /// Pure core: Eigen and the standard library only.
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "formsim/core/types.hpp"
@@ -28,6 +29,13 @@ struct SafetyParams {
   /// Stall threshold kappa of the tie-break (dimensionless, in (0, 1)): the rule fires when
   /// |v_projected| < kappa * min(|v_nominal|, max_speed_mps).
   double stall_fraction = 0.1;
+  /// Rows per vehicle at most (>= 1): the closest sensed neighbours (ties by index) get a row, the
+  /// others none, so that a vehicle's QP stays small in a crowd (the fallback's exact dual is
+  /// O(rows^3)). Why 32 loses no safety: while every pair is at least r apart, the discs of radius
+  /// r/2 around the vehicles are disjoint, so at most ((2r + r/2) / (r/2))^2 = 25 of them lie
+  /// within 2r of a vehicle (area bound); every neighbour closer than 2r therefore has its row,
+  /// and a pair farther than 2r cannot reach r in one step unless dt |v_i - v_j| > r.
+  int max_neighbours = 32;
 
   /// @throws std::invalid_argument naming the member and its value when out of range.
   void Validate() const;
@@ -164,6 +172,7 @@ class SafetyFilter {
   unsigned bucket_mask_ = 0;
   // Per-vehicle scratch.
   std::vector<int> neighbours_;
+  std::vector<std::pair<double, int>> by_distance_;  // (squared distance, id) when over the cap
   std::vector<HalfPlane> planes_;
   // Results.
   std::vector<unsigned char> active_;
