@@ -14,3 +14,9 @@ target_link_libraries(kinematic_bench PRIVATE formsim_io benchmark::benchmark)
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE formsim_render benchmark::benchmark)
 target_compile_definitions(render_bench PRIVATE FORMSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The safety filter's cost per vehicle-step for 30 to 3000 vehicles, against the consensus command
+# (issue 14):
+#   build/bench/safety_bench --benchmark_min_time=1
+add_executable(safety_bench safety_bench.cpp)
+target_link_libraries(safety_bench PRIVATE formsim_core benchmark::benchmark)

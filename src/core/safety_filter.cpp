@@ -287,8 +287,9 @@ SafetyFilter::SafetyFilter(SafetyParams params, int vehicle_count)
   bucket_of_.assign(n, 0);
   bucket_start_.assign(buckets + 1, 0);
   sorted_.assign(n, 0);
-  neighbours_.reserve(64);
-  by_distance_.reserve(64);
+  sorted_n_m_.assign(n, 0.0);
+  sorted_e_m_.assign(n, 0.0);
+  neighbours_.resize(256);
   planes_.reserve(64);
   active_.assign(n, 0);
   min_barrier_m2_ = kInf;
@@ -308,21 +309,24 @@ void SafetyFilter::BuildGrid(const TeamMatrix& positions_ne_m) {
   // Counting sort, stable (ascending ids within a bucket), advancing each bucket's start.
   for (int i = 0; i < n_; ++i) {
     const unsigned b = bucket_of_[static_cast<std::size_t>(i)];
-    sorted_[static_cast<std::size_t>(bucket_start_[b]++)] = i;
+    const auto slot = static_cast<std::size_t>(bucket_start_[b]++);
+    sorted_[slot] = i;
+    sorted_n_m_[slot] = positions_ne_m(i, 0);
+    sorted_e_m_[slot] = positions_ne_m(i, 1);
   }
   // bucket_start_[b] now holds the end of bucket b, i.e. the start of b + 1: shift back.
   for (std::size_t b = bucket_start_.size() - 1; b > 0; --b) bucket_start_[b] = bucket_start_[b - 1];
   bucket_start_[0] = 0;
 }
 
-void SafetyFilter::GatherNeighbours(const TeamMatrix& positions_ne_m, int i,
-                                    std::vector<int>* out) const {
-  out->clear();
+int SafetyFilter::GatherNeighbours(const TeamMatrix& positions_ne_m, int i,
+                                   std::vector<Sensed>* buffer) const {
   const auto k = static_cast<std::size_t>(i);
   const double sensing2 = params_.sensing_radius_m * params_.sensing_radius_m;
-  const Vector2d pi = positions_ne_m.row(i).transpose();
+  const double pn = positions_ne_m(i, 0), pe = positions_ne_m(i, 1);
   std::array<unsigned, 9> visited{};
   int visited_count = 0;
+  std::size_t count = 0;
   for (long long dn = -1; dn <= 1; ++dn) {
     for (long long de = -1; de <= 1; ++de) {
       const auto b = static_cast<unsigned>(HashCell(cell_n_[k] + dn, cell_e_[k] + de) & bucket_mask_);
@@ -330,20 +334,28 @@ void SafetyFilter::GatherNeighbours(const TeamMatrix& positions_ne_m, int i,
       for (int v = 0; v < visited_count; ++v) seen = seen || visited[static_cast<std::size_t>(v)] == b;
       if (seen) continue;  // two cells hashed to one bucket: visit it once
       visited[static_cast<std::size_t>(visited_count++)] = b;
-      for (int s = bucket_start_[b]; s < bucket_start_[b + 1]; ++s) {
-        const int j = sorted_[static_cast<std::size_t>(s)];
-        if (j == i) continue;
-        const double dn_m = positions_ne_m(j, 0) - pi.x();
-        const double de_m = positions_ne_m(j, 1) - pi.y();
-        if (dn_m * dn_m + de_m * de_m < sensing2) out->push_back(j);
+      const auto begin = static_cast<std::size_t>(bucket_start_[b]);
+      const auto end = static_cast<std::size_t>(bucket_start_[b + 1]);
+      if (buffer->size() < count + (end - begin)) buffer->resize(2 * (count + (end - begin)));
+      Sensed* out = buffer->data();
+      for (std::size_t slot = begin; slot < end; ++slot) {
+        const double dn_m = pn - sorted_n_m_[slot];
+        const double de_m = pe - sorted_e_m_[slot];
+        const double d2 = dn_m * dn_m + de_m * de_m;
+        const int j = sorted_[slot];
+        out[count] = Sensed{j, dn_m, de_m, d2};
+        count += static_cast<std::size_t>((d2 < sensing2) & (j != i));
       }
     }
   }
+  return static_cast<int>(count);
 }
 
 std::vector<int> SafetyFilter::Neighbours(const TeamMatrix& positions_ne_m, int i) const {
+  std::vector<Sensed> sensed;
+  const int count = GatherNeighbours(positions_ne_m, i, &sensed);
   std::vector<int> out;
-  GatherNeighbours(positions_ne_m, i, &out);
+  for (int k = 0; k < count; ++k) out.push_back(sensed[static_cast<std::size_t>(k)].id);
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -372,30 +384,26 @@ void SafetyFilter::Apply(const TeamMatrix& positions_ne_m, const TeamMatrix& v_n
                    : SolveNormalised(v_nom, planes_.data(), m, false);
   };
   for (int i = 0; i < n_; ++i) {
-    GatherNeighbours(positions_ne_m, i, &neighbours_);
+    int sensed = GatherNeighbours(positions_ne_m, i, &neighbours_);
     planes_.clear();
     const double w = disturbance_mps != nullptr ? (*disturbance_mps)[static_cast<std::size_t>(i)] : 0.0;
-    const Vector2d pi = positions_ne_m.row(i).transpose();
-    for (const int j : neighbours_) {
-      min_barrier_m2_ = std::min(min_barrier_m2_, (pi - positions_ne_m.row(j).transpose()).squaredNorm() - r2);
+    for (int k = 0; k < sensed; ++k) {
+      min_barrier_m2_ = std::min(min_barrier_m2_, neighbours_[static_cast<std::size_t>(k)].d2_m2 - r2);
     }
-    if (static_cast<int>(neighbours_.size()) > params_.max_neighbours) {
+    if (sensed > params_.max_neighbours) {
       // Keep the closest max_neighbours (ties by id, so the choice is deterministic).
-      by_distance_.clear();
-      for (const int j : neighbours_) {
-        by_distance_.emplace_back((pi - positions_ne_m.row(j).transpose()).squaredNorm(), j);
-      }
-      const auto cap = static_cast<std::ptrdiff_t>(params_.max_neighbours);
-      std::nth_element(by_distance_.begin(), by_distance_.begin() + cap - 1, by_distance_.end());
-      neighbours_.resize(static_cast<std::size_t>(cap));
-      for (std::ptrdiff_t k = 0; k < cap; ++k) {
-        neighbours_[static_cast<std::size_t>(k)] = by_distance_[static_cast<std::size_t>(k)].second;
-      }
+      std::nth_element(neighbours_.begin(), neighbours_.begin() + (params_.max_neighbours - 1),
+                       neighbours_.begin() + sensed, [](const Sensed& a, const Sensed& b) {
+                         return a.d2_m2 < b.d2_m2 || (a.d2_m2 == b.d2_m2 && a.id < b.id);
+                       });
+      sensed = params_.max_neighbours;
     }
-    for (const int j : neighbours_) {
-      const Vector2d pij = pi - positions_ne_m.row(j).transpose();
-      double d = pij.norm();
-      const double h = d * d - r2;
+    for (int k = 0; k < sensed; ++k) {
+      const Sensed& s = neighbours_[static_cast<std::size_t>(k)];
+      const int j = s.id;
+      const Vector2d pij(s.dn_m, s.de_m);
+      double d = std::sqrt(s.d2_m2);
+      const double h = s.d2_m2 - r2;
       Vector2d u;
       if (d < min_distance) {
         u = Vector2d(i < j ? 1.0 : -1.0, 0.0);

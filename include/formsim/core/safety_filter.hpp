@@ -7,7 +7,6 @@
 /// Pure core: Eigen and the standard library only.
 
 #include <optional>
-#include <utility>
 #include <vector>
 
 #include "formsim/core/types.hpp"
@@ -159,8 +158,15 @@ class SafetyFilter {
 
  private:
   void BuildGrid(const TeamMatrix& positions_ne_m);
-  /// Writes the sensed neighbours of i (unsorted) to *out (cleared first).
-  void GatherNeighbours(const TeamMatrix& positions_ne_m, int i, std::vector<int>* out) const;
+  /// A sensed neighbour j of vehicle i: p_ij = p_i - p_j (m) and |p_ij|^2 (m^2).
+  struct Sensed {
+    int id;
+    double dn_m, de_m, d2_m2;
+  };
+  /// Writes the sensed neighbours of i (in grid order) to the front of *buffer, which only grows
+  /// (branch-free scan: every candidate is written, the count advances when it is sensed);
+  /// returns how many.
+  int GatherNeighbours(const TeamMatrix& positions_ne_m, int i, std::vector<Sensed>* buffer) const;
 
   SafetyParams params_;
   int n_;
@@ -169,10 +175,10 @@ class SafetyFilter {
   std::vector<unsigned> bucket_of_;         // per vehicle: its bucket
   std::vector<int> bucket_start_;           // table size + 1 (counting sort offsets)
   std::vector<int> sorted_;                 // vehicles sorted by bucket
+  std::vector<double> sorted_n_m_, sorted_e_m_;  // their positions, in that order (contiguous scans)
   unsigned bucket_mask_ = 0;
   // Per-vehicle scratch.
-  std::vector<int> neighbours_;
-  std::vector<std::pair<double, int>> by_distance_;  // (squared distance, id) when over the cap
+  std::vector<Sensed> neighbours_;
   std::vector<HalfPlane> planes_;
   // Results.
   std::vector<unsigned char> active_;
