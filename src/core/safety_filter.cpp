@@ -385,11 +385,12 @@ void SafetyFilter::Apply(const TeamMatrix& positions_ne_m, const TeamMatrix& v_n
   };
   for (int i = 0; i < n_; ++i) {
     int sensed = GatherNeighbours(positions_ne_m, i, &neighbours_);
-    planes_.clear();
     const double w = disturbance_mps != nullptr ? (*disturbance_mps)[static_cast<std::size_t>(i)] : 0.0;
+    double closest2 = kInf;
     for (int k = 0; k < sensed; ++k) {
-      min_barrier_m2_ = std::min(min_barrier_m2_, neighbours_[static_cast<std::size_t>(k)].d2_m2 - r2);
+      closest2 = std::min(closest2, neighbours_[static_cast<std::size_t>(k)].d2_m2);
     }
+    min_barrier_m2_ = std::min(min_barrier_m2_, closest2 - r2);
     if (sensed > params_.max_neighbours) {
       // Keep the closest max_neighbours (ties by id, so the choice is deterministic).
       std::nth_element(neighbours_.begin(), neighbours_.begin() + (params_.max_neighbours - 1),
@@ -398,24 +399,51 @@ void SafetyFilter::Apply(const TeamMatrix& positions_ne_m, const TeamMatrix& v_n
                        });
       sensed = params_.max_neighbours;
     }
-    for (int k = 0; k < sensed; ++k) {
-      const Sensed& s = neighbours_[static_cast<std::size_t>(k)];
-      const int j = s.id;
-      const Vector2d pij(s.dn_m, s.de_m);
-      double d = std::sqrt(s.d2_m2);
-      const double h = s.d2_m2 - r2;
-      Vector2d u;
-      if (d < min_distance) {
-        u = Vector2d(i < j ? 1.0 : -1.0, 0.0);
-        d = min_distance;
-      } else {
-        u = pij / d;
-      }
-      // -2 p_ij^T v <= gamma h / 2 - 2 |p_ij| w, divided by 2 |p_ij|.
-      planes_.push_back(HalfPlane{-u, gamma * h / (4.0 * d) - w});
-    }
     const Vector2d v_nom = v_nominal_ne_mps.row(i).transpose();
+    // Rows that cannot bind are skipped before their square root. A row's bound
+    // c(d) = gamma (d^2 - r^2) / (4 d) - w grows with d, so the closest neighbour has the smallest:
+    // if it is >= 0, v = 0 is feasible and the optimum is within |v_nom| of v_nom, so |v| <= 2|v_nom|
+    // (also for the right-hand rule's turned nominal, of the same length); with the speed limit
+    // |v| <= vmax. A row with c > B >= |v| is slack at every candidate answer: c(d) > B exactly when
+    // d > d_B = (2 (B + w) + sqrt(4 (B + w)^2 + gamma^2 r^2)) / gamma. If the reduced QP is
+    // infeasible all rows are built again (the fallback is defined on all of them).
+    double bound = vmax;
+    const double closest = std::sqrt(closest2);
+    if (sensed > 0 && closest > min_distance && gamma * (closest2 - r2) / (4.0 * closest) - w >= 0.0) {
+      bound = std::min(bound, 2.0 * v_nom.norm());
+    }
+    bound += 1e-6 * std::max(1.0, bound);  // slack rows stay 1e-6 m/s clear of being active
+    const double skip_beyond2 =
+        std::isfinite(bound)
+            ? std::pow((2.0 * (bound + w) + std::sqrt(4.0 * (bound + w) * (bound + w) + gamma * gamma * r2)) / gamma, 2)
+            : kInf;
+    auto build_rows = [&](double beyond2) {
+      planes_.clear();
+      for (int k = 0; k < sensed; ++k) {
+        const Sensed& s = neighbours_[static_cast<std::size_t>(k)];
+        if (s.d2_m2 > beyond2) continue;
+        const int j = s.id;
+        const Vector2d pij(s.dn_m, s.de_m);
+        double d = std::sqrt(s.d2_m2);
+        const double h = s.d2_m2 - r2;
+        Vector2d u;
+        if (d < min_distance) {
+          u = Vector2d(i < j ? 1.0 : -1.0, 0.0);
+          d = min_distance;
+        } else {
+          u = pij / d;
+        }
+        // -2 p_ij^T v <= gamma h / 2 - 2 |p_ij| w, divided by 2 |p_ij|.
+        planes_.push_back(HalfPlane{-u, gamma * h / (4.0 * d) - w});
+      }
+      return static_cast<int>(planes_.size());
+    };
+    const int built = build_rows(skip_beyond2);
     ProjectionResult result = solve(v_nom);
+    if (!result.feasible && built < sensed) {
+      build_rows(kInf);
+      result = solve(v_nom);
+    }
     if (params_.right_hand_rule && result.feasible && result.active > 0) {
       const double reference = std::min(v_nom.norm(), vmax);
       if (reference > 0.0 && result.v.norm() < params_.stall_fraction * reference) {

@@ -83,6 +83,60 @@ TEST(SafetyFilterTest, RowOfAPairIsTheSplitBarrierCondition) {
   EXPECT_NEAR(filter.min_barrier_m2(), 4 - r * r, 1e-14);
 }
 
+// Apply() against the QP of SAFETY-API.md written out here for every vehicle: one row
+// -2 p_ij^T v <= gamma h_ij / 2 - 2 |p_ij| w_i per neighbour within the sensing radius (raw,
+// unnormalised), solved by ProjectOntoHalfPlanes(AndDisc). This covers the rows, the grid, and
+// Apply's skipping of rows that cannot bind (and its rebuild when the reduced QP is infeasible).
+// Teams are random in a 14 m box with no minimum separation, so some start inside the radius.
+TEST(SafetyFilterTest, ApplyEqualsThePerVehicleQpOnAllSensedRows) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> box(0.0, 14.0), unit(-1.0, 1.0), bound(0.0, 0.3);
+  int infeasible = 0, active = 0;
+  for (int team = 0; team < 40; ++team) {
+    const int n = 60;
+    SafetyParams params = Params(0.8, 0.5 + 2.0 * std::abs(unit(rng)), false);
+    if (team % 2 == 0) params.max_speed_mps = 0.3 + std::abs(unit(rng));
+    SafetyFilter filter(params, n);
+    TeamMatrix p(n, 2), v_nom(n, 2), v(n, 2);
+    std::vector<double> w(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      p.row(i) << box(rng), box(rng);
+      v_nom.row(i) << unit(rng), unit(rng);
+      w[static_cast<size_t>(i)] = team % 3 == 0 ? 0.0 : bound(rng);
+    }
+    filter.Apply(p, v_nom, &w, &v);
+    int expected_infeasible = 0;
+    for (int i = 0; i < n; ++i) {
+      std::vector<HalfPlane> rows;
+      for (int j = 0; j < n; ++j) {
+        const Vector2d pij = (p.row(i) - p.row(j)).transpose();
+        if (j == i || pij.norm() >= params.sensing_radius_m) continue;
+        const double h = pij.squaredNorm() - params.radius_m * params.radius_m;
+        rows.push_back({-2.0 * pij, params.gain_per_s * h / 2.0 -
+                                        2.0 * pij.norm() * w[static_cast<size_t>(i)]});
+      }
+      const Vector2d nominal = v_nom.row(i).transpose();
+      const ProjectionResult expected =
+          params.max_speed_mps
+              ? ProjectOntoHalfPlanesAndDisc(nominal, rows.data(), static_cast<int>(rows.size()),
+                                             *params.max_speed_mps)
+              : ProjectOntoHalfPlanes(nominal, rows.data(), static_cast<int>(rows.size()));
+      // Same solver on the same rows, up to normalisation rounding and the fallback's loosening
+      // (~1e-9 x scale); observed differences ~1e-15 when feasible.
+      EXPECT_LE((v.row(i).transpose() - expected.v).norm(), expected.feasible ? 1e-9 : 1e-6)
+          << "team " << team << " vehicle " << i;
+      EXPECT_EQ(filter.active()[static_cast<size_t>(i)], expected.active > 0 ? 1 : 0)
+          << "team " << team << " vehicle " << i;
+      expected_infeasible += expected.feasible ? 0 : 1;
+      active += expected.active > 0;
+    }
+    EXPECT_EQ(filter.infeasible_count(), expected_infeasible) << "team " << team;
+    infeasible += expected_infeasible;
+  }
+  EXPECT_GT(infeasible, 20);
+  EXPECT_GT(active, 400);
+}
+
 TEST(SafetyFilterTest, HeadOnPairStopsAtTheRadiusWithExponentialBarrier) {
   // Two vehicles on the North axis at -+3 m, each flying 0.5 m/s at the other, pure projection.
   // Once both rows are active, each holds with equality: 2 p^T (v_0 - v_1) = -gamma h, so the

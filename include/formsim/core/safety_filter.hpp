@@ -119,16 +119,26 @@ ProjectionResult ProjectOntoHalfPlanesAndDisc(const Vector2d& v_nom, const HalfP
 /// vehicle's go-to-goal nominal itself has a tangential component in the turning direction.
 /// 90 degrees (not less) because a vehicle of a ring of n sees its two blocking neighbours at
 /// +-(90 - 180/n) degrees from its heading, and the nominal must leave that cone.
+/// While the rule fires the command is the projection of the turned nominal, not the QP optimum
+/// for the nominal itself (deliberately: that optimum is the stall). In the swap of 8 the rule
+/// fires intermittently (the ring sidesteps, un-stalls, shrinks, stalls again) and turns the ring
+/// by 75 to 125 degrees (measured with go-to-goal gains of 0.06 and 0.5 1/s from a 4 m circle)
+/// before the go-to-goal nominal alone carries it on.
 /// Cases that remain: jams where the turned nominal is itself blocked (a vehicle boxed in on all
-/// sides, dense crowds whose right-hand sidesteps block each other), and stalls that are not
-/// nearly complete (|v*| >= kappa |v_nom|: slow but moving, not treated). Only the nominal changes:
-/// a vehicle whose nominal is zero (parked) is never moved by the rule.
+/// sides, dense crowds whose right-hand sidesteps block each other), stalls that are not nearly
+/// complete (|v*| >= kappa |v_nom|: slow but moving, not treated), and targets closer than r to
+/// each other (the pair cannot settle: it circles slowly with the rule, stalls without). Only the
+/// nominal changes: a vehicle whose nominal is zero (parked) is never moved by the rule.
+///
+/// Rows per vehicle are capped at params.max_neighbours (the closest; see there why this keeps
+/// the guarantee while the team is safe).
 ///
 /// Neighbours come from a uniform spatial grid of cell size sensing_radius_m, hashed into a table
 /// of at least 2N buckets (so that a spread-out team costs no memory per empty cell): a counting
-/// sort per call, then each vehicle visits the 3 x 3 cells around its own. O(N + pairs sensed) per
-/// call; buffers are allocated in the constructor and grow only when a vehicle has more
-/// neighbours than any vehicle before (no allocation per call in steady state).
+/// sort per call that also copies the positions into bucket order, then each vehicle scans the
+/// 3 x 3 cells around its own (contiguous, branch-free). O(N + pairs sensed) per call; buffers are
+/// allocated in the constructor and the candidate buffer grows only when a vehicle's 3 x 3 cells
+/// hold more vehicles than ever before (no allocation per call in steady state).
 class SafetyFilter {
  public:
   /// @throws std::invalid_argument if params are invalid or vehicle_count < 1.
