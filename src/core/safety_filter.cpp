@@ -227,7 +227,10 @@ std::uint64_t HashCell(long long cn, long long ce) {
 
 long long CellIndex(double x_m, double inverse_cell_m) {
   constexpr double kLimit = 1e15;  // far cells merge; the distance test keeps the answer right
-  return static_cast<long long>(std::clamp(std::floor(x_m * inverse_cell_m), -kLimit, kLimit));
+  double cell = std::floor(x_m * inverse_cell_m);
+  if (!(cell >= -kLimit)) cell = -kLimit;  // also NaN: never an undefined cast
+  if (!(cell <= kLimit)) cell = kLimit;
+  return static_cast<long long>(cell);
 }
 
 }  // namespace

@@ -127,7 +127,9 @@ ProjectionResult ProjectOntoHalfPlanesAndDisc(const Vector2d& v_nom, const HalfP
 /// Cases that remain: jams where the turned nominal is itself blocked (a vehicle boxed in on all
 /// sides, dense crowds whose right-hand sidesteps block each other), stalls that are not nearly
 /// complete (|v*| >= kappa |v_nom|: slow but moving, not treated), and targets closer than r to
-/// each other (the pair cannot settle: it circles slowly with the rule, stalls without). Only the
+/// each other: the pair cannot settle; without the rule it stalls at the radius, with it it keeps
+/// creeping around the stall (go-to-goal 0.5 1/s, goals 0.4 m apart, r = 0.76 m: 0.19 m of path
+/// in 100 s, the rule firing in 9% of the vehicle-steps over 200 s). Only the
 /// nominal changes: a vehicle whose nominal is zero (parked) is never moved by the rule.
 ///
 /// Rows per vehicle are capped at params.max_neighbours (the closest; see there why this keeps
@@ -147,6 +149,8 @@ class SafetyFilter {
   /// v_nominal, v_safe: N x 2 (m/s, North/East); positions N x 2 (m, North/East).
   /// disturbance_mps: nullptr or N bounds w_i (m/s). v_safe may alias nothing else.
   /// Neighbours come from a uniform spatial grid (cell = sensing radius): O(N) per call.
+  /// @pre every entry finite (a NaN position or nominal gives NaN rows for that vehicle; the
+  /// grid itself stays well-defined).
   /// @throws std::invalid_argument if the sizes do not match the vehicle count.
   void Apply(const TeamMatrix& positions_ne_m, const TeamMatrix& v_nominal_ne_mps,
              const std::vector<double>* disturbance_mps, TeamMatrix* v_safe_ne_mps);
