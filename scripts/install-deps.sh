@@ -16,6 +16,9 @@ packages=(
   ffmpeg                            # video encoding (ffmpeg, ffprobe)
   python3-matplotlib python3-numpy  # figures (formsim plot)
   clang libclang-rt-14-dev          # libFuzzer and its sanitizer runtimes (scripts/ci-extra.sh)
+  slurm-wlm munge                   # slurmctld, slurmd, the clients: the localhost Slurm of the
+                                    # cluster test (scripts/slurm/localhost-cluster.sh)
+  parallel                          # GNU parallel, the other cluster test
 )
 
 missing=()

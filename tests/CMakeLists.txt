@@ -102,3 +102,16 @@ foreach(module cli figure summary)
   add_test(NAME formsim_plots.${module}
            COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/scripts/formsim_plots/${module}_test.py)
 endforeach()
+
+# Studies on the cluster tools (issue 15): formsim sweep as a 3-task job array on a real
+# single-node Slurm started on localhost, and on GNU parallel, each equal to a local sweep.
+# 77: skipped, with the reason (no root for the daemons, a package missing); .ci/run sets
+# FORMSIM_REQUIRE_SLURM=1, which makes a skip a failure. The script's own wait (120 s) ends
+# before CTest's timeout, so that it always stops the cluster it started.
+foreach(mode slurm parallel)
+  add_test(NAME cluster_sweep.${mode}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cluster_sweep_test.sh ${mode}
+                   $<TARGET_FILE:formsim> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cluster_sweep.${mode})
+  set_tests_properties(cluster_sweep.${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()

@@ -1,0 +1,228 @@
+#!/usr/bin/env bash
+# formsim sweep on the two cluster tools people use for it, each checked against a local sweep
+# of the same study (issue 15):
+#
+#   cluster_sweep_test.sh slurm    FORMSIM SOURCE_DIR WORK_DIR
+#     starts a single-node Slurm on localhost (scripts/slurm/localhost-cluster.sh), submits the
+#     study as a 3-task job array with scripts/slurm/sweep.sbatch, then the collect step as a job
+#     that depends on the array (the README's recipe), waits for both, checks that each array
+#     task ran its own shard and ended well, and stops the cluster (also on failure).
+#   cluster_sweep_test.sh parallel FORMSIM SOURCE_DIR WORK_DIR
+#     `formsim sweep STUDY --out DIR --list | parallel -j 2`, then --collect.
+#
+# Either way the collected DIR/runs.csv must equal DIR_local/runs.csv of `formsim sweep STUDY`
+# value for value: same header, same rows in the same order, every cell the same string, except
+# wall_time_s (the one column that measures the machine, not the run).
+#
+# When the tool cannot run here (no root for the Slurm daemons, a package missing, a daemon that
+# does not start), the test says why and exits 77, which CTest counts as skipped (the
+# SKIP_RETURN_CODE in tests/CMakeLists.txt), never as passed. FORMSIM_REQUIRE_SLURM=1 (set by
+# .ci/run) turns that skip into a failure, so CI always runs both for real.
+set -euo pipefail
+
+if [ "$#" -ne 4 ]; then
+  echo "usage: $0 slurm|parallel FORMSIM SOURCE_DIR WORK_DIR" >&2
+  exit 2
+fi
+mode="$1"
+formsim="$(cd "$(dirname "$2")" && pwd)/$(basename "$2")"
+source_dir="$(cd "$3" && pwd)"
+work="$4"
+wait_limit_s="${FORMSIM_CLUSTER_TEST_TIMEOUT_S:-120}"
+
+say() { echo "cluster_sweep_test[$mode]: $*" >&2; }
+fail() {
+  say "FAIL: $*"
+  exit 1
+}
+skip() {
+  if [ "${FORMSIM_REQUIRE_SLURM:-0}" = 1 ]; then
+    fail "cannot run here, and FORMSIM_REQUIRE_SLURM=1 forbids a skip: $*"
+  fi
+  say "SKIPPED: $*"
+  exit 77
+}
+
+# A shard count from the caller's own Slurm job (ctest run inside sbatch) must not reach the
+# local reference sweep or the GNU parallel runs.
+unset SLURM_ARRAY_TASK_ID SLURM_ARRAY_TASK_COUNT SLURM_ARRAY_TASK_MIN SLURM_ARRAY_TASK_MAX \
+  SLURM_ARRAY_JOB_ID SLURM_JOB_ID SLURM_CONF
+
+rm -rf "$work"
+mkdir -p "$work"
+cd "$work"
+
+# 3 gains x 2 random samples x 2 plants = 12 short runs: 4 a shard, every shard on both plants.
+# The random block makes the rows differ by more than the grid, and position noise makes a run
+# depend on its sampled seed, so a run flown with another run's settings would show.
+cat > study.yaml <<'EOF'
+name: cluster-test
+plants: [kinematic, lagged]
+set:
+  duration_s: 30
+  measurement.noise_std_m: 0.01
+grid:
+  controller.gain: [0.01, 0.03, 0.1]
+random:
+  count: 2
+  seed: 7
+  keys:
+    vehicles[0].bias_ne_mps: {uniform: [[-0.2, -0.2], [0.2, 0.2]]}
+    measurement.seed: {integers: [0, 1000000]}
+keep: summary
+EOF
+
+# same_table EXPECTED ACTUAL: the check described at the top; prints the first differences.
+same_table() {
+  /usr/bin/python3 - "$1" "$2" <<'EOF'
+import csv, sys
+expected_path, actual_path = sys.argv[1], sys.argv[2]
+def read(path):
+    with open(path, newline="") as f:
+        return list(csv.reader(f))
+expected, actual = read(expected_path), read(actual_path)
+if not expected or not actual:
+    sys.exit(f"empty table: {expected_path if not expected else actual_path}")
+if expected[0] != actual[0]:
+    sys.exit(f"headers differ:\n  {expected_path}: {expected[0]}\n  {actual_path}: {actual[0]}")
+header = expected[0]
+for column in ("run_id", "plant", "status", "wall_time_s"):
+    if column not in header:
+        sys.exit(f"{expected_path}: no column {column} in {header}")
+if len(expected) != len(actual):
+    sys.exit(f"{len(expected) - 1} runs in {expected_path}, {len(actual) - 1} in {actual_path}")
+if len(expected) < 2:
+    sys.exit(f"{expected_path}: no runs")
+skipped = header.index("wall_time_s")
+differences = []
+for row, (e, a) in enumerate(zip(expected[1:], actual[1:]), start=2):
+    if len(e) != len(header) or len(a) != len(header):
+        differences.append(f"line {row}: {len(e)} and {len(a)} cells for {len(header)} columns")
+        continue
+    for column, (x, y) in enumerate(zip(e, a)):
+        if column != skipped and x != y:
+            differences.append(f"line {row} ({e[0]}), {header[column]}: expected {x!r}, got {y!r}")
+if differences:
+    print(f"{len(differences)} cells differ:", *differences[:20], sep="\n  ", file=sys.stderr)
+    sys.exit(1)
+print(f"{len(expected) - 1} runs, {len(header) - 1} columns compared, all equal", file=sys.stderr)
+EOF
+}
+
+local_sweep() {
+  "$formsim" sweep study.yaml --out local --jobs 1 > local.log 2>&1 ||
+    { cat local.log >&2; fail "the local sweep failed"; }
+  [ -f local/runs.csv ] || fail "the local sweep wrote no local/runs.csv"
+  runs="$(($(wc -l < local/runs.csv) - 1))"
+  [ "$runs" -eq 12 ] || fail "the local sweep has $runs runs, the study 12"
+}
+
+run_parallel() {
+  command -v parallel >/dev/null 2>&1 || skip "GNU parallel not installed (Debian package parallel)"
+  parallel --version 2>/dev/null | grep -q 'GNU parallel' || skip "'parallel' is not GNU parallel"
+  local_sweep
+  "$formsim" sweep study.yaml --out par --list > commands.txt ||
+    fail "formsim sweep --list failed"
+  local listed
+  listed="$(grep -c . commands.txt || true)"
+  [ "$listed" -eq "$runs" ] || fail "--list printed $listed commands for $runs runs"
+  local start=$SECONDS
+  # --will-cite: no citation notice; the exit status is the number of failed commands.
+  parallel --will-cite -j 2 < commands.txt > parallel.log 2>&1 ||
+    { cat parallel.log >&2; fail "GNU parallel: $? commands failed"; }
+  say "GNU parallel flew $listed runs in $((SECONDS - start)) s"
+  "$formsim" sweep study.yaml --out par --collect > collect.log 2>&1 ||
+    { cat collect.log >&2; fail "formsim sweep --collect failed"; }
+  same_table local/runs.csv par/runs.csv || fail "par/runs.csv differs from local/runs.csv"
+}
+
+# Slurm ----------------------------------------------------------------------------------------
+cluster_script="$source_dir/scripts/slurm/localhost-cluster.sh"
+cluster_dir=""
+
+stop_cluster() {
+  [ -n "$cluster_dir" ] || return 0
+  FORMSIM_SLURM_TIMEOUT_S=10 bash "$cluster_script" stop "$cluster_dir" || true
+  # Nothing may outlive the test: no daemon of this cluster still alive.
+  local pid
+  for pid in $(cat "$cluster_dir"/run/*.pid 2>/dev/null); do
+    if [ -d "/proc/$pid" ]; then say "warning: pid $pid of the test cluster survived stop"; fi
+  done
+  rm -rf "$cluster_dir"
+}
+
+# Polls until none of the jobs is in the queue, or fails after wait_limit_s.
+wait_jobs() {
+  local end=$((SECONDS + wait_limit_s))
+  while [ -n "$(squeue -h -j "$1" -o '%i' 2>/dev/null)" ]; do
+    if [ "$SECONDS" -ge "$end" ]; then
+      squeue -j "$1" >&2 || true
+      cat slurm/*.out >&2 2>/dev/null || true
+      scancel ${1//,/ } 2>/dev/null || true
+      fail "jobs $1 not done after $wait_limit_s s"
+    fi
+    sleep 0.25
+  done
+}
+
+# The state and exit code of every task of job $1, one "JobState=... ExitCode=..." line each
+# (slurmctld keeps finished jobs for MinJobAge, 300 s; no accounting database is needed).
+job_results() {
+  scontrol -o show job "$1" | sed -E 's/.*(JobState=[A-Z_]+).*(ExitCode=[0-9:]+).*/\1 \2/'
+}
+
+run_slurm() {
+  [ "$(id -u)" -eq 0 ] || skip "the Slurm daemons need root (slurmd starts job steps as their user)"
+  local p
+  for p in munged slurmctld slurmd sbatch squeue scontrol; do
+    command -v "$p" >/dev/null 2>&1 || skip "'$p' not found (Debian packages slurm-wlm and munge)"
+  done
+  local_sweep
+
+  # A short path of its own: the folder holds Unix sockets (108-byte limit).
+  cluster_dir="$(mktemp -d /tmp/formsim-slurm-test.XXXXXX)"
+  trap stop_cluster EXIT
+  trap 'exit 143' TERM INT HUP  # killed (CTest's timeout, Ctrl-C): still stop the cluster
+  local start=$SECONDS status=0
+  bash "$cluster_script" start "$cluster_dir" > cluster.env 2> cluster.log || status=$?
+  if [ "$status" -ne 0 ]; then
+    cat cluster.log >&2
+    skip "the localhost Slurm did not start (localhost-cluster.sh exit $status, log above)"
+  fi
+  export SLURM_CONF="$cluster_dir/slurm.conf"
+  say "cluster up in $((SECONDS - start)) s"
+
+  mkdir slurm
+  start=$SECONDS
+  local array_job collect_job
+  array_job="$(FORMSIM="$formsim" sbatch --parsable --array=0-2 --output="slurm/%A_%a.out" \
+    "$source_dir/scripts/slurm/sweep.sbatch" study.yaml slurm-out)" || fail "sbatch of the array failed"
+  array_job="${array_job%%;*}"
+  collect_job="$(sbatch --parsable --dependency="afterany:$array_job" --output=slurm/collect.out \
+    --wrap "'$formsim' sweep study.yaml --out slurm-out --collect")" ||
+    fail "sbatch of the collect job failed"
+  collect_job="${collect_job%%;*}"
+  wait_jobs "$array_job,$collect_job"
+  say "array job $array_job and collect job $collect_job done in $((SECONDS - start)) s"
+
+  local results
+  results="$(job_results "$array_job")"
+  echo "$results" >&2
+  [ "$(grep -c 'JobState=COMPLETED ExitCode=0:0' <<< "$results")" -eq 3 ] ||
+    { cat slurm/*.out >&2; fail "not all 3 array tasks completed with exit code 0"; }
+  job_results "$collect_job" | grep -q 'JobState=COMPLETED ExitCode=0:0' ||
+    { cat slurm/collect.out >&2; fail "the collect job failed"; }
+  local task
+  for task in 0 1 2; do
+    grep -q "shard $task/3 " "slurm/${array_job}_$task.out" ||
+      { cat "slurm/${array_job}_$task.out" >&2; fail "task $task did not fly shard $task/3"; }
+  done
+  same_table local/runs.csv slurm-out/runs.csv || fail "slurm-out/runs.csv differs from local/runs.csv"
+}
+
+case "$mode" in
+  slurm) run_slurm ;;
+  parallel) run_parallel ;;
+  *) fail "unknown mode $mode" ;;
+esac
+say "PASS"
