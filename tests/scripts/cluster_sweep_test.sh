@@ -110,7 +110,9 @@ EOF
 }
 
 local_sweep() {
-  "$formsim" sweep study.yaml --out local --jobs 1 > local.log 2>&1 ||
+  # --no-plots here and in the GNU parallel collect: the figures do not change runs.csv, and
+  # each drawing costs seconds of matplotlib; the Slurm collect job draws them.
+  "$formsim" sweep study.yaml --out local --jobs 1 --no-plots > local.log 2>&1 ||
     { cat local.log >&2; fail "the local sweep failed"; }
   [ -f local/runs.csv ] || fail "the local sweep wrote no local/runs.csv"
   runs="$(($(wc -l < local/runs.csv) - 1))"
@@ -131,7 +133,7 @@ run_parallel() {
   parallel --will-cite -j 2 < commands.txt > parallel.log 2>&1 ||
     { cat parallel.log >&2; fail "GNU parallel: $? commands failed"; }
   say "GNU parallel flew $listed runs in $((SECONDS - start)) s"
-  "$formsim" sweep study.yaml --out par --collect > collect.log 2>&1 ||
+  "$formsim" sweep study.yaml --out par --collect --no-plots > collect.log 2>&1 ||
     { cat collect.log >&2; fail "formsim sweep --collect failed"; }
   same_table local/runs.csv par/runs.csv || fail "par/runs.csv differs from local/runs.csv"
 }
@@ -212,11 +214,16 @@ run_slurm() {
     { cat slurm/*.out >&2; fail "not all 3 array tasks completed with exit code 0"; }
   job_results "$collect_job" | grep -q 'JobState=COMPLETED ExitCode=0:0' ||
     { cat slurm/collect.out >&2; fail "the collect job failed"; }
-  local task
+  # Each task flew its own shard: sweep.sbatch says which it was given, and formsim, which
+  # read it from SLURM_ARRAY_TASK_ID/COUNT, says which it flew.
+  local task log
   for task in 0 1 2; do
-    grep -q "shard $task/3 " "slurm/${array_job}_$task.out" ||
-      { cat "slurm/${array_job}_$task.out" >&2; fail "task $task did not fly shard $task/3"; }
+    log="slurm/${array_job}_$task.out"
+    grep -q "^sweep.sbatch: shard $task/3 " "$log" && grep -v '^sweep.sbatch:' "$log" | grep -q "shard $task/3" ||
+      { cat "$log" >&2; fail "task $task did not fly shard $task/3"; }
   done
+  compgen -G "slurm-out/study_*.png" > /dev/null ||
+    { cat slurm/collect.out >&2; fail "the collect job drew no study figure"; }
   same_table local/runs.csv slurm-out/runs.csv || fail "slurm-out/runs.csv differs from local/runs.csv"
 }
 
