@@ -16,9 +16,10 @@
 # files and the logs (DIR/log). Nothing outside DIR is written or read, so the cluster lives
 # beside a system munge or Slurm without touching them: its own munged on its own socket with
 # its own key (a private cluster needs no shared key, so /etc/munge/munge.key is never used),
-# its own ports (free ones picked at start), ClusterName=formsim-local. Both daemons listen on
-# 127.0.0.1 only (CommunicationParameters=NoCtldInAddrAny,NoInAddrAny with the addresses set
-# to 127.0.0.1). DIR's path must be short (< ~80 characters): it holds Unix sockets.
+# its own ports (free ones picked at start), ClusterName=formsim-local. Every address in
+# slurm.conf is 127.0.0.1, and both daemons listen on 127.0.0.1 only when the host name
+# resolves to a loopback address, as Debian's /etc/hosts has it (see bind_parameters).
+# DIR's path must be short (< ~80 characters): it holds Unix sockets.
 #
 # Needs root (slurmd starts job steps as the submitting user) and Debian's slurm-wlm and munge
 # packages (scripts/install-deps.sh). No systemd: the daemons are started directly, so this
@@ -132,16 +133,35 @@ print(" ".join(str(s.getsockname()[1]) for s in held))
 EOF
 }
 
+# NoCtldInAddrAny,NoInAddrAny make both daemons listen on the address the host name resolves
+# to, whatever the addresses in slurm.conf say: that is 127.0.0.1 only when the name resolves
+# to a loopback address (as Debian's /etc/hosts has it). Elsewhere (a name that resolves to the
+# machine's network address, or not at all) they listen on all addresses, and only munge's
+# private key keeps other machines out.
+bind_parameters() {
+  local address
+  address="$(getent ahostsv4 "$node" 2>/dev/null | awk 'NR == 1 {print $1}')"
+  case "$address" in
+    127.*) echo "CommunicationParameters=NoCtldInAddrAny,NoInAddrAny" ;;
+    *)
+      say "note: $node resolves to '${address:-nothing}', not to a loopback address, so the" \
+          "daemons listen on all addresses (munge's private key still keeps others out)"
+      echo "# $node resolves to '${address:-nothing}': the daemons listen on all addresses"
+      ;;
+  esac
+}
+
 write_conf() {
-  local ctld_port="$1" slurmd_port="$2" cpus
+  local ctld_port="$1" slurmd_port="$2" cpus bind
   cpus="$(nproc)"
+  bind="$(bind_parameters)"
   cat > "$conf" <<EOF
 # Written by scripts/slurm/localhost-cluster.sh: a single-node cluster on 127.0.0.1.
 ClusterName=formsim-local
 SlurmctldHost=$node(127.0.0.1)
 SlurmctldPort=$ctld_port
 SlurmdPort=$slurmd_port
-CommunicationParameters=NoCtldInAddrAny,NoInAddrAny
+$bind
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
