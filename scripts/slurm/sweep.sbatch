@@ -4,14 +4,15 @@
 #   jid=$(sbatch --parsable scripts/slurm/sweep.sbatch STUDY.yaml OUT_DIR)
 #   sbatch --dependency=afterany:$jid --wrap "formsim sweep STUDY.yaml --out OUT_DIR --collect"
 #
-# The array size is the shard count. Task I of N flies the study's runs k with k mod N = I
-# (formsim sweep reads SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT), and every task writes
-# into the one shared OUT_DIR, each run into its own folder. To split the study into N shards,
-# override the array on the command line, which wins over the line below:
+# The array size is the shard count. Task I of N flies the study's runs k with k mod N = I,
+# where I = SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN and N = SLURM_ARRAY_TASK_COUNT (formsim
+# sweep reads them), and every task writes into the one shared OUT_DIR, each run into its own
+# folder. To split the study into N shards, override the array on the command line, which wins
+# over the line below:
 #   sbatch --array=0-$((N - 1)) scripts/slurm/sweep.sbatch STUDY.yaml OUT_DIR
-# The task ids must be exactly 0..N-1 (no steps such as 0-9:2; a throttle such as 0-9%4,
-# at most 4 tasks at a time, is fine): this script refuses anything else, since a shard left
-# out would leave its runs missing.
+# The ids must be contiguous (0-9 or 1-10; a throttle such as 0-9%4, at most 4 tasks at a time,
+# is fine); a stepped (0-9:2) or listed (1,4,7) array is refused, since it would leave out
+# shards.
 #
 # The collect job (the dependent job above, or the same command by hand once the array is done)
 # builds OUT_DIR/runs.csv and the study's figures from whatever runs are there and names the
@@ -43,12 +44,14 @@ formsim="${FORMSIM:-formsim}"
 
 if [ -n "${SLURM_ARRAY_TASK_ID:-}" ]; then
   count="${SLURM_ARRAY_TASK_COUNT:?SLURM_ARRAY_TASK_COUNT is not set}"
-  if [ "${SLURM_ARRAY_TASK_MIN:-0}" -ne 0 ] || [ "${SLURM_ARRAY_TASK_MAX:-}" -ne $((count - 1)) ]; then
-    echo "sweep.sbatch: the array must be 0-$((count - 1)) for $count shards," \
-         "got ${SLURM_ARRAY_TASK_MIN:-?}-${SLURM_ARRAY_TASK_MAX:-?}" >&2
+  min="${SLURM_ARRAY_TASK_MIN:-0}"
+  max="${SLURM_ARRAY_TASK_MAX:-$((min + count - 1))}"
+  if [ $((max - min + 1)) -ne "$count" ]; then
+    echo "sweep.sbatch: the array ids $min-$max are not contiguous ($count tasks)," \
+         "so some shards would never be flown; use --array=0-$((count - 1))" >&2
     exit 2
   fi
-  echo "sweep.sbatch: shard $SLURM_ARRAY_TASK_ID/$count of $study on $(hostname)"
+  echo "sweep.sbatch: shard $((SLURM_ARRAY_TASK_ID - min))/$count of $study on $(hostname)"
 else
   echo "sweep.sbatch: not an array job, so one task flies the whole study"
 fi

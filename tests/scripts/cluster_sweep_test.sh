@@ -181,8 +181,21 @@ run_slurm() {
   done
   local_sweep
 
+  # A cluster left by a test that was killed outright (SIGKILL: no trap ran) is stopped now.
+  local stale owner
+  for stale in /tmp/formsim-slurm-test.*; do
+    [ -f "$stale/owner.pid" ] || continue
+    owner="$(cat "$stale/owner.pid")"
+    if [ ! -d "/proc/$owner" ]; then
+      say "stopping the cluster in $stale, left by test process $owner"
+      FORMSIM_SLURM_TIMEOUT_S=10 bash "$cluster_script" stop "$stale" >&2 || true
+      rm -rf "$stale"
+    fi
+  done
+
   # A short path of its own: the folder holds Unix sockets (108-byte limit).
   cluster_dir="$(mktemp -d /tmp/formsim-slurm-test.XXXXXX)"
+  echo $$ > "$cluster_dir/owner.pid"
   trap stop_cluster EXIT
   trap 'exit 143' TERM INT HUP  # killed (CTest's timeout, Ctrl-C): still stop the cluster
   local start=$SECONDS status=0
