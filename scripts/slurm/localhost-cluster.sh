@@ -261,7 +261,7 @@ stop_one() {
   local file="$1" program="$2" pid
   pid="$(live_pid "$file" "$program")" || { rm -f "$file"; return 0; }
   kill -TERM "$pid" 2>/dev/null || true
-  gone() { [ ! -d "/proc/$pid" ] || [ "$(cat "/proc/$pid/stat" 2>/dev/null | awk '{print $3}')" = Z ]; }
+  gone() { [ ! -d "/proc/$pid" ] || [ "$(awk '{print $3}' "/proc/$pid/stat" 2>/dev/null)" = Z ]; }
   if ! wait_for "$timeout_s" gone; then
     say "$program (pid $pid) ignored TERM for ${timeout_s} s; killing it"
     kill -KILL "$pid" 2>/dev/null || true

@@ -144,12 +144,17 @@ cluster_dir=""
 
 stop_cluster() {
   [ -n "$cluster_dir" ] || return 0
+  local pids pid survived=""
+  pids="$(cat "$cluster_dir"/run/*.pid 2>/dev/null || true)"  # stop removes the files
   FORMSIM_SLURM_TIMEOUT_S=10 bash "$cluster_script" stop "$cluster_dir" || true
-  # Nothing may outlive the test: no daemon of this cluster still alive.
-  local pid
-  for pid in $(cat "$cluster_dir"/run/*.pid 2>/dev/null); do
-    if [ -d "/proc/$pid" ]; then say "warning: pid $pid of the test cluster survived stop"; fi
+  # Nothing may outlive the test: no daemon of this cluster still alive (a zombie is dead).
+  for pid in $pids; do
+    if [ -d "/proc/$pid" ] && [ "$(awk '{print $3}' "/proc/$pid/stat" 2>/dev/null)" != Z ]; then
+      say "FAIL: pid $pid ($(cat "/proc/$pid/comm" 2>/dev/null)) of the test cluster survived stop"
+      survived=1
+    fi
   done
+  if [ -n "$survived" ]; then exit 1; fi  # (the folder stays, for its logs)
   rm -rf "$cluster_dir"
 }
 
