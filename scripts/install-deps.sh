@@ -17,6 +17,9 @@ packages=(
   python3-matplotlib python3-numpy  # figures (formsim plot)
   python3-dev python3-pybind11 python3-pytest  # the Python module (python/) and its tests
   clang libclang-rt-14-dev          # libFuzzer and its sanitizer runtimes (scripts/ci-extra.sh)
+  slurm-wlm munge                   # slurmctld, slurmd, the clients: the localhost Slurm of the
+                                    # cluster test (scripts/slurm/localhost-cluster.sh)
+  parallel                          # GNU parallel, the other cluster test
 )
 
 missing=()

@@ -126,3 +126,16 @@ if(FORMSIM_BUILD_PYTHON)
     set_tests_properties(python.example.${example} PROPERTIES ENVIRONMENT "${_formsim_py_env}" TIMEOUT 120)
   endforeach()
 endif()
+
+# Studies on the cluster tools (issue 15): formsim sweep as a 3-task job array on a real
+# single-node Slurm started on localhost, and on GNU parallel, each equal to a local sweep.
+# 77: skipped, with the reason (no root for the daemons, a package missing); .ci/run sets
+# FORMSIM_REQUIRE_SLURM=1, which makes a skip a failure. The script's own wait (120 s) ends
+# before CTest's timeout, so that it always stops the cluster it started.
+foreach(mode slurm parallel)
+  add_test(NAME cluster_sweep.${mode}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cluster_sweep_test.sh ${mode}
+                   $<TARGET_FILE:formsim> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cluster_sweep.${mode})
+  set_tests_properties(cluster_sweep.${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()
