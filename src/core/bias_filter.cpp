@@ -81,9 +81,45 @@ void BiasKalmanFilter<NB>::Predict(const Vector2d& u_ne_mps, double dt_s) {
   G(0, 0) = dt_s;
   G(1, 1) = dt_s;
   q_ = F * q_ + G * u_ne_mps;                                  // eq. 2
-  P_ = F * P_ * F.transpose() + G * Q_ * G.transpose();       // eq. 5
+  if (!PredictSharedCovariance(dt_s)) {
+    P_ = F * P_ * F.transpose() + G * Q_ * G.transpose();     // eq. 5
+  }
   if (bias_psd_ > 0.0) {
     P_.template bottomRightCorner<NB, NB>().diagonal().array() += bias_psd_ * dt_s;
+  }
+}
+
+// Eq. 5 for the shared model without the 3x3 products, in the same floating-point operations:
+// with F = [1 0 dt; 0 1 dt; 0 0 1] every entry of F P is p + dt p' or p, and of (F P) F^T a + dt a'
+// or a; the products' other terms are exact zeros (0 x, 1 x). Adding a zero does not change a
+// nonzero finite sum, in any order, so the result equals Eigen's to the bit as long as every entry
+// of P and F P is finite and nonzero (no signed-zero or 0 * inf cases); otherwise the caller
+// takes the general products. G Q G^T = dt^2 diag(Q) in the position block, with Q diagonal.
+template <int NB>
+bool BiasKalmanFilter<NB>::PredictSharedCovariance(double dt_s) {
+  if constexpr (NB != 1) {
+    return false;
+  } else {
+    if (!(dt_s > 0.0) || !std::isfinite(dt_s) || Q_(0, 1) != 0.0 || Q_(1, 0) != 0.0) return false;
+    Covariance A;  // F P
+    for (int j = 0; j < 3; ++j) {
+      A(0, j) = P_(0, j) + dt_s * P_(2, j);
+      A(1, j) = P_(1, j) + dt_s * P_(2, j);
+      A(2, j) = P_(2, j);
+    }
+    for (int i = 0; i < 9; ++i) {
+      const double p = P_.data()[i];
+      const double a = A.data()[i];
+      if (p == 0.0 || a == 0.0 || !std::isfinite(p) || !std::isfinite(a)) return false;
+    }
+    const double gqg_n = dt_s * Q_(0, 0) * dt_s;  // (G Q)(0, 0) G(0, 0), as Eigen forms it
+    const double gqg_e = dt_s * Q_(1, 1) * dt_s;
+    for (int i = 0; i < 3; ++i) {
+      P_(i, 0) = (A(i, 0) + dt_s * A(i, 2)) + (i == 0 ? gqg_n : 0.0);
+      P_(i, 1) = (A(i, 1) + dt_s * A(i, 2)) + (i == 1 ? gqg_e : 0.0);
+      P_(i, 2) = A(i, 2) + 0.0;
+    }
+    return true;
   }
 }
 
@@ -93,7 +129,12 @@ FusionResult BiasKalmanFilter<NB>::Fuse(const Vector2d& measured_position_ne_m) 
   const Eigen::Matrix2d S = P_.template topLeftCorner<2, 2>() + R_;      // P_y + P_ym, eqs. 10-11
   const Eigen::Matrix<double, kStateDim, 2> PHt = P_.template leftCols<2>();
   const Eigen::LDLT<Eigen::Matrix2d> S_ldlt(S);
-  const Eigen::Matrix<double, kStateDim, 2> K = S_ldlt.solve(PHt.transpose()).transpose();  // eq. 11
+  // eq. 11, K = P H^T S^-1, one row at a time: a vector right-hand side takes Eigen's small
+  // fixed-size path (a matrix one its blocked solver), with the same operations per column.
+  Eigen::Matrix<double, kStateDim, 2> K;
+  for (int r = 0; r < kStateDim; ++r) {
+    K.row(r) = S_ldlt.solve(PHt.row(r).transpose()).transpose();
+  }
   FusionResult result;
   result.innovation_ne_m = measured_position_ne_m - q_.template head<2>();
   result.nis = result.innovation_ne_m.dot(S_ldlt.solve(result.innovation_ne_m));

@@ -26,13 +26,18 @@ void PositionSensor::Reset() {
 }
 
 TeamMatrix PositionSensor::Measure(const TeamMatrix& p) {
-  if (params_.noise_std_m == 0.0) return p;
-  TeamMatrix y = p;
+  TeamMatrix y;
+  Measure(p, y);
+  return y;
+}
+
+void PositionSensor::Measure(const TeamMatrix& p, TeamMatrix& y) {
+  y = p;
+  if (params_.noise_std_m == 0.0) return;
   for (int i = 0; i < y.rows(); ++i) {
     y(i, 0) += params_.noise_std_m * normal_(rng_);
     y(i, 1) += params_.noise_std_m * normal_(rng_);
   }
-  return y;
 }
 
 }  // namespace formsim

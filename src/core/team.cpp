@@ -40,8 +40,8 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
     }
     supervisor.Update(t_s);
   }
-  edge_errors_ = controller_.EdgeErrors(measured_positions_ne_m);
-  u_formation_ = controller_.CommandFromErrors(edge_errors_);
+  controller_.EdgeErrors(measured_positions_ne_m, edge_errors_);
+  controller_.CommandFromErrors(edge_errors_, u_formation_);
   for (int i = 0; i < n; ++i) {
     if (!supervisors_[static_cast<size_t>(i)].engaged()) u_formation_.row(i).setZero();
   }

@@ -1,16 +1,44 @@
 #include "formsim/io/timeseries_recorder.hpp"
 
-#include <charconv>
+#include <cstring>
+
+#include "formsim/core/format.hpp"
 
 namespace formsim {
 namespace {
 
-void Append(std::string& line, double value) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), value);
-  line.append(buf, r.ptr);
-  line.push_back(',');
-}
+// One row's text, built in a buffer that keeps room for the next number (WriteShortest writes
+// its std::to_chars text with a few stores; the buffer grows only in the first rows).
+class RowText {
+ public:
+  explicit RowText(std::string& buffer) : buffer_(buffer), cursor_(buffer.data()) {}
+  void Number(double value) {
+    Reserve();
+    cursor_ = WriteShortest(cursor_, value);
+    *cursor_++ = ',';
+  }
+  void Text(const char* text, size_t size) {
+    Reserve();
+    std::memcpy(cursor_, text, size);
+    cursor_ += size;
+  }
+  /// Replaces the last ',' by '\n'; returns the row's length.
+  size_t End() {
+    cursor_[-1] = '\n';
+    return static_cast<size_t>(cursor_ - buffer_.data());
+  }
+
+ private:
+  void Reserve() {
+    const size_t used = static_cast<size_t>(cursor_ - buffer_.data());
+    if (buffer_.size() - used < kShortestMaxChars + 2) {
+      buffer_.resize(2 * buffer_.size() + 2 * kShortestMaxChars);
+      cursor_ = buffer_.data() + used;
+    }
+  }
+  std::string& buffer_;
+  char* cursor_;
+};
 
 }  // namespace
 
@@ -67,39 +95,38 @@ void TimeseriesRecorder::WriteRow(const StepView& v) {
   const TeamMatrix& bhat = team.bias_estimates_ne_mps();
   const TeamMatrix& u = team.u_sent_ne_mps();
   const int n = team.vehicle_count();
-  line_.clear();
-  Append(line_, v.t_s);
+  RowText row(line_);
+  row.Number(v.t_s);
   for (int i = 0; i < n; ++i) {
-    Append(line_, p(i, 0));
-    Append(line_, p(i, 1));
-    Append(line_, bhat(i, 0));
-    Append(line_, bhat(i, 1));
-    Append(line_, u(i, 0));
-    Append(line_, u(i, 1));
-    line_.append(team.engaged(i) ? "1," : "0,");
+    row.Number(p(i, 0));
+    row.Number(p(i, 1));
+    row.Number(bhat(i, 0));
+    row.Number(bhat(i, 1));
+    row.Number(u(i, 0));
+    row.Number(u(i, 1));
+    row.Text(team.engaged(i) ? "1," : "0,", 2);
   }
-  Append(line_, team.lyapunov_m2());
-  for (const auto& [a, b] : pairs_) Append(line_, (p.row(a) - p.row(b)).norm());
+  row.Number(team.lyapunov_m2());
+  for (const auto& [a, b] : pairs_) row.Number((p.row(a) - p.row(b)).norm());
   for (int i = 0; i < n; ++i) {
-    Append(line_, v.v_ref_ne_mps(i, 0));
-    Append(line_, v.v_ref_ne_mps(i, 1));
+    row.Number(v.v_ref_ne_mps(i, 0));
+    row.Number(v.v_ref_ne_mps(i, 1));
     if (const auto rate = team.bias_rate_mps2(i)) {
-      Append(line_, *rate);
+      row.Number(*rate);
     } else {
-      line_.push_back(',');
+      row.Text(",", 1);
     }
-    Append(line_, v.true_biases_ne_mps(i, 0));
-    Append(line_, v.true_biases_ne_mps(i, 1));
+    row.Number(v.true_biases_ne_mps(i, 0));
+    row.Number(v.true_biases_ne_mps(i, 1));
   }
   if (per_edge_columns_) {
     const TeamMatrix& e = team.edge_errors_ne_m();
-    for (int j = 0; j < e.rows(); ++j) Append(line_, e.row(j).norm());
+    for (int j = 0; j < e.rows(); ++j) row.Number(e.row(j).norm());
   }
   extras_.clear();
   v.plant.AppendExtraColumns(extras_);
-  for (double x : extras_) Append(line_, x);
-  line_.back() = '\n';
-  file_.stream() << line_;
+  for (double x : extras_) row.Number(x);
+  file_.stream().write(line_.data(), static_cast<std::streamsize>(row.End()));
   ++rows_;
   last_logged_step_ = v.step;
 }

@@ -25,7 +25,8 @@ LaggedPlant::LaggedPlant(const TeamMatrix& initial_positions_ne_m, LaggedParams 
 std::optional<PlantFault> LaggedPlant::Step(const TeamMatrix& v_ref_ne_mps, double dt_s) {
   const double tau = params_.velocity_time_constant_s;
   const double a = std::exp(-dt_s / tau);
-  const TeamMatrix dv = v_ne_mps_ - v_ref_ne_mps;
+  TeamMatrix& dv = dv_ne_mps_;  // a member: a step allocates nothing
+  dv = v_ne_mps_ - v_ref_ne_mps;
   p_ne_m_ += dt_s * v_ref_ne_mps + tau * (1.0 - a) * dv;
   v_ne_mps_ = v_ref_ne_mps + a * dv;
   if (!p_ne_m_.allFinite()) return PlantFault{"non-finite position", std::nullopt};

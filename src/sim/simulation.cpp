@@ -65,7 +65,7 @@ RunOutcome Simulation::Run(const std::atomic<bool>* stop) {
       if (k > 0) biases_[static_cast<size_t>(i)].Advance(t, dt);
       true_biases.row(i) = biases_[static_cast<size_t>(i)].value_ne_mps().transpose();
     }
-    measured = sensor_.Measure(plant_->positions_ne_m());
+    sensor_.Measure(plant_->positions_ne_m(), measured);
     v_ref = team_.Command(k, t, measured) + true_biases;
     const StepView view = view_at(k);
     for (StepObserver* o : observers_) o->OnStep(view);

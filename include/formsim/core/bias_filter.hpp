@@ -83,6 +83,10 @@ class BiasKalmanFilter {
   double Nees(const Vector2d& true_position_ne_m, const Vector2d& true_bias_ne_mps) const;
 
  private:
+  /// Eq. 5 for NB = 1 with scalar operations; false (P untouched) where it would not be
+  /// bit-identical to the general products.
+  bool PredictSharedCovariance(double dt_s);
+
   Covariance P0_;
   Eigen::Matrix2d Q_;
   Eigen::Matrix2d R_;

@@ -25,9 +25,15 @@ class ConsensusController {
 
   /// Edge errors e = B^T p - delta (eq. 16), M x 2.
   TeamMatrix EdgeErrors(const TeamMatrix& positions_ne_m) const;
+  /// The same into @p edge_errors_ne_m (resized to M x 2; no allocation once it has that size),
+  /// which must not be @p positions_ne_m.
+  void EdgeErrors(const TeamMatrix& positions_ne_m, TeamMatrix& edge_errors_ne_m) const;
 
   /// Team command u = -k B e (eq. 18), N x 2 (m/s), from the edge errors of EdgeErrors().
   TeamMatrix CommandFromErrors(const TeamMatrix& edge_errors_ne_m) const;
+  /// The same into @p command_ne_mps (resized to N x 2; no allocation once it has that size),
+  /// which must not be @p edge_errors_ne_m.
+  void CommandFromErrors(const TeamMatrix& edge_errors_ne_m, TeamMatrix& command_ne_mps) const;
 
   /// Team command from positions, N x 2 (m/s).
   TeamMatrix Command(const TeamMatrix& positions_ne_m) const {

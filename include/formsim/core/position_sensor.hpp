@@ -25,6 +25,9 @@ class PositionSensor {
   explicit PositionSensor(PositionSensorParams params);
   void Reset();
   TeamMatrix Measure(const TeamMatrix& true_positions_ne_m);
+  /// The same into @p measured_ne_m (no allocation once it has the team's size), which must not
+  /// be @p true_positions_ne_m.
+  void Measure(const TeamMatrix& true_positions_ne_m, TeamMatrix& measured_ne_m);
   const PositionSensorParams& params() const { return params_; }
 
  private:

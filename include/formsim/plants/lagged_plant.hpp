@@ -35,6 +35,7 @@ class LaggedPlant final : public Plant {
   LaggedParams params_;
   TeamMatrix p_ne_m_;
   TeamMatrix v_ne_mps_;
+  TeamMatrix dv_ne_mps_;  ///< scratch of Step(): v - v_ref
 };
 
 }  // namespace formsim
