@@ -1,11 +1,19 @@
 #include "formsim/core/bias_filter.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
 namespace formsim {
 namespace {
+
+bool FiniteNonzero(double x) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof(bits));
+  return ((bits & 0x7fffffffffffffffull) - 1) < 0x7fefffffffffffffull;  // 0 < |x| < inf
+}
 
 bool AllPositiveFinite(const Eigen::VectorXd& v) {
   return v.allFinite() && (v.array() > 0.0).all();
@@ -101,23 +109,24 @@ bool BiasKalmanFilter<NB>::PredictSharedCovariance(double dt_s) {
     return false;
   } else {
     if (!(dt_s > 0.0) || !std::isfinite(dt_s) || Q_(0, 1) != 0.0 || Q_(1, 0) != 0.0) return false;
-    Covariance A;  // F P
+    const double* P = P_.data();  // column-major: P[i + 3 j] = P(i, j)
+    double A[9];                  // F P, same layout
     for (int j = 0; j < 3; ++j) {
-      A(0, j) = P_(0, j) + dt_s * P_(2, j);
-      A(1, j) = P_(1, j) + dt_s * P_(2, j);
-      A(2, j) = P_(2, j);
+      A[3 * j] = P[3 * j] + dt_s * P[3 * j + 2];
+      A[3 * j + 1] = P[3 * j + 1] + dt_s * P[3 * j + 2];
+      A[3 * j + 2] = P[3 * j + 2];
     }
-    for (int i = 0; i < 9; ++i) {
-      const double p = P_.data()[i];
-      const double a = A.data()[i];
-      if (p == 0.0 || a == 0.0 || !std::isfinite(p) || !std::isfinite(a)) return false;
-    }
+    // Every entry finite and nonzero: 0 < |x| < inf, on the bits.
+    bool usable = true;
+    for (int i = 0; i < 9; ++i) usable = usable && FiniteNonzero(P[i]) && FiniteNonzero(A[i]);
+    if (!usable) return false;
     const double gqg_n = dt_s * Q_(0, 0) * dt_s;  // (G Q)(0, 0) G(0, 0), as Eigen forms it
     const double gqg_e = dt_s * Q_(1, 1) * dt_s;
+    double* out = P_.data();
     for (int i = 0; i < 3; ++i) {
-      P_(i, 0) = (A(i, 0) + dt_s * A(i, 2)) + (i == 0 ? gqg_n : 0.0);
-      P_(i, 1) = (A(i, 1) + dt_s * A(i, 2)) + (i == 1 ? gqg_e : 0.0);
-      P_(i, 2) = A(i, 2) + 0.0;
+      out[i] = (A[i] + dt_s * A[i + 6]) + (i == 0 ? gqg_n : 0.0);
+      out[i + 3] = (A[i + 3] + dt_s * A[i + 6]) + (i == 1 ? gqg_e : 0.0);
+      out[i + 6] = A[i + 6] + 0.0;
     }
     return true;
   }

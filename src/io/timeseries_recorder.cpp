@@ -1,5 +1,6 @@
 #include "formsim/io/timeseries_recorder.hpp"
 
+#include <cstdint>
 #include <cstring>
 
 #include "formsim/core/format.hpp"
@@ -8,14 +9,29 @@ namespace formsim {
 namespace {
 
 // One row's text, built in a buffer that keeps room for the next number (WriteShortest writes
-// its std::to_chars text with a few stores; the buffer grows only in the first rows).
+// its std::to_chars text with a few stores; the buffer grows only in the first rows). A number
+// whose bits equal that column's in the previous row (a constant bias, say) reuses its text.
 class RowText {
  public:
-  explicit RowText(std::string& buffer) : buffer_(buffer), cursor_(buffer.data()) {}
+  RowText(std::string& buffer, std::vector<TimeseriesRecorder::ColumnText>& columns)
+      : buffer_(buffer), cursor_(buffer.data()), columns_(columns) {}
   void Number(double value) {
     Reserve();
-    cursor_ = WriteShortest(cursor_, value);
-    *cursor_++ = ',';
+    if (column_ == columns_.size()) columns_.emplace_back();
+    TimeseriesRecorder::ColumnText& c = columns_[column_++];
+    std::uint64_t bits;
+    std::memcpy(&bits, &value, sizeof(bits));
+    if (c.size != 0 && c.bits == bits) {
+      std::memcpy(cursor_, c.text, sizeof(c.text));
+      cursor_ += c.size;
+      return;
+    }
+    char* end = WriteShortest(cursor_, value);
+    *end++ = ',';
+    c.bits = bits;
+    c.size = static_cast<unsigned char>(end - cursor_);
+    std::memcpy(c.text, cursor_, c.size);
+    cursor_ = end;
   }
   void Text(const char* text, size_t size) {
     Reserve();
@@ -38,6 +54,8 @@ class RowText {
   }
   std::string& buffer_;
   char* cursor_;
+  std::vector<TimeseriesRecorder::ColumnText>& columns_;
+  size_t column_ = 0;
 };
 
 }  // namespace
@@ -95,7 +113,7 @@ void TimeseriesRecorder::WriteRow(const StepView& v) {
   const TeamMatrix& bhat = team.bias_estimates_ne_mps();
   const TeamMatrix& u = team.u_sent_ne_mps();
   const int n = team.vehicle_count();
-  RowText row(line_);
+  RowText row(line_, columns_);
   row.Number(v.t_s);
   for (int i = 0; i < n; ++i) {
     row.Number(p(i, 0));

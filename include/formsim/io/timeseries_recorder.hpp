@@ -2,10 +2,12 @@
 /// @file
 /// timeseries.csv: one row every `output.log_every` steps, and always the last instant.
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "formsim/core/format.hpp"
 #include "formsim/io/atomic_file.hpp"
 #include "formsim/sim/simulation.hpp"
 
@@ -32,6 +34,14 @@ class TimeseriesRecorder final : public StepObserver {
   void Commit() { file_.Commit(); }
   long rows_written() const { return rows_; }
 
+  /// A column's last number and its text with the ',' (kept to reuse it when the next row
+  /// repeats the number).
+  struct ColumnText {
+    std::uint64_t bits = 0;
+    unsigned char size = 0;  ///< 0: none yet
+    char text[kShortestMaxChars] = {};
+  };
+
  private:
   void WriteRow(const StepView& view);
 
@@ -43,6 +53,7 @@ class TimeseriesRecorder final : public StepObserver {
   long rows_ = 0;
   std::vector<double> extras_;
   std::string line_;
+  std::vector<ColumnText> columns_;
 };
 
 }  // namespace formsim
