@@ -25,7 +25,7 @@ formsim_add_test(core_test
   SOURCES core/graph_test.cpp core/formation_test.cpp core/consensus_test.cpp
           core/bias_filter_test.cpp core/engagement_test.cpp core/separation_test.cpp
           core/contact_intervals_test.cpp
-          core/bias_profile_test.cpp core/team_test.cpp core/generators_test.cpp
+          core/bias_profile_test.cpp core/team_test.cpp core/generators_test.cpp core/format_test.cpp
   LIBS formsim_core)
 
 formsim_add_test(sim_test
@@ -36,7 +36,7 @@ formsim_add_test(sim_test
 
 formsim_add_test(io_test
   SOURCES io/scenario_loader_test.cpp io/dynamic_keys_test.cpp io/outputs_test.cpp
-          io/child_process_test.cpp io/airframe_loader_test.cpp
+          io/child_process_test.cpp io/airframe_loader_test.cpp io/step_allocations_test.cpp
   LIBS formsim_io)
 
 formsim_add_test(cli_test
