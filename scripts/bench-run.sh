@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# Whole-process benchmark of the report's kinematic run (issue 15, "fast enough for studies"):
+#   formsim run --no-plots --out DIR --force  [--plant P] [--set ...]
+# timed N times as a whole process (start-up, loop, CSV, summary), interleaved with a baseline
+# binary when one is given, so that both see the same machine load. Prints, per binary, the
+# median / mean / min wall time of the process and the loop's own time (formsim's "simulated ...
+# in X s"), and the ratio of medians. With --callgrind it also counts each binary's instructions
+# once under valgrind (repeatable, independent of the load).
+#
+#   scripts/bench-run.sh [--runs N] [--baseline BIN] [--callgrind] [--binary BIN] [-- formsim args]
+#   scripts/bench-run.sh --runs 200 --baseline ../main/build/src/cli/formsim --callgrind
+#
+# Default binary: build/src/cli/formsim. The outputs go to a temporary folder that is removed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+runs=100
+binary=build/src/cli/formsim
+baseline=""
+callgrind=0
+extra=()
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --runs) runs="$2"; shift 2 ;;
+    --baseline) baseline="$2"; shift 2 ;;
+    --binary) binary="$2"; shift 2 ;;
+    --callgrind) callgrind=1; shift ;;
+    --) shift; extra=("$@"); break ;;
+    *) echo "bench-run: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+
+/usr/bin/python3 - "$runs" "$tmp" "$binary" "$baseline" "${extra[@]+"${extra[@]}"}" <<'EOF'
+import re, statistics, subprocess, sys, time
+
+runs, tmp, binary, baseline = int(sys.argv[1]), sys.argv[2], sys.argv[3], sys.argv[4]
+extra = sys.argv[5:]
+binaries = [("candidate", binary)] + ([("baseline", baseline)] if baseline else [])
+loop_re = re.compile(r"simulated on the \S+ plant in ([0-9.eE+-]+) s")
+wall = {name: [] for name, _ in binaries}
+loop = {name: [] for name, _ in binaries}
+for i in range(runs):
+    # Alternate the order too, so neither binary always runs right after the other.
+    for name, path in (binaries if i % 2 == 0 else binaries[::-1]):
+        cmd = [path, "run", "--no-plots", "--out", f"{tmp}/{name}", "--force"] + extra
+        start = time.perf_counter()
+        p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        wall[name].append(time.perf_counter() - start)
+        if p.returncode != 0:
+            sys.exit(f"bench-run: {' '.join(cmd)} failed ({p.returncode}): {p.stderr}")
+        m = loop_re.search(p.stderr)
+        if m:
+            loop[name].append(float(m.group(1)))
+print(f"{runs} runs each, interleaved: formsim run --no-plots {' '.join(extra)}")
+for name, path in binaries:
+    w = [1e3 * x for x in wall[name]]
+    l = [1e3 * x for x in loop[name]]
+    print(f"  {name:9s} {path}")
+    print(f"    whole process: median {statistics.median(w):6.2f} ms, mean {statistics.mean(w):6.2f} ms,"
+          f" min {min(w):6.2f} ms")
+    if l:
+        print(f"    loop alone:    median {statistics.median(l):6.2f} ms, mean {statistics.mean(l):6.2f} ms,"
+              f" min {min(l):6.2f} ms")
+if baseline:
+    ratio = statistics.median(wall["baseline"]) / statistics.median(wall["candidate"])
+    print(f"  baseline / candidate (medians, whole process): {ratio:.2f}x")
+EOF
+
+if [[ "$callgrind" == 1 ]]; then
+  for b in "$binary" ${baseline:+"$baseline"}; do
+    refs="$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$b" run --no-plots \
+      --out "$tmp/callgrind" --force "${extra[@]+"${extra[@]}"}" 2>&1 | sed -n 's/.*refs: *//p')"
+    echo "  instructions (callgrind, whole process): $refs  $b"
+  done
+fi
