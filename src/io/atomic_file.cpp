@@ -7,8 +7,12 @@
 
 namespace formsim {
 
-AtomicFile::AtomicFile(std::string path)
-    : path_(std::move(path)), partial_path_(path_ + ".partial") {
+AtomicFile::AtomicFile(std::string path, std::size_t buffer_bytes)
+    : path_(std::move(path)), partial_path_(path_ + ".partial"), buffer_(buffer_bytes) {
+  // A filebuf takes a buffer only before it opens its file.
+  if (buffer_bytes > 0) {
+    out_.rdbuf()->pubsetbuf(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+  }
   out_.open(partial_path_, std::ios::binary | std::ios::trunc);
   if (!out_) {
     throw std::runtime_error(path_ + ": cannot create the file (" + std::strerror(errno) + ")");

@@ -77,7 +77,7 @@ std::vector<std::pair<int, int>> LoggedPairs(const Scenario& scenario) {
 
 TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& scenario,
                                        const Plant& plant)
-    : file_(path),
+    : file_(path, 1 << 16),  // 64 KiB blocks: a 400 s report run writes 2.9 MB
       log_every_(scenario.output.log_every),
       pairs_(LoggedPairs(scenario)),
       per_edge_columns_(scenario.vehicles.size() <= 10) {

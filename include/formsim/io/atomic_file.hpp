@@ -3,7 +3,10 @@
 /// Output files that appear complete or not at all.
 
 #include <fstream>
+#include <cstddef>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace formsim {
 
@@ -13,7 +16,10 @@ namespace formsim {
 class AtomicFile {
  public:
   /// @throws std::runtime_error naming the file if it cannot be created.
-  explicit AtomicFile(std::string path);
+  explicit AtomicFile(std::string path) : AtomicFile(std::move(path), 0) {}
+  /// The same with a write buffer of @p buffer_bytes (0: the library's own, a few KiB): a large
+  /// file written in big blocks takes fewer system calls.
+  AtomicFile(std::string path, std::size_t buffer_bytes);
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
@@ -28,6 +34,7 @@ class AtomicFile {
  private:
   std::string path_;
   std::string partial_path_;
+  std::vector<char> buffer_;  // before out_: it must outlive the stream
   std::ofstream out_;
   bool committed_ = false;
 };
