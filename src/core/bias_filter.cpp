@@ -1,11 +1,19 @@
 #include "formsim/core/bias_filter.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
 namespace formsim {
 namespace {
+
+bool FiniteNonzero(double x) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof(bits));
+  return ((bits & 0x7fffffffffffffffull) - 1) < 0x7fefffffffffffffull;  // 0 < |x| < inf
+}
 
 bool AllPositiveFinite(const Eigen::VectorXd& v) {
   return v.allFinite() && (v.array() > 0.0).all();
@@ -81,9 +89,46 @@ void BiasKalmanFilter<NB>::Predict(const Vector2d& u_ne_mps, double dt_s) {
   G(0, 0) = dt_s;
   G(1, 1) = dt_s;
   q_ = F * q_ + G * u_ne_mps;                                  // eq. 2
-  P_ = F * P_ * F.transpose() + G * Q_ * G.transpose();       // eq. 5
+  if (!PredictSharedCovariance(dt_s)) {
+    P_ = F * P_ * F.transpose() + G * Q_ * G.transpose();     // eq. 5
+  }
   if (bias_psd_ > 0.0) {
     P_.template bottomRightCorner<NB, NB>().diagonal().array() += bias_psd_ * dt_s;
+  }
+}
+
+// Eq. 5 for the shared model without the 3x3 products, in the same floating-point operations:
+// with F = [1 0 dt; 0 1 dt; 0 0 1] every entry of F P is p + dt p' or p, and of (F P) F^T a + dt a'
+// or a; the products' other terms are exact zeros (0 x, 1 x). Adding a zero does not change a
+// nonzero finite sum, in any order, so the result equals Eigen's to the bit as long as every entry
+// of P and F P is finite and nonzero (no signed-zero or 0 * inf cases); otherwise the caller
+// takes the general products. G Q G^T = dt^2 diag(Q) in the position block, with Q diagonal.
+template <int NB>
+bool BiasKalmanFilter<NB>::PredictSharedCovariance(double dt_s) {
+  if constexpr (NB != 1) {
+    return false;
+  } else {
+    if (!(dt_s > 0.0) || !std::isfinite(dt_s) || Q_(0, 1) != 0.0 || Q_(1, 0) != 0.0) return false;
+    const double* P = P_.data();  // column-major: P[i + 3 j] = P(i, j)
+    double A[9];                  // F P, same layout
+    for (int j = 0; j < 3; ++j) {
+      A[3 * j] = P[3 * j] + dt_s * P[3 * j + 2];
+      A[3 * j + 1] = P[3 * j + 1] + dt_s * P[3 * j + 2];
+      A[3 * j + 2] = P[3 * j + 2];
+    }
+    // Every entry finite and nonzero: 0 < |x| < inf, on the bits.
+    bool usable = true;
+    for (int i = 0; i < 9; ++i) usable = usable && FiniteNonzero(P[i]) && FiniteNonzero(A[i]);
+    if (!usable) return false;
+    const double gqg_n = dt_s * Q_(0, 0) * dt_s;  // (G Q)(0, 0) G(0, 0), as Eigen forms it
+    const double gqg_e = dt_s * Q_(1, 1) * dt_s;
+    double* out = P_.data();
+    for (int i = 0; i < 3; ++i) {
+      out[i] = (A[i] + dt_s * A[i + 6]) + (i == 0 ? gqg_n : 0.0);
+      out[i + 3] = (A[i + 3] + dt_s * A[i + 6]) + (i == 1 ? gqg_e : 0.0);
+      out[i + 6] = A[i + 6] + 0.0;
+    }
+    return true;
   }
 }
 
@@ -93,7 +138,12 @@ FusionResult BiasKalmanFilter<NB>::Fuse(const Vector2d& measured_position_ne_m) 
   const Eigen::Matrix2d S = P_.template topLeftCorner<2, 2>() + R_;      // P_y + P_ym, eqs. 10-11
   const Eigen::Matrix<double, kStateDim, 2> PHt = P_.template leftCols<2>();
   const Eigen::LDLT<Eigen::Matrix2d> S_ldlt(S);
-  const Eigen::Matrix<double, kStateDim, 2> K = S_ldlt.solve(PHt.transpose()).transpose();  // eq. 11
+  // eq. 11, K = P H^T S^-1, one row at a time: a vector right-hand side takes Eigen's small
+  // fixed-size path (a matrix one its blocked solver), with the same operations per column.
+  Eigen::Matrix<double, kStateDim, 2> K;
+  for (int r = 0; r < kStateDim; ++r) {
+    K.row(r) = S_ldlt.solve(PHt.row(r).transpose()).transpose();
+  }
   FusionResult result;
   result.innovation_ne_m = measured_position_ne_m - q_.template head<2>();
   result.nis = result.innovation_ne_m.dot(S_ldlt.solve(result.innovation_ne_m));

@@ -43,8 +43,8 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
     }
     supervisor.Update(t_s);
   }
-  edge_errors_ = controller_.EdgeErrors(measured_positions_ne_m);
-  u_formation_ = controller_.CommandFromErrors(edge_errors_);
+  controller_.EdgeErrors(measured_positions_ne_m, edge_errors_);
+  controller_.CommandFromErrors(edge_errors_, u_formation_);
   if (law_) {  // a replaceable formation law (issue 16): replaces the consensus command only
     engaged_.resize(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) engaged_[static_cast<size_t>(i)] = supervisors_[static_cast<size_t>(i)].engaged();

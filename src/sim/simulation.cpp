@@ -70,7 +70,7 @@ void Simulation::ObserveStep() {
     if (k > 0) biases_[static_cast<size_t>(i)].Advance(t, dt);
     true_biases_.row(i) = biases_[static_cast<size_t>(i)].value_ne_mps().transpose();
   }
-  measured_ = sensor_.Measure(plant_->positions_ne_m());
+  sensor_.Measure(plant_->positions_ne_m(), measured_);
   v_ref_ = team_.Command(k, t, measured_) + true_biases_;
   const StepView v = view();
   for (StepObserver* o : observers_) o->OnStep(v);
