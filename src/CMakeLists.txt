@@ -24,6 +24,7 @@ add_library(formsim_sim
   plants/lagged_plant.cpp
   sim/scenario.cpp
   sim/dynamic_params.cpp
+  sim/safety_params.cpp
   sim/simulation.cpp
   sim/run_statistics.cpp
   sim/trajectory_recorder.cpp

@@ -35,6 +35,23 @@ double LaggedTimeConstant(const Scenario& scenario) {
   return InnerLoopPresetVelocityTimeConstant(scenario.dynamic.inner_loop);
 }
 
+double SafetyLagTimeConstant(const Scenario& scenario, const std::string& plant_name) {
+  if (plant_name == "lagged") return LaggedTimeConstant(scenario);
+  if (plant_name != "dynamic") return 0.0;
+  const double tau = scenario.dynamic.velocity_time_constant_s
+                         ? *scenario.dynamic.velocity_time_constant_s
+                         : InnerLoopPresetVelocityTimeConstant(scenario.dynamic.inner_loop);
+  return tau + kDynamicAttitudeLagS;
+}
+
+Scenario ScenarioForPlant(const Scenario& scenario, const std::string& plant_name, ModelFiles& models) {
+  if (!scenario.safety.enabled) return scenario;
+  Scenario flown = scenario;
+  flown.team.safety = ResolveSafety(scenario.safety, models.airframe().span_m(),
+                                    SafetyLagTimeConstant(scenario, plant_name));
+  return flown;
+}
+
 std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& name,
                                  ModelFiles& models) {
   const TeamMatrix p0 = scenario.initial_positions_ne_m();

@@ -110,11 +110,21 @@ std::string PrepareRunFolder(const std::optional<std::string>& requested, const 
   return dir;
 }
 
-RunResult RunScenario(const Scenario& scenario, const RunRequest& request,
+RunResult RunScenario(const Scenario& given, const RunRequest& request,
                       const std::atomic<bool>* stop) {
   // The scenario is resolved here, once: the plant, the contact report and the video get configs,
-  // and share one reading of the model files (every run needs the airframe's span).
-  ModelFiles models(DataDir() + "/models", scenario.dynamic.airframe);
+  // and share one reading of the model files (every run needs the airframe's span); the safety
+  // block becomes the team's safety stage for this plant.
+  ModelFiles models(DataDir() + "/models", given.dynamic.airframe);
+  Scenario resolved;
+  try {
+    resolved = ScenarioForPlant(given, request.plant, models);
+  } catch (const ScenarioError& e) {
+    throw UsageError(std::string(e.what()) + " (on the " + request.plant + " plant)");
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("dynamic.airframe: ") + e.what());
+  }
+  const Scenario& scenario = resolved;
   std::unique_ptr<Plant> plant;
   try {
     plant = MakePlant(scenario, request.plant, models);

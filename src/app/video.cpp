@@ -128,12 +128,13 @@ std::unique_ptr<VideoRecorder> PrepareVideo(const Scenario& scenario, const std:
 
   // Frame the top view around the whole run: the kinematic run's box, its final formation, and
   // the start, plus a margin for the airframes and a dynamic plant's overshoot.
-  const KinematicTrack track = RecordKinematicTrack(scenario, interval_s);
+  const KinematicTrack track = RecordKinematicTrack(ScenarioForPlant(scenario, "kinematic", models), interval_s);
   GroundBox box = track.box.United(GroundBox::Around(config.initial_positions_ne_m, 0.0));
   if (plant_name != "kinematic") {
     // Inertia lets a real team drift further before it engages: the lagged plant (as cheap as
     // the kinematic one, with the inner loop's time constant) shows about how far.
-    box = box.United(RecordTrack(scenario, MakePlant(scenario, "lagged", models), interval_s).box);
+    const Scenario lagged = ScenarioForPlant(scenario, "lagged", models);
+    box = box.United(RecordTrack(lagged, MakePlant(lagged, "lagged", models), interval_s).box);
   }
   const double size_m = 2.0 * box.half_size_ne_m.maxCoeff();
   box.half_size_ne_m.array() += std::max(1.0, 0.12 * size_m) + config.airframe.span_m();

@@ -1,5 +1,6 @@
 #include "formsim/core/bias_filter.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -121,6 +122,20 @@ Vector2d BiasKalmanFilter<NB>::bias_ne_mps() const {
 }
 
 template <int NB>
+double BiasKalmanFilter<NB>::bias_error_sigma_mps() const {
+  if constexpr (NB == 1) {
+    return std::sqrt(2.0 * std::max(P_(2, 2), 0.0));
+  } else {
+    const Eigen::Matrix2d B = P_.template bottomRightCorner<2, 2>();
+    // Largest eigenvalue of a symmetric 2 x 2 matrix in closed form.
+    const double mean = 0.5 * (B(0, 0) + B(1, 1));
+    const double half_diff = 0.5 * (B(0, 0) - B(1, 1));
+    const double lambda = mean + std::sqrt(half_diff * half_diff + B(0, 1) * B(0, 1));
+    return std::sqrt(std::max(lambda, 0.0));
+  }
+}
+
+template <int NB>
 double BiasKalmanFilter<NB>::Nees(const Vector2d& true_position_ne_m,
                                   const Vector2d& true_bias_ne_mps) const {
   State truth;
@@ -157,6 +172,9 @@ FusionResult BiasFilter::Fuse(const Vector2d& y) {
 }
 Vector2d BiasFilter::bias_ne_mps() const {
   return std::visit([](const auto& f) { return f.bias_ne_mps(); }, filter_);
+}
+double BiasFilter::bias_error_sigma_mps() const {
+  return std::visit([](const auto& f) { return f.bias_error_sigma_mps(); }, filter_);
 }
 Vector2d BiasFilter::position_ne_m() const {
   return std::visit([](const auto& f) { return f.position_ne_m(); }, filter_);

@@ -1,5 +1,8 @@
 #include "formsim/core/team.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace formsim {
 
 FormationTeam::FormationTeam(ConsensusController controller, TeamParams params)
@@ -10,6 +13,10 @@ FormationTeam::FormationTeam(ConsensusController controller, TeamParams params)
   filters_.assign(static_cast<size_t>(n), BiasFilter(params_.estimator));
   supervisors_.assign(static_cast<size_t>(n), EngagementSupervisor(params_.engagement));
   last_nis_.assign(static_cast<size_t>(n), 0.0);
+  if (params_.safety) {
+    safety_.emplace(params_.safety->filter, n);
+    disturbance_mps_.assign(static_cast<size_t>(n), 0.0);
+  }
   Reset(TeamMatrix::Zero(n, 2));
 }
 
@@ -24,6 +31,11 @@ void FormationTeam::Reset(const TeamMatrix& initial_positions_ne_m) {
   u_formation_ = TeamMatrix::Zero(n, 2);
   edge_errors_ = controller_.EdgeErrors(initial_positions_ne_m);
   fused_this_step_ = false;
+  if (safety_) {
+    v_safe_ = TeamMatrix::Zero(n, 2);
+    v_model_ne_mps_ = TeamMatrix::Zero(n, 2);  // the vehicles start at rest
+    lead_points_ne_m_ = initial_positions_ne_m;
+  }
 }
 
 const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
@@ -45,14 +57,39 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
   for (int i = 0; i < n; ++i) {
     if (!supervisors_[static_cast<size_t>(i)].engaged()) u_formation_.row(i).setZero();
   }
-  u_sent_ = u_formation_;
+  // Safety stage (issue 14): v_nom = u_formation -> v_safe.
+  if (safety_) ApplySafety(measured_positions_ne_m);
+  u_sent_ = safety_ ? v_safe_ : u_formation_;
   if (params_.compensate) u_sent_ -= bias_estimates_;
   return u_sent_;
+}
+
+// Safety stage (issue 14; README, "Safety filter"). The vehicle expects to fly u_formation once
+// its bias is compensated; it actually flies that plus the estimate's error, bounded by w_i.
+void FormationTeam::ApplySafety(const TeamMatrix& measured_positions_ne_m) {
+  const TeamSafetyParams& s = *params_.safety;
+  const int n = vehicle_count();
+  for (int i = 0; i < n; ++i) {
+    const double sigma = filters_[static_cast<size_t>(i)].bias_error_sigma_mps();
+    disturbance_mps_[static_cast<size_t>(i)] =
+        std::min(s.disturbance_sigmas * sigma, s.max_disturbance_mps);
+  }
+  if (s.lag_time_constant_s > 0.0) {
+    lead_points_ne_m_ = measured_positions_ne_m + s.lag_time_constant_s * v_model_ne_mps_;
+  } else {
+    lead_points_ne_m_ = measured_positions_ne_m;
+  }
+  safety_->Apply(lead_points_ne_m_, u_formation_, &disturbance_mps_, &v_safe_);
 }
 
 void FormationTeam::Predict(double dt_s) {
   for (int i = 0; i < vehicle_count(); ++i) {
     filters_[static_cast<size_t>(i)].Predict(u_sent_.row(i).transpose(), dt_s);
+  }
+  if (safety_ && params_.safety->lag_time_constant_s > 0.0) {
+    // Exact over dt for a command held constant: v <- v_safe + (v - v_safe) e^(-dt/tau).
+    const double decay = std::exp(-dt_s / params_.safety->lag_time_constant_s);
+    v_model_ne_mps_ = v_safe_ + decay * (v_model_ne_mps_ - v_safe_);
   }
 }
 

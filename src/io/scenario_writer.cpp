@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "formsim/io/dynamic_keys.hpp"
+#include "formsim/io/param_yaml.hpp"
 #include "formsim/io/scenario_loader.hpp"
 #include "formsim/core/format.hpp"
 
@@ -166,6 +167,13 @@ std::string ScenarioToYaml(const Scenario& s) {
   out << YAML::Key << "dynamic" << YAML::Value << YAML::BeginMap;
   WriteDynamicKeys(out, s.dynamic);
   out << YAML::EndMap;
+
+  // Written only when enabled: without it the resolved copy stays what it was before the block.
+  if (s.safety.enabled) {
+    out << YAML::Key << "safety" << YAML::Value << YAML::BeginMap;
+    WriteParams(out, SafetyParamTable(), s.safety);
+    out << YAML::EndMap;
+  }
 
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

@@ -1,5 +1,7 @@
 #include "formsim/io/summary.hpp"
 
+#include <cmath>
+
 #include "formsim/io/json_util.hpp"
 
 #include "formsim/io/timeseries_recorder.hpp"
@@ -107,6 +109,26 @@ nlohmann::json MakeSummary(const Simulation& sim, const RunOutcome& outcome,
     j["graph"]["algebraic_connectivity"] = lambda2;
     j["predicted_decay_rate_per_s"] = s.team.controller.gain_per_s * lambda2;
   }
+  // The safety stage (issue 14): what it was asked to keep and how often it acted.
+  nlohmann::json safety = {{"enabled", false}};
+  if (const auto& sp = s.team.safety) {
+    const RunStatistics::SafetyTotals& t = stats.safety();
+    safety["enabled"] = true;
+    safety["radius_m"] = sp->radius_m;
+    safety["lag_time_constant_s"] = sp->lag_time_constant_s;
+    safety["lag_margin_m"] = sp->lag_margin_m;
+    safety["barrier_radius_m"] = sp->filter.radius_m;
+    safety["gain_per_s"] = sp->filter.gain_per_s;
+    safety["max_speed_mps"] = OrNull(sp->filter.max_speed_mps);
+    safety["active_fraction"] =
+        t.vehicle_steps > 0 ? static_cast<double>(t.active_vehicle_steps) / t.vehicle_steps : 0.0;
+    safety["min_barrier"] = std::isfinite(t.min_barrier_m2) ? nlohmann::json(t.min_barrier_m2)
+                                                            : nlohmann::json(nullptr);
+    safety["infeasible_steps"] = t.infeasible_steps;
+    safety["infeasible_vehicle_steps"] = t.infeasible_vehicle_steps;
+    safety["tie_break_vehicle_steps"] = t.tie_break_vehicle_steps;
+  }
+  j["safety"] = safety;
   j["engagement"] = {{"min_time_s", s.team.engagement.min_time_s},
                      {"bias_rate_threshold_mps2", s.team.engagement.bias_rate_threshold_mps2}};
   return j;

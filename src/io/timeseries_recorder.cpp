@@ -34,7 +34,8 @@ TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& 
     : file_(path),
       log_every_(scenario.output.log_every),
       pairs_(LoggedPairs(scenario)),
-      per_edge_columns_(scenario.vehicles.size() <= 10) {
+      per_edge_columns_(scenario.vehicles.size() <= 10),
+      safety_columns_(scenario.team.safety.has_value()) {
   const int n = static_cast<int>(scenario.vehicles.size());
   std::string h = "t_s";
   for (int i = 1; i <= n; ++i) {
@@ -58,6 +59,10 @@ TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& 
     for (size_t j = 1; j <= scenario.edges.size(); ++j) h += ",enorm_" + std::to_string(j);
   }
   for (const std::string& c : plant.ExtraColumnNames()) h += "," + c;
+  // Only with the safety stage, so that a run without it writes the same file as before.
+  if (safety_columns_) {
+    for (int i = 1; i <= n; ++i) h += ",safety_active_" + std::to_string(i);
+  }
   file_.stream() << h << '\n';
 }
 
@@ -98,6 +103,13 @@ void TimeseriesRecorder::WriteRow(const StepView& v) {
   extras_.clear();
   v.plant.AppendExtraColumns(extras_);
   for (double x : extras_) Append(line_, x);
+  if (safety_columns_) {
+    // Before the first Command() of a stage-less team the filter is absent: 0 for everyone.
+    const SafetyFilter* f = team.safety_filter();
+    for (int i = 0; i < n; ++i) {
+      line_.append(f != nullptr && f->active()[static_cast<size_t>(i)] != 0 ? "1," : "0,");
+    }
+  }
   line_.back() = '\n';
   file_.stream() << line_;
   ++rows_;

@@ -1,5 +1,6 @@
 #include "formsim/sim/run_statistics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -33,6 +34,14 @@ void RunStatistics::OnStep(const StepView& view) {
     pairs.reserve(touching->size());
     for (const auto& [a, b] : *touching) pairs.push_back({(p.row(a) - p.row(b)).norm(), a, b});
     plant_contacts_.Observe(view.t_s, pairs);
+  }
+  if (const SafetyFilter* f = view.team.safety_filter()) {
+    safety_.vehicle_steps += n;
+    for (unsigned char a : f->active()) safety_.active_vehicle_steps += a != 0 ? 1 : 0;
+    if (f->infeasible_count() > 0) ++safety_.infeasible_steps;
+    safety_.infeasible_vehicle_steps += f->infeasible_count();
+    safety_.tie_break_vehicle_steps += f->tie_break_count();
+    safety_.min_barrier_m2 = std::min(safety_.min_barrier_m2, f->min_barrier_m2());
   }
   if (view.team.fused_this_step()) {
     nis_sum_.resize(static_cast<size_t>(n), 0.0);

@@ -111,7 +111,7 @@ void Scenario::Validate() const {
   // 5 more per vehicle, and per edge for teams of up to 10 (plants may add a few per vehicle).
   const long m = static_cast<long>(edges.size());
   const long pairs = n <= 10 ? static_cast<long>(n) * (n - 1) / 2 : m;
-  const long columns = 2 + 12L * n + pairs + (n <= 10 ? m : 0);
+  const long columns = 2 + 12L * n + pairs + (n <= 10 ? m : 0) + (safety.enabled ? n : 0);
   const long rows = step_count() / output.log_every + 1;
   Require(static_cast<double>(rows) * static_cast<double>(columns) <=
               static_cast<double>(RunLimits::kMaxLogCells),
@@ -123,6 +123,16 @@ void Scenario::Validate() const {
   // dynamic plant only: ValidateForPlant).
   if (const auto bad = FirstInvalidParam(DynamicParamTable(), dynamic, "dynamic")) {
     throw ScenarioError(bad->first, bad->second);
+  }
+  if (const auto bad = FirstInvalidParam(SafetyParamTable(), safety, "safety")) {
+    throw ScenarioError(bad->first, bad->second);
+  }
+  // The default radius follows the airframe (known to the app layer, which checks it again with
+  // the lag margin: ResolveSafety); a given one is checked here, with its line.
+  if (safety.radius_m) {
+    Require(*safety.radius_m < safety.sensing_radius_m, "safety.sensing_radius_m",
+            "must exceed safety.radius_m (" + Text(*safety.radius_m) + "), got " +
+                Text(safety.sensing_radius_m));
   }
 }
 

@@ -71,6 +71,10 @@ class BiasKalmanFilter {
 
   /// Bias estimate as a North/East vector (both components equal for the shared model).
   Vector2d bias_ne_mps() const;
+  /// Standard deviation of the bias error along its worst North/East direction (m/s): the square
+  /// root of the largest eigenvalue of the bias vector's covariance (shared model: 2 P_bb, the
+  /// error [e, e] having |.| = sqrt(2) |e|).
+  double bias_error_sigma_mps() const;
   Vector2d position_ne_m() const { return q_.template head<2>(); }
   const State& state() const { return q_; }
   const Covariance& covariance() const { return P_; }
@@ -101,6 +105,8 @@ class BiasFilter {
   void Predict(const Vector2d& u_ne_mps, double dt_s);
   FusionResult Fuse(const Vector2d& measured_position_ne_m);
   Vector2d bias_ne_mps() const;
+  /// BiasKalmanFilter::bias_error_sigma_mps().
+  double bias_error_sigma_mps() const;
   Vector2d position_ne_m() const;
   int fusions_rejected() const;
   double Nees(const Vector2d& true_position_ne_m, const Vector2d& true_bias_ne_mps) const;

@@ -8,8 +8,27 @@
 #include "formsim/core/bias_filter.hpp"
 #include "formsim/core/consensus.hpp"
 #include "formsim/core/engagement.hpp"
+#include "formsim/core/safety_filter.hpp"
 
 namespace formsim {
+
+/// The team's safety stage (issue 14), as the app layer resolved it for the plant flown
+/// (sim/safety_params.hpp, ResolveSafety). README, "Safety filter", derives the choices.
+struct TeamSafetyParams {
+  /// The barrier filter; filter.radius_m is the barrier radius r_q on the lead points, radius_m +
+  /// lag_margin_m.
+  SafetyParams filter;
+  double radius_m = 0.76;            ///< r: the centre distance to keep (m)
+  double lag_margin_m = 0.0;         ///< added to r on a lagging plant (m): 2 tau (v_max + w_max)
+  /// tau of the plant's velocity response (s): the barrier acts on the lead points
+  /// q_i = p_i + tau v_i (v_i: the team's first-order model of the flown velocity), which obey
+  /// dq/dt = v_command exactly for a first-order lag. 0: q = p.
+  double lag_time_constant_s = 0.0;
+  /// w_i = min(disturbance_sigmas sigma_i, max_disturbance_mps): sigma_i the bias filter's
+  /// standard deviation of the bias error (largest direction), m/s.
+  double disturbance_sigmas = 3.0;
+  double max_disturbance_mps = 0.1;
+};
 
 /// Parameters of the outer layer shared by all vehicles of a team.
 struct TeamParams {
@@ -18,6 +37,9 @@ struct TeamParams {
   EngagementParams engagement;
   /// Subtract the bias estimate from the command (report section III); false shows the bias' effect.
   bool compensate = true;
+  /// The safety stage between the formation law and bias compensation; empty: none (the
+  /// commands are bit-identical to a team without it).
+  std::optional<TeamSafetyParams> safety;
 };
 
 /// The team's outer layer (one agent per vehicle), independent of the plant.
@@ -29,8 +51,15 @@ struct TeamParams {
 ///  2. every supervisor applies the engagement rule at t (latched);
 ///  3. the consensus command u_formation = -k B (B^T y - delta) is formed (eq. 25); a vehicle that
 ///     has not engaged gets zero instead of its row;
-///  4. u_sent = u_formation - b_hat (bias compensation, section III), or u_formation if disabled;
-///  5. Predict(dt): every filter predicts to t + dt with u_sent (eq. 2): its input is what was sent.
+///  4. safety stage (only with params.safety, issue 14): v_nom = u_formation is the velocity the
+///     vehicle expects to fly once compensated; v_safe = SafetyFilter(q, v_nom, w) with the lead
+///     points q = y + tau v_model and the bias error bounds w (TeamSafetyParams); v_safe takes
+///     u_formation's place below (u_formation itself stays the law's output). Before engagement v_nom = 0 and the filter still separates vehicles
+///     that drift on their bias;
+///  5. u_sent = u_formation - b_hat (bias compensation, section III), or u_formation if disabled;
+///     (v_safe - b_hat, or v_safe, with the safety stage);
+///  6. Predict(dt): every filter predicts to t + dt with u_sent (eq. 2): its input is what was sent;
+///     with the safety stage, v_model follows v_safe through the first-order lag tau.
 /// The plant then applies v_ref = u_sent + b for one step. Between the two calls the filters hold
 /// their estimate at time t, which is when observers look at them.
 class FormationTeam {
@@ -41,10 +70,10 @@ class FormationTeam {
   /// Filters start at the given positions with zero bias and P(0) (report section III).
   void Reset(const TeamMatrix& initial_positions_ne_m);
 
-  /// Steps 1-4 of the class comment; returns u_sent (N x 2, m/s).
+  /// Steps 1-5 of the class comment; returns u_sent (N x 2, m/s).
   const TeamMatrix& Command(long step_index, double t_s, const TeamMatrix& measured_positions_ne_m);
 
-  /// Step 5: every filter predicts over dt with the u_sent of the last Command().
+  /// Step 6: every filter predicts over dt with the u_sent of the last Command().
   void Predict(double dt_s);
 
   int vehicle_count() const { return controller_.graph().vehicle_count(); }
@@ -71,6 +100,16 @@ class FormationTeam {
   /// NIS of each vehicle's last fusion (valid when fused_this_step()).
   const std::vector<double>& last_nis() const { return last_nis_; }
 
+  /// The safety stage's filter (results of the last Command()), or null without the stage.
+  const SafetyFilter* safety_filter() const { return safety_ ? &*safety_ : nullptr; }
+  /// The filtered command v_safe (N x 2, m/s; valid with the stage): what u_sent compensates.
+  /// The nominal command it replaced is u_formation_ne_mps().
+  const TeamMatrix& v_safe_ne_mps() const { return v_safe_; }
+  /// The positions the barrier acted on: y + tau v_model (N x 2, m; valid with the stage).
+  const TeamMatrix& lead_points_ne_m() const { return lead_points_ne_m_; }
+  /// The bias error bounds w_i of the last Command() (m/s; empty without the stage).
+  const std::vector<double>& disturbance_bounds_mps() const { return disturbance_mps_; }
+
  private:
   ConsensusController controller_;
   TeamParams params_;
@@ -82,6 +121,13 @@ class FormationTeam {
   TeamMatrix bias_estimates_;
   std::vector<double> last_nis_;
   bool fused_this_step_ = false;
+  // Safety stage (issue 14): built only with params_.safety.
+  std::optional<SafetyFilter> safety_;
+  TeamMatrix v_safe_;                ///< the filtered u_formation
+  TeamMatrix v_model_ne_mps_;        ///< the flown velocity through the lag model
+  TeamMatrix lead_points_ne_m_;      ///< q = y + tau v_model
+  std::vector<double> disturbance_mps_;
+  void ApplySafety(const TeamMatrix& measured_positions_ne_m);
 };
 
 }  // namespace formsim

@@ -19,7 +19,8 @@ std::vector<std::pair<int, int>> LoggedPairs(const Scenario& scenario);
 /// `t_s`; per vehicle i: `p_north_i, p_east_i, bhat_north_i, bhat_east_i, u_north_i, u_east_i,
 /// engaged_i`; `V`; `d_i_j` for LoggedPairs(); per vehicle: `vref_north_i, vref_east_i,
 /// bias_rate_i` (empty until known), `b_north_i, b_east_i` (true bias); per edge j (teams of up to
-/// 10): `enorm_j`; then the plant's ExtraColumnNames(). u is u_sent, the command after bias
+/// 10): `enorm_j`; then the plant's ExtraColumnNames(); then, only when the scenario's team has a
+/// safety stage (issue 14), per vehicle `safety_active_i` (1: a barrier row was active). u is u_sent, the command after bias
 /// compensation. Rows are flushed to "<path>.partial" as the run goes and renamed at the end.
 class TimeseriesRecorder final : public StepObserver {
  public:
@@ -39,6 +40,7 @@ class TimeseriesRecorder final : public StepObserver {
   int log_every_;
   std::vector<std::pair<int, int>> pairs_;
   bool per_edge_columns_;
+  bool safety_columns_;
   long last_logged_step_ = -1;
   long rows_ = 0;
   std::vector<double> extras_;

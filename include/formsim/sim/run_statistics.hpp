@@ -3,6 +3,7 @@
 /// Statistics gathered while a run goes: closest approach, airframe contacts and filter
 /// consistency.
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,18 @@ class RunStatistics final : public StepObserver {
   std::optional<double> mean_nis(int vehicle) const;
   std::optional<double> mean_nees(int vehicle) const;
 
+  /// The safety stage over the run (issue 14): counts over every outer step; all zero (and
+  /// min_barrier_m2 +inf) when the team has no safety stage.
+  struct SafetyTotals {
+    long vehicle_steps = 0;            ///< vehicles x steps observed
+    long active_vehicle_steps = 0;     ///< of those, with a barrier row active
+    long infeasible_steps = 0;         ///< steps in which some vehicle's QP was infeasible
+    long infeasible_vehicle_steps = 0; ///< vehicles x steps with an infeasible QP (fallback used)
+    long tie_break_vehicle_steps = 0;  ///< vehicles x steps whose nominal the right-hand rule turned
+    double min_barrier_m2 = std::numeric_limits<double>::infinity();  ///< min h_ij (lead points)
+  };
+  const SafetyTotals& safety() const { return safety_; }
+
  private:
   std::optional<double> airframe_span_m_;
   SeparationTracker tracker_;
@@ -56,6 +69,7 @@ class RunStatistics final : public StepObserver {
   std::vector<double> nis_sum_;
   std::vector<double> nees_sum_;
   long fusions_ = 0;
+  SafetyTotals safety_;
 };
 
 /// The one-line warning a run prints when it has airframe contacts, e.g. "2 airframe contacts

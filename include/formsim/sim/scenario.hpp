@@ -15,6 +15,7 @@
 #include "formsim/core/team.hpp"
 #include "formsim/plants/lagged_plant.hpp"
 #include "formsim/sim/dynamic_params.hpp"
+#include "formsim/sim/safety_params.hpp"
 
 namespace formsim {
 
@@ -68,6 +69,9 @@ struct Scenario {
   /// inner-loop preset's horizontal time constant.
   bool lagged_time_constant_from_preset = true;
   DynamicParams dynamic;
+  /// The `safety:` block as given; the app layer resolves it into team.safety for the plant flown
+  /// (ResolveSafety, sim/safety_params.hpp). The loader leaves team.safety empty.
+  SafetyKeys safety;
 
   /// Number of steps of the run, round(duration_s / dt_s).
   long step_count() const;
