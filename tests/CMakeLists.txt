@@ -57,7 +57,7 @@ formsim_add_test(mujoco_test
   SOURCES model/scene_xml_test.cpp mujoco/rotor_test.cpp
           mujoco/dynamic_plant_test.cpp mujoco/report_scenario_test.cpp mujoco/determinism_test.cpp
           mujoco/export_model_test.cpp mujoco/sharded_plant_test.cpp
-          mujoco/physics_test.cpp
+          mujoco/physics_test.cpp mujoco/safety_lag_test.cpp
   LIBS formsim_mujoco formsim_io formsim_app  # app: the scenario-level runs build their plant there
   WHOLE_SUITES ReportScenarioTest)  # five tests of the same three 400 s runs
 add_dependencies(mujoco_test formsim)  # the export-model test runs the binary
@@ -93,7 +93,7 @@ add_dependencies(render_test formsim)
 # The scenario library (issue 7): every file in scenarios/ on the kinematic plant, four on the
 # dynamic plant (the 3000-vehicle ring for 0.2 s).
 formsim_add_test(scenario_library_test
-  SOURCES app/scenario_library_test.cpp
+  SOURCES app/scenario_library_test.cpp app/safety_scenarios_test.cpp
   LIBS formsim_app)
 
 # The figures' Python package (scripts/formsim_plots), run by Debian's interpreter as formsim

@@ -38,10 +38,9 @@ double LaggedTimeConstant(const Scenario& scenario) {
 double SafetyLagTimeConstant(const Scenario& scenario, const std::string& plant_name) {
   if (plant_name == "lagged") return LaggedTimeConstant(scenario);
   if (plant_name != "dynamic") return 0.0;
-  const double tau = scenario.dynamic.velocity_time_constant_s
-                         ? *scenario.dynamic.velocity_time_constant_s
-                         : InnerLoopPresetVelocityTimeConstant(scenario.dynamic.inner_loop);
-  return tau + kDynamicAttitudeLagS;
+  return scenario.dynamic.velocity_time_constant_s
+             ? *scenario.dynamic.velocity_time_constant_s
+             : InnerLoopPresetVelocityTimeConstant(scenario.dynamic.inner_loop);
 }
 
 Scenario ScenarioForPlant(const Scenario& scenario, const std::string& plant_name, ModelFiles& models) {

@@ -5,13 +5,15 @@
 // estimates within a stated tolerance of the true biases), or, without compensation, drift and
 // distort exactly as the closed form says. The triangle, the hexagon and the ring converge on the
 // dynamic plant too (real MuJoCo physics, about 20 s of CPU together), and the 3000-vehicle ring
-// builds and lifts off there.
+// builds and lifts off there. A file with the safety filter on (issue 14) must also keep every
+// pair at least 97.5% of its radius apart, at every step, on the kinematic plant.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -19,7 +21,9 @@
 
 #include <Eigen/Dense>
 
+#include "formsim/app/data_dir.hpp"
 #include "formsim/app/plant_factory.hpp"
+#include "formsim/core/separation.hpp"
 #include "formsim/io/scenario_loader.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "test_util.hpp"
@@ -67,6 +71,12 @@ const std::map<std::string, Expectation>& Expectations() {
       {"report-triangle-uncompensated", {K::kUncompensated}},
       // 12 s: past the engagement at 10 s, so the consensus of all 3000 vehicles runs too.
       {"ring-3000", {K::kRuns, 0.0, {"duration_s=12", "output.log_every=1000"}}},
+      // Safety filter on (issue 14). Noise-free, per-axis biases: observed 4.0e-10 m/s.
+      {"swap-8", {K::kConverges, 1e-8}},
+      // Observed 1.3e-10 m/s (the kinematic plant: no lag, no margin).
+      {"report-triangle-safe", {K::kConverges, 1e-8}},
+      // 2 s of 3000 filtered vehicles (the file's 20 s are for timing, README "Safety filter").
+      {"ring-3000-safe", {K::kRuns, 0.0, {"duration_s=2", "output.log_every=1000"}}},
   };
   return table;
 }
@@ -86,11 +96,16 @@ std::string TestName(const ::testing::TestParamInfo<std::string>& info) {
   return name;
 }
 
-/// The centroid of the true positions at one instant, and the true biases at the end.
+/// The centroid of the true positions at one instant, the true biases at the end, and the
+/// closest pass over every step.
 class Probe final : public StepObserver {
  public:
-  explicit Probe(double centroid_time_s) : centroid_time_s_(centroid_time_s) {}
+  Probe(double centroid_time_s, bool track_separation)
+      : centroid_time_s_(centroid_time_s), track_separation_(track_separation) {}
   void OnStep(const StepView& v) override {
+    if (track_separation_ && v.plant.vehicle_count() >= 2) {
+      min_separation_m_ = std::min(min_separation_m_, tracker_.Closest(v.plant.positions_ne_m()).distance_m);
+    }
     if (!centroid_at_ && v.t_s >= centroid_time_s_ - 1e-9) {
       centroid_at_ = v.t_s;
       centroid_ = v.plant.positions_ne_m().colwise().mean().transpose();
@@ -100,9 +115,12 @@ class Probe final : public StepObserver {
     final_true_biases_ = last.true_biases_ne_mps;
   }
   double centroid_time_s_;
+  bool track_separation_;
   std::optional<double> centroid_at_;
   Vector2d centroid_ = Vector2d::Zero();
   TeamMatrix final_true_biases_;
+  SeparationTracker tracker_;
+  double min_separation_m_ = std::numeric_limits<double>::infinity();
 };
 
 struct Flown {
@@ -113,11 +131,16 @@ struct Flown {
   std::optional<double> centroid_time_s;
   Vector2d centroid_then_ne_m = Vector2d::Zero();
   Vector2d centroid_final_ne_m = Vector2d::Zero();
+  double min_separation_m = 0.0;  ///< closest pass over every step (true positions)
+  std::optional<TeamSafetyParams> safety;  ///< the safety stage as resolved for the plant
 };
 
-Flown Fly(const Scenario& s, const std::string& plant, double centroid_time_s = 0.0) {
-  Simulation sim(s, MakePlant(s, plant));
-  Probe probe(centroid_time_s);
+// As `formsim run` flies it: the safety block resolved for the plant (ScenarioForPlant).
+Flown Fly(const Scenario& given, const std::string& plant, double centroid_time_s = 0.0) {
+  ModelFiles models(DataDir() + "/models", given.dynamic.airframe);
+  const Scenario s = ScenarioForPlant(given, plant, models);
+  Simulation sim(s, MakePlant(s, plant, models));
+  Probe probe(centroid_time_s, /*track_separation=*/s.team.safety.has_value());
   sim.AddObserver(&probe);
   Flown f;
   f.outcome = sim.Run();
@@ -128,6 +151,8 @@ Flown Fly(const Scenario& s, const std::string& plant, double centroid_time_s = 
   f.centroid_time_s = probe.centroid_at_;
   f.centroid_then_ne_m = probe.centroid_;
   f.centroid_final_ne_m = p.colwise().mean().transpose();
+  f.min_separation_m = probe.min_separation_m_;
+  f.safety = s.team.safety;
   return f;
 }
 
@@ -155,6 +180,12 @@ TEST_P(ScenarioLibraryTest, LoadsRunsAndShowsWhatItsCommentSays) {
   ASSERT_EQ(f.outcome.status, RunStatus::kCompleted) << f.outcome.message;
   ASSERT_EQ(f.outcome.steps, s.step_count());
 
+  if (s.safety.enabled) {
+    // Issue 14: at least the radius to 2.5% (the discrete-time barrier keeps h >= 0 up to the
+    // solver's tolerance; observed: swap-8 0.7612 and report-triangle-safe 0.7607 m for 0.76 m).
+    ASSERT_TRUE(f.safety.has_value());
+    EXPECT_GE(f.min_separation_m, 0.975 * f.safety->radius_m) << "closest pass below the radius";
+  }
   if (expectation.kind == K::kConverges) {
     EXPECT_LT(LargestEdgeError(f), kConvergedEdgeError_m) << "edge errors:\n" << f.edge_errors_ne_m;
     EXPECT_TRUE(MatricesNear(f.true_biases_ne_mps, f.bias_estimates_ne_mps,

@@ -62,15 +62,10 @@ ScenarioContext ScenarioContextFor(const std::vector<std::string>& plants);
 /// else the horizontal time constant of the dynamic inner-loop preset.
 double LaggedTimeConstant(const Scenario& scenario);
 
-/// What the dynamic plant's horizontal velocity lags beyond the inner loop's first-order time
-/// constant (s): the attitude loop's tilt response, measured as the area between a velocity step and
-/// the plant's response, minus tau (README, "Safety filter").
-inline constexpr double kDynamicAttitudeLagS = 0.0;
-
 /// tau of the plant's horizontal velocity response to its command, as the safety stage models it
 /// (the lead points q = p + tau v, README "Safety filter"): 0 on the kinematic plant, the lagged
-/// plant's time constant, and on the dynamic plant the inner loop's velocity time constant plus
-/// the attitude loop's delay (kDynamicAttitudeLagS, measured).
+/// plant's time constant, and on the dynamic plant the inner loop's velocity time constant (the
+/// cascade's measured mean delay is within 1.5% of it: tests/mujoco/safety_lag_test.cpp).
 double SafetyLagTimeConstant(const Scenario& scenario, const std::string& plant_name);
 
 /// The scenario as flown on @p plant_name: team.safety resolved from the safety block
