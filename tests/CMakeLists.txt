@@ -26,6 +26,7 @@ formsim_add_test(core_test
           core/bias_filter_test.cpp core/engagement_test.cpp core/separation_test.cpp
           core/contact_intervals_test.cpp
           core/bias_profile_test.cpp core/team_test.cpp core/generators_test.cpp
+          core/team_safety_test.cpp
   LIBS formsim_core)
 
 formsim_add_test(sim_test
@@ -35,7 +36,7 @@ formsim_add_test(sim_test
   LIBS formsim_sim)
 
 formsim_add_test(io_test
-  SOURCES io/scenario_loader_test.cpp io/dynamic_keys_test.cpp io/outputs_test.cpp
+  SOURCES io/scenario_loader_test.cpp io/dynamic_keys_test.cpp io/safety_keys_test.cpp io/outputs_test.cpp
           io/child_process_test.cpp io/airframe_loader_test.cpp
   LIBS formsim_io)
 

@@ -65,14 +65,15 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
 }
 
 // Safety stage (issue 14; README, "Safety filter"). The vehicle expects to fly u_formation once
-// its bias is compensated; it actually flies that plus the estimate's error, bounded by w_i.
+// its bias is compensated; it actually flies that plus the estimate's error b - b_hat, whose
+// bound is k sigma (capped). Uncompensated, it flies the command plus b itself: |b_hat| + k sigma.
 void FormationTeam::ApplySafety(const TeamMatrix& measured_positions_ne_m) {
   const TeamSafetyParams& s = *params_.safety;
   const int n = vehicle_count();
   for (int i = 0; i < n; ++i) {
-    const double sigma = filters_[static_cast<size_t>(i)].bias_error_sigma_mps();
-    disturbance_mps_[static_cast<size_t>(i)] =
-        std::min(s.disturbance_sigmas * sigma, s.max_disturbance_mps);
+    double w = s.disturbance_sigmas * filters_[static_cast<size_t>(i)].bias_error_sigma_mps();
+    if (!params_.compensate) w += bias_estimates_.row(i).norm();
+    disturbance_mps_[static_cast<size_t>(i)] = std::min(w, s.max_disturbance_mps);
   }
   if (s.lag_time_constant_s > 0.0) {
     lead_points_ne_m_ = measured_positions_ne_m + s.lag_time_constant_s * v_model_ne_mps_;

@@ -25,7 +25,8 @@ struct TeamSafetyParams {
   /// dq/dt = v_command exactly for a first-order lag. 0: q = p.
   double lag_time_constant_s = 0.0;
   /// w_i = min(disturbance_sigmas sigma_i, max_disturbance_mps): sigma_i the bias filter's
-  /// standard deviation of the bias error (largest direction), m/s.
+  /// standard deviation of the bias error (largest direction), m/s. Without compensation the
+  /// vehicle flies the bias itself: w_i = min(|b_hat_i| + disturbance_sigmas sigma_i, cap).
   double disturbance_sigmas = 3.0;
   double max_disturbance_mps = 0.1;
 };
