@@ -68,6 +68,70 @@ TEST(CliTest, ResolvedScenarioRepeatsTheRunExactly) {
   EXPECT_EQ(sa, sb);
 }
 
+std::string FileText(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// Safety off (issue 14): a safety block that is not enabled changes no byte of the run's
+// timeseries or resolved scenario, and the summary only by its wall time; on, the timeseries gains
+// one safety_active_i column per vehicle, last, and the summary its safety numbers. The resolved
+// copy of a safe run repeats it exactly. Kinematic and lagged plants, 60 s of the report scenario
+// (past the closest pass at 21 s).
+TEST(CliTest, SafetyOffChangesNoByteAndSafetyOnAddsItsColumns) {
+  for (const char* plant : {"kinematic", "lagged"}) {
+    const fs::path bare = FreshDir(std::string("safety_bare_") + plant);
+    const fs::path off = FreshDir(std::string("safety_off_") + plant);
+    const fs::path on = FreshDir(std::string("safety_on_") + plant);
+    const fs::path again = FreshDir(std::string("safety_again_") + plant);
+    const std::vector<std::string> common = {FORMSIM_BINARY, "run", "--plant", plant, "--no-plots",
+                                             "--set", "duration_s=60"};
+    auto with = [&](const fs::path& out, std::vector<std::string> extra) {
+      std::vector<std::string> argv = common;
+      argv.insert(argv.end(), {"--out", out.string()});
+      argv.insert(argv.end(), extra.begin(), extra.end());
+      return RunProcess(argv);
+    };
+    ASSERT_EQ(with(bare, {}).exit_status, 0);
+    ASSERT_EQ(with(off, {"--set", "safety.enabled=false", "--set", "safety.radius_m=0.9", "--set",
+                         "safety.max_speed_mps=0.05"})
+                  .exit_status,
+              0);
+    const auto r_on = with(on, {"--set", "safety.enabled=true", "--set", "safety.radius_m=0.7"});
+    ASSERT_EQ(r_on.exit_status, 0) << r_on.err;
+    EXPECT_EQ(FileText(bare / "timeseries.csv"), FileText(off / "timeseries.csv")) << plant;
+    EXPECT_EQ(FileText(bare / "scenario.resolved.yaml"), FileText(off / "scenario.resolved.yaml"));
+    nlohmann::json jb = nlohmann::json::parse(FileText(bare / "summary.json"));
+    nlohmann::json jo = nlohmann::json::parse(FileText(off / "summary.json"));
+    jb.erase("wall_time_s");
+    jo.erase("wall_time_s");
+    EXPECT_EQ(jb, jo) << plant;
+    EXPECT_EQ(jb["safety"], nlohmann::json({{"enabled", false}}));
+
+    std::istringstream bare_ts(FileText(bare / "timeseries.csv")), on_ts(FileText(on / "timeseries.csv"));
+    std::string bare_header, on_header;
+    std::getline(bare_ts, bare_header);
+    std::getline(on_ts, on_header);
+    EXPECT_EQ(on_header, bare_header + ",safety_active_1,safety_active_2,safety_active_3") << plant;
+    const nlohmann::json js = nlohmann::json::parse(FileText(on / "summary.json"))["safety"];
+    EXPECT_EQ(js["enabled"], true);
+    EXPECT_EQ(js["radius_m"], 0.7);
+    EXPECT_GT(js["active_fraction"].get<double>(), 0.0);  // the closest pass is filtered
+    EXPECT_LT(js["active_fraction"].get<double>(), 1.0);
+    EXPECT_EQ(js["infeasible_steps"], 0);
+    // Kinematic: h >= 0 throughout (observed 1.4e-3 m^2). The lagged plant (10 s lag, no speed
+    // limit, so no margin) is not checked here: its bias estimate errs by more than w while the
+    // team moves (the inertia effect), README "Safety filter".
+    if (std::string(plant) == "kinematic") EXPECT_GT(js["min_barrier"].get<double>(), 0.0);
+
+    ASSERT_EQ(RunProcess({FORMSIM_BINARY, "run", (on / "scenario.resolved.yaml").string(), "--plant",
+                          plant, "--no-plots", "--out", again.string()})
+                  .exit_status,
+              0);
+    EXPECT_EQ(FileText(on / "timeseries.csv"), FileText(again / "timeseries.csv")) << plant;
+  }
+}
+
 // The kinematic plant has no physics timestep, so a step below dynamic.physics_timestep_s
 // (0.002 s) is fine on it, and its resolved scenario (which spells the timestep out) repeats it;
 // the same file on the dynamic plant is refused at the timestep's line, naming dt_s too.
