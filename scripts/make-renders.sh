@@ -11,7 +11,13 @@
 #   renders/report-dynamic.gif         the same, 480 px wide, 8 frames per second
 #   renders/compare-bias-estimates.png the bias estimates on the kinematic, lagged and dynamic
 #                                      plants (formsim compare), 1500x900
-# Needs ffmpeg. Takes about 30 s on a 2-core machine (29 s measured).
+#   renders/report-triangle-safe-final.png       the safety filter's report scenario (issue 14) on
+#                                      the dynamic plant, last frame, kinematic ghosts, 1280x720
+#   renders/report-triangle-safe-separation.png  its separation.png (the radius dotted)
+#   renders/swap-8-dynamic-45s.png     swap-8 on the dynamic plant at 45 s, amber rings on the
+#                                      vehicles whose safety constraint is active, 1280x720
+# Needs ffmpeg. Takes about 30 s on a 2-core machine (29 s measured) without the two safety
+# stills, which render every frame of their runs (about 2 min each measured on a busy machine).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -36,4 +42,10 @@ ffmpeg -v error -y -i "$tmp/top.mp4" \
   "$out/report-dynamic.gif"
 "$formsim" compare --plants kinematic,lagged,dynamic --out "$tmp/compare" >/dev/null
 cp "$tmp/compare/compare_bias_estimates.png" "$out/compare-bias-estimates.png"
+"$formsim" "${common[@]}" "$here/scenarios/report-triangle-safe.yaml" --out "$tmp/safe" \
+  --still "$out/report-triangle-safe-final.png" >/dev/null
+"$formsim" run "$here/scenarios/report-triangle-safe.yaml" --plant dynamic --out "$tmp/safe-plots" >/dev/null
+cp "$tmp/safe-plots/separation.png" "$out/report-triangle-safe-separation.png"
+"$formsim" run "$here/scenarios/swap-8.yaml" --plant dynamic --no-plots --resolution 1280x720 \
+  --set duration_s=45 --out "$tmp/swap" --still "$out/swap-8-dynamic-45s.png" >/dev/null
 ls -l "$out"

@@ -67,6 +67,10 @@ class _Summary:
             if not isinstance(value, list):
                 self.fail(shown_key, "expected a list")
             return value
+        if kind == "bool":
+            if not isinstance(value, bool):
+                self.fail(shown_key, f"expected true or false, got {json.dumps(value)[:40]}")
+            return value
         if kind == "dict":
             if not isinstance(value, dict):
                 self.fail(shown_key, "expected an object")
@@ -122,6 +126,12 @@ def load_summary(path):
         "min_separation_pair": s.get(data, "min_separation_pair", "min_separation_pair", "str",
                                      nullable=True, required=False),
     }
+
+    # The safety filter's radius (issue 14), when the run had the filter on.
+    out["safety_radius_m"] = None
+    safety = s.get(data, "safety", "safety", "dict", required=False)
+    if safety is not None and s.get(safety, "enabled", "safety.enabled", "bool", required=False):
+        out["safety_radius_m"] = s.get(safety, "radius_m", "safety.radius_m", "number")
 
     engagement = s.get(data, "engagement", "engagement", "dict")
     out["engage_min_time_s"] = s.get(engagement, "min_time_s", "engagement.min_time_s", "number",

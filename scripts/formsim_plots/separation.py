@@ -1,5 +1,5 @@
-"""separation.png: the minimum pairwise separation against time, with the airframe span marked
-(dynamic runs) and the closest pass of the log and of every step."""
+"""separation.png: the minimum pairwise separation against time, with the airframe span and, with
+the safety filter on, its radius marked, and the closest pass of the log and of every step."""
 
 import matplotlib.ticker
 import numpy as np
@@ -33,6 +33,10 @@ def plot_separation(run, colours):
     if span is not None:
         ax.axhline(span, color="firebrick", ls="--", lw=1.3,
                    label=f"airframe span {span:.3g} m (rotor tip to tip)")
+    radius = s.get("safety_radius_m")
+    if radius is not None:
+        ax.axhline(radius, color="seagreen", ls=":", lw=1.6,
+                   label=f"safety radius {radius:.3g} m (the filter keeps pairs beyond it)")
     k = int(np.argmin(sep))
     ax.plot(run.t[k], sep[k], marker="o", ms=6, color=REFERENCE_INK, ls="none",
             label=f"closest in the log: {sep[k]:.3g} m, {run.t[k]:.1f} s")
@@ -48,10 +52,11 @@ def plot_separation(run, colours):
     # span must be readable next to the formation's metres.
     positive = sep[sep > 0.0]
     low = min([float(positive.min())] if positive.size else [1e-3])
-    if span is not None:
-        low = min(low, span)
+    for line in (span, radius):
+        if line is not None:
+            low = min(low, line)
     ax.set_yscale("log")
-    ax.set_ylim(low / 2.0, max(float(np.max(sep)), span or 0.0) * 1.5)
+    ax.set_ylim(low / 2.0, max(float(np.max(sep)), span or 0.0, radius or 0.0) * 1.5)
     ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda y, _: f"{y:g}"))
     ax.set_ylabel("minimum separation [m] (log scale)")
     which = "" if all_pairs else " — graph edges only (N > 10)"

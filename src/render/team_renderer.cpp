@@ -331,6 +331,22 @@ void TeamRenderer::AddOverlayGeoms(const TeamFrame& frame) {
   for (int i = 0; i < n; ++i) {
     trails_[static_cast<size_t>(i)].Draw(scn, colour(i), line_px, frame.t_s, tolerance_m);
   }
+  // Vehicles whose safety constraint is active: an amber ring of radius one span around the
+  // airframe (inside a contact's red ring, outside the colour disc). Last, so that a full scene
+  // drops these before the trails.
+  const Eigen::Vector4f safety_amber(1.0f, 0.68f, 0.0f, 1.0f);
+  for (size_t i = 0; i < frame.safety_active.size() && i < frame.poses_W.size(); ++i) {
+    if (frame.safety_active[i] == 0) continue;
+    const Eigen::Vector3d centre = frame.poses_W[i].p_W + Eigen::Vector3d(0.0, 0.0, 0.1);
+    const double r = config_.airframe.span_m();
+    constexpr int kSegments = 32;
+    for (int k = 0; k < kSegments; ++k) {
+      const double t0 = 2.0 * M_PI * k / kSegments, t1 = 2.0 * M_PI * (k + 1) / kSegments;
+      AppendConnector(scn, mjGEOM_LINE, 1.5 * line_px,
+                      centre + r * Eigen::Vector3d(std::cos(t0), std::sin(t0), 0.0),
+                      centre + r * Eigen::Vector3d(std::cos(t1), std::sin(t1), 0.0), safety_amber);
+    }
+  }
 }
 
 void TeamRenderer::DrawLabels(const TeamFrame& frame, RgbImage& image) const {
@@ -410,6 +426,10 @@ void TeamRenderer::DrawText(const TeamFrame& frame, RgbImage& image) {
     legend += "   faint airframes: " + config_.ghost_label;
   }
   if (!frame.contacts.empty()) legend += "   red ring: airframes touching";
+  if (std::any_of(frame.safety_active.begin(), frame.safety_active.end(),
+                  [](unsigned char a) { return a != 0; })) {
+    legend += "   amber ring: safety filter active";
+  }
   DrawTextTable(image, *font_, TextCorner::kBottomLeft, area, {{caption}, {legend}});
 }
 

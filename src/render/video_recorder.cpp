@@ -102,6 +102,8 @@ void VideoRecorder::RenderAndPush(const StepView& view, int copies) {
   frame_.edge_errors_ne_m = view.team.edge_errors_ne_m();
   frame_.phases.resize(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) frame_.phases[static_cast<size_t>(i)] = PhaseOf(view, i);
+  frame_.safety_active.clear();
+  if (const SafetyFilter* f = view.team.safety_filter()) frame_.safety_active = f->active();
   frame_.contacts.clear();
   if (n >= 2) {
     contact_sweep_.Sweep(view.plant.positions_ne_m(), renderer_->config().airframe.span_m(),

@@ -77,6 +77,9 @@ struct TeamFrame {
   /// summary.json's airframe_contacts counts them), each drawn ringed in red with its distance
   /// in the text overlay. Empty: none.
   std::vector<ClosestPair> contacts;
+  /// Per vehicle, 1 while the safety filter's barrier is active for it (issue 14), drawn as an
+  /// amber ring around the airframe (red rings are contacts). Empty: no safety filter.
+  std::vector<unsigned char> safety_active;
 };
 
 class TeamRenderer {
