@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -174,6 +175,21 @@ TEST(SafetyKeysTest, ResolveSafetyDerivesTheRadiusAndTheLagMargin) {
     ADD_FAILURE() << "no error";
   } catch (const ScenarioError& e) {
     EXPECT_EQ(e.key(), "safety.sensing_radius_m");
+  }
+}
+
+// README.md's scenario-key table has a `safety` row naming every key of the table.
+TEST(SafetyKeysTest, TheReadmesSafetyRowNamesEveryKey) {
+  std::ifstream in(std::string(FORMSIM_SOURCE_DIR) + "/README.md");
+  ASSERT_TRUE(in);
+  std::string row;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("| `safety` |", 0) == 0) row = line;
+  }
+  ASSERT_NE(row, "") << "the scenario-key table of README.md has no `safety` row";
+  for (const Row& p : SafetyParamTable()) {
+    EXPECT_NE(row.find(std::string("`") + p.key + "`"), std::string::npos)
+        << "README.md's `safety` row does not name `" << p.key << "`";
   }
 }
 
