@@ -227,7 +227,10 @@ std::uint64_t HashCell(long long cn, long long ce) {
 
 long long CellIndex(double x_m, double inverse_cell_m) {
   constexpr double kLimit = 1e15;  // far cells merge; the distance test keeps the answer right
-  return static_cast<long long>(std::clamp(std::floor(x_m * inverse_cell_m), -kLimit, kLimit));
+  double cell = std::floor(x_m * inverse_cell_m);
+  if (!(cell >= -kLimit)) cell = -kLimit;  // also NaN: never an undefined cast
+  if (!(cell <= kLimit)) cell = kLimit;
+  return static_cast<long long>(cell);
 }
 
 }  // namespace
@@ -248,6 +251,10 @@ void SafetyParams::Validate() const {
                                 FormatNumber(sensing_radius_m));
   }
   if (max_speed_mps) positive("max_speed_mps", *max_speed_mps);
+  if (max_neighbours < 1) {
+    throw std::invalid_argument("safety.max_neighbours must be >= 1, got " +
+                                std::to_string(max_neighbours));
+  }
   if (!std::isfinite(stall_fraction) || stall_fraction <= 0.0 || stall_fraction >= 1.0) {
     throw std::invalid_argument("safety.stall_fraction must be in (0, 1), got " +
                                 FormatNumber(stall_fraction));
@@ -283,7 +290,9 @@ SafetyFilter::SafetyFilter(SafetyParams params, int vehicle_count)
   bucket_of_.assign(n, 0);
   bucket_start_.assign(buckets + 1, 0);
   sorted_.assign(n, 0);
-  neighbours_.reserve(64);
+  sorted_n_m_.assign(n, 0.0);
+  sorted_e_m_.assign(n, 0.0);
+  neighbours_.resize(256);
   planes_.reserve(64);
   active_.assign(n, 0);
   min_barrier_m2_ = kInf;
@@ -303,21 +312,24 @@ void SafetyFilter::BuildGrid(const TeamMatrix& positions_ne_m) {
   // Counting sort, stable (ascending ids within a bucket), advancing each bucket's start.
   for (int i = 0; i < n_; ++i) {
     const unsigned b = bucket_of_[static_cast<std::size_t>(i)];
-    sorted_[static_cast<std::size_t>(bucket_start_[b]++)] = i;
+    const auto slot = static_cast<std::size_t>(bucket_start_[b]++);
+    sorted_[slot] = i;
+    sorted_n_m_[slot] = positions_ne_m(i, 0);
+    sorted_e_m_[slot] = positions_ne_m(i, 1);
   }
   // bucket_start_[b] now holds the end of bucket b, i.e. the start of b + 1: shift back.
   for (std::size_t b = bucket_start_.size() - 1; b > 0; --b) bucket_start_[b] = bucket_start_[b - 1];
   bucket_start_[0] = 0;
 }
 
-void SafetyFilter::GatherNeighbours(const TeamMatrix& positions_ne_m, int i,
-                                    std::vector<int>* out) const {
-  out->clear();
+int SafetyFilter::GatherNeighbours(const TeamMatrix& positions_ne_m, int i,
+                                   std::vector<Sensed>* buffer) const {
   const auto k = static_cast<std::size_t>(i);
   const double sensing2 = params_.sensing_radius_m * params_.sensing_radius_m;
-  const Vector2d pi = positions_ne_m.row(i).transpose();
+  const double pn = positions_ne_m(i, 0), pe = positions_ne_m(i, 1);
   std::array<unsigned, 9> visited{};
   int visited_count = 0;
+  std::size_t count = 0;
   for (long long dn = -1; dn <= 1; ++dn) {
     for (long long de = -1; de <= 1; ++de) {
       const auto b = static_cast<unsigned>(HashCell(cell_n_[k] + dn, cell_e_[k] + de) & bucket_mask_);
@@ -325,20 +337,28 @@ void SafetyFilter::GatherNeighbours(const TeamMatrix& positions_ne_m, int i,
       for (int v = 0; v < visited_count; ++v) seen = seen || visited[static_cast<std::size_t>(v)] == b;
       if (seen) continue;  // two cells hashed to one bucket: visit it once
       visited[static_cast<std::size_t>(visited_count++)] = b;
-      for (int s = bucket_start_[b]; s < bucket_start_[b + 1]; ++s) {
-        const int j = sorted_[static_cast<std::size_t>(s)];
-        if (j == i) continue;
-        const double dn_m = positions_ne_m(j, 0) - pi.x();
-        const double de_m = positions_ne_m(j, 1) - pi.y();
-        if (dn_m * dn_m + de_m * de_m < sensing2) out->push_back(j);
+      const auto begin = static_cast<std::size_t>(bucket_start_[b]);
+      const auto end = static_cast<std::size_t>(bucket_start_[b + 1]);
+      if (buffer->size() < count + (end - begin)) buffer->resize(2 * (count + (end - begin)));
+      Sensed* out = buffer->data();
+      for (std::size_t slot = begin; slot < end; ++slot) {
+        const double dn_m = pn - sorted_n_m_[slot];
+        const double de_m = pe - sorted_e_m_[slot];
+        const double d2 = dn_m * dn_m + de_m * de_m;
+        const int j = sorted_[slot];
+        out[count] = Sensed{j, dn_m, de_m, d2};
+        count += static_cast<std::size_t>((d2 < sensing2) & (j != i));
       }
     }
   }
+  return static_cast<int>(count);
 }
 
 std::vector<int> SafetyFilter::Neighbours(const TeamMatrix& positions_ne_m, int i) const {
+  std::vector<Sensed> sensed;
+  const int count = GatherNeighbours(positions_ne_m, i, &sensed);
   std::vector<int> out;
-  GatherNeighbours(positions_ne_m, i, &out);
+  for (int k = 0; k < count; ++k) out.push_back(sensed[static_cast<std::size_t>(k)].id);
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -367,27 +387,66 @@ void SafetyFilter::Apply(const TeamMatrix& positions_ne_m, const TeamMatrix& v_n
                    : SolveNormalised(v_nom, planes_.data(), m, false);
   };
   for (int i = 0; i < n_; ++i) {
-    GatherNeighbours(positions_ne_m, i, &neighbours_);
-    planes_.clear();
+    int sensed = GatherNeighbours(positions_ne_m, i, &neighbours_);
     const double w = disturbance_mps != nullptr ? (*disturbance_mps)[static_cast<std::size_t>(i)] : 0.0;
-    const Vector2d pi = positions_ne_m.row(i).transpose();
-    for (const int j : neighbours_) {
-      const Vector2d pij = pi - positions_ne_m.row(j).transpose();
-      double d = pij.norm();
-      const double h = d * d - r2;
-      min_barrier_m2_ = std::min(min_barrier_m2_, h);
-      Vector2d u;
-      if (d < min_distance) {
-        u = Vector2d(i < j ? 1.0 : -1.0, 0.0);
-        d = min_distance;
-      } else {
-        u = pij / d;
-      }
-      // -2 p_ij^T v <= gamma h / 2 - 2 |p_ij| w, divided by 2 |p_ij|.
-      planes_.push_back(HalfPlane{-u, gamma * h / (4.0 * d) - w});
+    double closest2 = kInf;
+    for (int k = 0; k < sensed; ++k) {
+      closest2 = std::min(closest2, neighbours_[static_cast<std::size_t>(k)].d2_m2);
+    }
+    min_barrier_m2_ = std::min(min_barrier_m2_, closest2 - r2);
+    if (sensed > params_.max_neighbours) {
+      // Keep the closest max_neighbours (ties by id, so the choice is deterministic).
+      std::nth_element(neighbours_.begin(), neighbours_.begin() + (params_.max_neighbours - 1),
+                       neighbours_.begin() + sensed, [](const Sensed& a, const Sensed& b) {
+                         return a.d2_m2 < b.d2_m2 || (a.d2_m2 == b.d2_m2 && a.id < b.id);
+                       });
+      sensed = params_.max_neighbours;
     }
     const Vector2d v_nom = v_nominal_ne_mps.row(i).transpose();
+    // Rows that cannot bind are skipped before their square root. A row's bound
+    // c(d) = gamma (d^2 - r^2) / (4 d) - w grows with d, so the closest neighbour has the smallest:
+    // if it is >= 0, v = 0 is feasible and the optimum is within |v_nom| of v_nom, so |v| <= 2|v_nom|
+    // (also for the right-hand rule's turned nominal, of the same length); with the speed limit
+    // |v| <= vmax. A row with c > B >= |v| is slack at every candidate answer: c(d) > B exactly when
+    // d > d_B = (2 (B + w) + sqrt(4 (B + w)^2 + gamma^2 r^2)) / gamma. If the reduced QP is
+    // infeasible all rows are built again (the fallback is defined on all of them).
+    double bound = vmax;
+    const double closest = std::sqrt(closest2);
+    if (sensed > 0 && closest > min_distance && gamma * (closest2 - r2) / (4.0 * closest) - w >= 0.0) {
+      bound = std::min(bound, 2.0 * v_nom.norm());
+    }
+    bound += 1e-6 * std::max(1.0, bound);  // slack rows stay 1e-6 m/s clear of being active
+    const double skip_beyond2 =
+        std::isfinite(bound)
+            ? std::pow((2.0 * (bound + w) + std::sqrt(4.0 * (bound + w) * (bound + w) + gamma * gamma * r2)) / gamma, 2)
+            : kInf;
+    auto build_rows = [&](double beyond2) {
+      planes_.clear();
+      for (int k = 0; k < sensed; ++k) {
+        const Sensed& s = neighbours_[static_cast<std::size_t>(k)];
+        if (s.d2_m2 > beyond2) continue;
+        const int j = s.id;
+        const Vector2d pij(s.dn_m, s.de_m);
+        double d = std::sqrt(s.d2_m2);
+        const double h = s.d2_m2 - r2;
+        Vector2d u;
+        if (d < min_distance) {
+          u = Vector2d(i < j ? 1.0 : -1.0, 0.0);
+          d = min_distance;
+        } else {
+          u = pij / d;
+        }
+        // -2 p_ij^T v <= gamma h / 2 - 2 |p_ij| w, divided by 2 |p_ij|.
+        planes_.push_back(HalfPlane{-u, gamma * h / (4.0 * d) - w});
+      }
+      return static_cast<int>(planes_.size());
+    };
+    const int built = build_rows(skip_beyond2);
     ProjectionResult result = solve(v_nom);
+    if (!result.feasible && built < sensed) {
+      build_rows(kInf);
+      result = solve(v_nom);
+    }
     if (params_.right_hand_rule && result.feasible && result.active > 0) {
       const double reference = std::min(v_nom.norm(), vmax);
       if (reference > 0.0 && result.v.norm() < params_.stall_fraction * reference) {

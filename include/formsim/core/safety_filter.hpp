@@ -28,6 +28,13 @@ struct SafetyParams {
   /// Stall threshold kappa of the tie-break (dimensionless, in (0, 1)): the rule fires when
   /// |v_projected| < kappa * min(|v_nominal|, max_speed_mps).
   double stall_fraction = 0.1;
+  /// Rows per vehicle at most (>= 1): the closest sensed neighbours (ties by index) get a row, the
+  /// others none, so that a vehicle's QP stays small in a crowd (the fallback's exact dual is
+  /// O(rows^3)). Why 32 loses no safety: while every pair is at least r apart, the discs of radius
+  /// r/2 around the vehicles are disjoint, so at most ((2r + r/2) / (r/2))^2 = 25 of them lie
+  /// within 2r of a vehicle (area bound); every neighbour closer than 2r therefore has its row,
+  /// and a pair farther than 2r cannot reach r in one step unless dt |v_i - v_j| > r.
+  int max_neighbours = 32;
 
   /// @throws std::invalid_argument naming the member and its value when out of range.
   void Validate() const;
@@ -112,16 +119,28 @@ ProjectionResult ProjectOntoHalfPlanesAndDisc(const Vector2d& v_nom, const HalfP
 /// vehicle's go-to-goal nominal itself has a tangential component in the turning direction.
 /// 90 degrees (not less) because a vehicle of a ring of n sees its two blocking neighbours at
 /// +-(90 - 180/n) degrees from its heading, and the nominal must leave that cone.
+/// While the rule fires the command is the projection of the turned nominal, not the QP optimum
+/// for the nominal itself (deliberately: that optimum is the stall). In the swap of 8 the rule
+/// fires intermittently (the ring sidesteps, un-stalls, shrinks, stalls again) and turns the ring
+/// by 75 to 125 degrees (measured with go-to-goal gains of 0.06 and 0.5 1/s from a 4 m circle)
+/// before the go-to-goal nominal alone carries it on.
 /// Cases that remain: jams where the turned nominal is itself blocked (a vehicle boxed in on all
-/// sides, dense crowds whose right-hand sidesteps block each other), and stalls that are not
-/// nearly complete (|v*| >= kappa |v_nom|: slow but moving, not treated). Only the nominal changes:
-/// a vehicle whose nominal is zero (parked) is never moved by the rule.
+/// sides, dense crowds whose right-hand sidesteps block each other), stalls that are not nearly
+/// complete (|v*| >= kappa |v_nom|: slow but moving, not treated), and targets closer than r to
+/// each other: the pair cannot settle; without the rule it stalls at the radius, with it it keeps
+/// creeping around the stall (go-to-goal 0.5 1/s, goals 0.4 m apart, r = 0.76 m: 0.19 m of path
+/// in 100 s, the rule firing in 9% of the vehicle-steps over 200 s). Only the
+/// nominal changes: a vehicle whose nominal is zero (parked) is never moved by the rule.
+///
+/// Rows per vehicle are capped at params.max_neighbours (the closest; see there why this keeps
+/// the guarantee while the team is safe).
 ///
 /// Neighbours come from a uniform spatial grid of cell size sensing_radius_m, hashed into a table
 /// of at least 2N buckets (so that a spread-out team costs no memory per empty cell): a counting
-/// sort per call, then each vehicle visits the 3 x 3 cells around its own. O(N + pairs sensed) per
-/// call; buffers are allocated in the constructor and grow only when a vehicle has more
-/// neighbours than any vehicle before (no allocation per call in steady state).
+/// sort per call that also copies the positions into bucket order, then each vehicle scans the
+/// 3 x 3 cells around its own (contiguous, branch-free). O(N + pairs sensed) per call; buffers are
+/// allocated in the constructor and the candidate buffer grows only when a vehicle's 3 x 3 cells
+/// hold more vehicles than ever before (no allocation per call in steady state).
 class SafetyFilter {
  public:
   /// @throws std::invalid_argument if params are invalid or vehicle_count < 1.
@@ -130,6 +149,8 @@ class SafetyFilter {
   /// v_nominal, v_safe: N x 2 (m/s, North/East); positions N x 2 (m, North/East).
   /// disturbance_mps: nullptr or N bounds w_i (m/s). v_safe may alias nothing else.
   /// Neighbours come from a uniform spatial grid (cell = sensing radius): O(N) per call.
+  /// @pre every entry finite (a NaN position or nominal gives NaN rows for that vehicle; the
+  /// grid itself stays well-defined).
   /// @throws std::invalid_argument if the sizes do not match the vehicle count.
   void Apply(const TeamMatrix& positions_ne_m, const TeamMatrix& v_nominal_ne_mps,
              const std::vector<double>* disturbance_mps, TeamMatrix* v_safe_ne_mps);
@@ -151,8 +172,15 @@ class SafetyFilter {
 
  private:
   void BuildGrid(const TeamMatrix& positions_ne_m);
-  /// Writes the sensed neighbours of i (unsorted) to *out (cleared first).
-  void GatherNeighbours(const TeamMatrix& positions_ne_m, int i, std::vector<int>* out) const;
+  /// A sensed neighbour j of vehicle i: p_ij = p_i - p_j (m) and |p_ij|^2 (m^2).
+  struct Sensed {
+    int id;
+    double dn_m, de_m, d2_m2;
+  };
+  /// Writes the sensed neighbours of i (in grid order) to the front of *buffer, which only grows
+  /// (branch-free scan: every candidate is written, the count advances when it is sensed);
+  /// returns how many.
+  int GatherNeighbours(const TeamMatrix& positions_ne_m, int i, std::vector<Sensed>* buffer) const;
 
   SafetyParams params_;
   int n_;
@@ -161,9 +189,10 @@ class SafetyFilter {
   std::vector<unsigned> bucket_of_;         // per vehicle: its bucket
   std::vector<int> bucket_start_;           // table size + 1 (counting sort offsets)
   std::vector<int> sorted_;                 // vehicles sorted by bucket
+  std::vector<double> sorted_n_m_, sorted_e_m_;  // their positions, in that order (contiguous scans)
   unsigned bucket_mask_ = 0;
   // Per-vehicle scratch.
-  std::vector<int> neighbours_;
+  std::vector<Sensed> neighbours_;
   std::vector<HalfPlane> planes_;
   // Results.
   std::vector<unsigned char> active_;
