@@ -92,7 +92,8 @@ formsim_add_test(render_test
 add_dependencies(render_test formsim)
 
 # The scenario library (issue 7): every file in scenarios/ on the kinematic plant, four on the
-# dynamic plant (the 3000-vehicle ring for 0.2 s).
+# dynamic plant (the 3000-vehicle ring for 0.2 s); the safety filter's files (issue 14) on the
+# kinematic, lagged and dynamic plants (about 8 s of CPU for the two MuJoCo runs).
 formsim_add_test(scenario_library_test
   SOURCES app/scenario_library_test.cpp app/safety_scenarios_test.cpp
   LIBS formsim_app)
