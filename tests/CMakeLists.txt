@@ -26,7 +26,8 @@ formsim_add_test(core_test
           core/bias_filter_test.cpp core/engagement_test.cpp core/separation_test.cpp
           core/contact_intervals_test.cpp
           core/bias_profile_test.cpp core/team_test.cpp core/generators_test.cpp
-          core/half_plane_qp_test.cpp core/safety_filter_test.cpp core/format_test.cpp
+          core/half_plane_qp_test.cpp core/safety_filter_test.cpp core/team_safety_test.cpp
+          core/format_test.cpp
   LIBS formsim_core)
 
 formsim_add_test(sim_test
@@ -36,7 +37,7 @@ formsim_add_test(sim_test
   LIBS formsim_sim)
 
 formsim_add_test(io_test
-  SOURCES io/scenario_loader_test.cpp io/dynamic_keys_test.cpp io/outputs_test.cpp
+  SOURCES io/scenario_loader_test.cpp io/dynamic_keys_test.cpp io/safety_keys_test.cpp io/outputs_test.cpp
           io/child_process_test.cpp io/airframe_loader_test.cpp io/study_loader_test.cpp
           io/step_allocations_test.cpp
   LIBS formsim_io)
@@ -59,7 +60,7 @@ formsim_add_test(mujoco_test
   SOURCES model/scene_xml_test.cpp mujoco/rotor_test.cpp
           mujoco/dynamic_plant_test.cpp mujoco/report_scenario_test.cpp mujoco/determinism_test.cpp
           mujoco/export_model_test.cpp mujoco/sharded_plant_test.cpp
-          mujoco/physics_test.cpp
+          mujoco/physics_test.cpp mujoco/safety_lag_test.cpp
   LIBS formsim_mujoco formsim_io formsim_app  # app: the scenario-level runs build their plant there
   WHOLE_SUITES ReportScenarioTest)  # five tests of the same three 400 s runs
 add_dependencies(mujoco_test formsim)  # the export-model test runs the binary
@@ -93,9 +94,10 @@ formsim_add_test(render_test
 add_dependencies(render_test formsim)
 
 # The scenario library (issue 7): every file in scenarios/ on the kinematic plant, four on the
-# dynamic plant (the 3000-vehicle ring for 0.2 s).
+# dynamic plant (the 3000-vehicle ring for 0.2 s); the safety filter's files (issue 14) on the
+# kinematic, lagged and dynamic plants (about 8 s of CPU for the two MuJoCo runs).
 formsim_add_test(scenario_library_test
-  SOURCES app/scenario_library_test.cpp
+  SOURCES app/scenario_library_test.cpp app/safety_scenarios_test.cpp
   LIBS formsim_app)
 
 # The figures' Python package (scripts/formsim_plots), run by Debian's interpreter as formsim

@@ -115,6 +115,7 @@ struct RunSession::Parts {
       : request(r), models(DataDir() + "/models", s.dynamic.airframe) {}
   RunRequest request;
   ModelFiles models;
+  Scenario scenario;  ///< the given one, resolved for the plant (ScenarioForPlant)
   std::unique_ptr<VideoRecorder> video;
   std::unique_ptr<RunStatistics> statistics;
   std::unique_ptr<TimeseriesRecorder> timeseries;
@@ -122,11 +123,20 @@ struct RunSession::Parts {
   bool finished = false;
 };
 
-RunSession::RunSession(const Scenario& scenario, const RunRequest& request)
-    : parts_(std::make_unique<Parts>(scenario, request)) {
+RunSession::RunSession(const Scenario& given, const RunRequest& request)
+    : parts_(std::make_unique<Parts>(given, request)) {
   // The scenario is resolved here, once: the plant, the contact report and the video get configs,
-  // and share one reading of the model files (every run needs the airframe's span).
+  // and share one reading of the model files (every run needs the airframe's span); the safety
+  // block becomes the team's safety stage for this plant.
   Parts& p = *parts_;
+  try {
+    p.scenario = ScenarioForPlant(given, request.plant, p.models);
+  } catch (const ScenarioError& e) {
+    throw UsageError(std::string(e.what()) + " (on the " + request.plant + " plant)");
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("dynamic.airframe: ") + e.what());
+  }
+  const Scenario& scenario = p.scenario;
   std::unique_ptr<Plant> plant;
   try {
     plant = MakePlant(scenario, request.plant, p.models);

@@ -86,6 +86,8 @@ void FillTeamFrame(const StepView& view, const TeamRendererConfig& config,
   frame.edge_errors_ne_m = view.team.edge_errors_ne_m();
   frame.phases.resize(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) frame.phases[static_cast<size_t>(i)] = PhaseOf(view, i);
+  frame.safety_active.clear();
+  if (const SafetyFilter* f = view.team.safety_filter()) frame.safety_active = f->active();
   frame.contacts.clear();
   if (n >= 2) contact_sweep.Sweep(view.plant.positions_ne_m(), config.airframe.span_m(), frame.contacts);
 }
