@@ -458,7 +458,8 @@ void SafetyFilter::Apply(const TeamMatrix& positions_ne_m, const TeamMatrix& v_n
       }
     }
     v_safe_ne_mps->row(i) = result.v.transpose();
-    active_[static_cast<std::size_t>(i)] = result.active > 0 ? 1 : 0;
+    // The fallback acts too: an infeasible QP changed the command as much as an active row does.
+    active_[static_cast<std::size_t>(i)] = result.active > 0 || !result.feasible ? 1 : 0;
     if (!result.feasible) ++infeasible_count_;
   }
 }

@@ -156,7 +156,8 @@ class SafetyFilter {
              const std::vector<double>* disturbance_mps, TeamMatrix* v_safe_ne_mps);
 
   // Results of the last Apply():
-  /// Per vehicle: 1 if any barrier row (not the speed limit) is active at its filtered velocity.
+  /// Per vehicle: 1 if any barrier row (not the speed limit) is active at its filtered velocity,
+  /// or if its QP was infeasible and the fallback set the velocity.
   const std::vector<unsigned char>& active() const { return active_; }
   /// Vehicles whose QP was infeasible (fallback used).
   int infeasible_count() const { return infeasible_count_; }
