@@ -11,6 +11,7 @@ add_library(formsim_core
   core/position_sensor.cpp
   core/separation.cpp
   core/contact_intervals.cpp
+  core/network.cpp
   core/team.cpp
   core/format.cpp
   core/generators.cpp
@@ -24,6 +25,7 @@ add_library(formsim_sim
   plants/lagged_plant.cpp
   sim/scenario.cpp
   sim/dynamic_params.cpp
+  sim/network_params.cpp
   sim/simulation.cpp
   sim/run_statistics.cpp
   sim/trajectory_recorder.cpp

@@ -26,6 +26,7 @@ formsim_add_test(core_test
           core/bias_filter_test.cpp core/engagement_test.cpp core/separation_test.cpp
           core/contact_intervals_test.cpp
           core/bias_profile_test.cpp core/team_test.cpp core/generators_test.cpp
+          core/network_test.cpp
   LIBS formsim_core)
 
 formsim_add_test(sim_test

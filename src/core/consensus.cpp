@@ -45,4 +45,16 @@ TeamMatrix ConsensusController::CommandFromErrors(const TeamMatrix& edge_errors_
   return u;
 }
 
+TeamMatrix ConsensusController::CommandFromEndpointErrors(const TeamMatrix& head_errors_ne_m,
+                                                          const TeamMatrix& tail_errors_ne_m) const {
+  TeamMatrix u = TeamMatrix::Zero(graph_.vehicle_count(), 2);
+  const double k = params_.gain_per_s;
+  for (int j = 0; j < graph_.edge_count(); ++j) {
+    const Edge& edge = graph_.edges()[static_cast<size_t>(j)];
+    u.row(edge.head) -= k * head_errors_ne_m.row(j);
+    u.row(edge.tail) += k * tail_errors_ne_m.row(j);
+  }
+  return u;
+}
+
 }  // namespace formsim

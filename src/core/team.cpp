@@ -1,5 +1,7 @@
 #include "formsim/core/team.hpp"
 
+#include <stdexcept>
+
 namespace formsim {
 
 FormationTeam::FormationTeam(ConsensusController controller, TeamParams params)
@@ -13,6 +15,14 @@ FormationTeam::FormationTeam(ConsensusController controller, TeamParams params)
   Reset(TeamMatrix::Zero(n, 2));
 }
 
+void FormationTeam::SetNetwork(Network network) {
+  if (network.graph().vehicle_count() != vehicle_count() ||
+      network.graph().edge_count() != controller_.graph().edge_count()) {
+    throw std::invalid_argument("the network's graph differs from the controller's");
+  }
+  network_.emplace(std::move(network));
+}
+
 void FormationTeam::Reset(const TeamMatrix& initial_positions_ne_m) {
   const int n = vehicle_count();
   bias_estimates_ = TeamMatrix::Zero(n, 2);
@@ -23,6 +33,7 @@ void FormationTeam::Reset(const TeamMatrix& initial_positions_ne_m) {
   u_sent_ = TeamMatrix::Zero(n, 2);
   u_formation_ = TeamMatrix::Zero(n, 2);
   edge_errors_ = controller_.EdgeErrors(initial_positions_ne_m);
+  if (network_) network_->Reset(initial_positions_ne_m);
   fused_this_step_ = false;
 }
 
@@ -41,7 +52,14 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
     supervisor.Update(t_s);
   }
   edge_errors_ = controller_.EdgeErrors(measured_positions_ne_m);
-  u_formation_ = controller_.CommandFromErrors(edge_errors_);
+  if (network_) {
+    // Network stage (issue 17): what each endpoint knows of its edges, then the law on that.
+    network_->Step(measured_positions_ne_m, controller_.formation().displacements_ne_m());
+    u_formation_ = controller_.CommandFromEndpointErrors(network_->head_errors_ne_m(),
+                                                         network_->tail_errors_ne_m());
+  } else {
+    u_formation_ = controller_.CommandFromErrors(edge_errors_);
+  }
   for (int i = 0; i < n; ++i) {
     if (!supervisors_[static_cast<size_t>(i)].engaged()) u_formation_.row(i).setZero();
   }

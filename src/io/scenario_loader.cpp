@@ -10,6 +10,7 @@
 #include <yaml-cpp/depthguard.h>
 
 #include "formsim/io/dynamic_keys.hpp"
+#include "formsim/io/param_yaml.hpp"
 #include "formsim/core/format.hpp"
 #include "formsim/core/formation.hpp"
 #include "formsim/core/generators.hpp"
@@ -433,7 +434,7 @@ Scenario ReadScenario(YamlReader& r, const YAML::Node& root, const ScenarioConte
   r.ExpectMap(root, "",
               {"name", "description", "duration_s", "dt_s", "vehicles", "graph", "formation",
                "controller", "estimator", "engagement", "measurement", "output", "lagged",
-               "dynamic"});
+               "dynamic", "network"});
   Scenario s;
   s.vehicles.clear();
   if (const YAML::Node n = root["name"]) s.name = r.String(n, "name");
@@ -487,6 +488,7 @@ Scenario ReadScenario(YamlReader& r, const YAML::Node& root, const ScenarioConte
     }
   }
   if (const YAML::Node d = root["dynamic"]) ReadDynamicKeys(r, d, "dynamic", s.dynamic);
+  if (const YAML::Node w = root["network"]) ReadParams(r, w, "network", NetworkParamTable(), s.network.emplace());
   CheckPreset(r, "dynamic.airframe", s.dynamic.airframe, context.airframes, "airframe", " in models/airframes");
   CheckPreset(r, "dynamic.inner_loop", s.dynamic.inner_loop, context.inner_loops, "inner-loop preset", "");
 

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "formsim/io/dynamic_keys.hpp"
+#include "formsim/io/param_yaml.hpp"
 #include "formsim/io/scenario_loader.hpp"
 #include "formsim/core/format.hpp"
 
@@ -166,6 +167,21 @@ std::string ScenarioToYaml(const Scenario& s) {
   out << YAML::Key << "dynamic" << YAML::Value << YAML::BeginMap;
   WriteDynamicKeys(out, s.dynamic);
   out << YAML::EndMap;
+
+  if (s.network) {
+    // The delay as flown: whole steps of dt_s (the resolved copy repeats the run exactly), with
+    // the step count, and the value given when rounding changed it.
+    NetworkParams used = *s.network;
+    const long steps = s.network->DelaySteps(s.dt_s);
+    used.delay_s = static_cast<double>(steps) * s.dt_s;
+    out << YAML::Key << "network" << YAML::Value << YAML::BeginMap;
+    WriteParams(out, NetworkParamTable(), used);
+    out << YAML::EndMap;
+    std::string note = "network.delay_s: " + FormatNumber(used.delay_s) + " s = " +
+                       std::to_string(steps) + " steps of dt_s";
+    if (used.delay_s != s.network->delay_s) note += " (given " + FormatNumber(s.network->delay_s) + ", rounded)";
+    out << YAML::Comment(note);
+  }
 
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

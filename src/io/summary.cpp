@@ -107,6 +107,19 @@ nlohmann::json MakeSummary(const Simulation& sim, const RunOutcome& outcome,
     j["graph"]["algebraic_connectivity"] = lambda2;
     j["predicted_decay_rate_per_s"] = s.team.controller.gain_per_s * lambda2;
   }
+  // Only with a network block, so that runs without one keep their summary to the byte.
+  if (const auto& net = team.network()) {
+    const NetworkParams& np = net->params();
+    j["network"] = {{"delay_s", net->delay_used_s()},
+                    {"delay_steps", net->delay_steps()},
+                    {"delay_applies_to", np.delay_applies_to},
+                    {"loss_probability", np.loss_probability},
+                    {"range_m", OrNull(np.range_m)},
+                    {"seed", np.seed},
+                    {"messages_lost", net->messages_lost()},
+                    {"min_algebraic_connectivity", OrNull(net->min_lambda2())},
+                    {"time_disconnected_s", static_cast<double>(net->steps_disconnected()) * s.dt_s}};
+  }
   j["engagement"] = {{"min_time_s", s.team.engagement.min_time_s},
                      {"bias_rate_threshold_mps2", s.team.engagement.bias_rate_threshold_mps2}};
   return j;

@@ -34,7 +34,8 @@ TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& 
     : file_(path),
       log_every_(scenario.output.log_every),
       pairs_(LoggedPairs(scenario)),
-      per_edge_columns_(scenario.vehicles.size() <= 10) {
+      per_edge_columns_(scenario.vehicles.size() <= 10),
+      network_columns_(scenario.network.has_value()) {
   const int n = static_cast<int>(scenario.vehicles.size());
   std::string h = "t_s";
   for (int i = 1; i <= n; ++i) {
@@ -56,6 +57,12 @@ TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& 
   }
   if (per_edge_columns_) {
     for (size_t j = 1; j <= scenario.edges.size(); ++j) h += ",enorm_" + std::to_string(j);
+  }
+  if (network_columns_) {  // only with a network block (runs without one keep their columns)
+    h += ",links_up,lambda2";
+    if (per_edge_columns_) {
+      for (size_t j = 1; j <= scenario.edges.size(); ++j) h += ",link_up_" + std::to_string(j);
+    }
   }
   for (const std::string& c : plant.ExtraColumnNames()) h += "," + c;
   file_.stream() << h << '\n';
@@ -94,6 +101,18 @@ void TimeseriesRecorder::WriteRow(const StepView& v) {
   if (per_edge_columns_) {
     const TeamMatrix& e = team.edge_errors_ne_m();
     for (int j = 0; j < e.rows(); ++j) Append(line_, e.row(j).norm());
+  }
+  if (network_columns_ && team.network()) {
+    const Network& net = *team.network();
+    Append(line_, static_cast<double>(net.links_up()));
+    if (const auto l2 = net.lambda2()) {
+      Append(line_, *l2);
+    } else {
+      line_.push_back(',');
+    }
+    if (per_edge_columns_) {
+      for (int j = 0; j < net.graph().edge_count(); ++j) line_.append(net.link_up(j) ? "1," : "0,");
+    }
   }
   extras_.clear();
   v.plant.AppendExtraColumns(extras_);

@@ -111,7 +111,8 @@ void Scenario::Validate() const {
   // 5 more per vehicle, and per edge for teams of up to 10 (plants may add a few per vehicle).
   const long m = static_cast<long>(edges.size());
   const long pairs = n <= 10 ? static_cast<long>(n) * (n - 1) / 2 : m;
-  const long columns = 2 + 12L * n + pairs + (n <= 10 ? m : 0);
+  const long columns = 2 + 12L * n + pairs + (n <= 10 ? m : 0) +
+                      (network ? 2 + (n <= 10 ? m : 0) : 0);  // links_up, lambda2, link_up_j
   const long rows = step_count() / output.log_every + 1;
   Require(static_cast<double>(rows) * static_cast<double>(columns) <=
               static_cast<double>(RunLimits::kMaxLogCells),
@@ -123,6 +124,17 @@ void Scenario::Validate() const {
   // dynamic plant only: ValidateForPlant).
   if (const auto bad = FirstInvalidParam(DynamicParamTable(), dynamic, "dynamic")) {
     throw ScenarioError(bad->first, bad->second);
+  }
+  if (network) {
+    if (const auto bad = FirstInvalidParam(NetworkParamTable(), *network, "network")) {
+      throw ScenarioError(bad->first, bad->second);
+    }
+    // The delay line holds (d + 1) snapshots of the team (16 bytes a vehicle each).
+    const double snapshots = (std::round(network->delay_s / dt_s) + 1.0) * n;
+    Require(snapshots <= static_cast<double>(RunLimits::kMaxDelayLineRows), "network.delay_s",
+            "delay_s / dt_s x vehicles = " + Text(snapshots) +
+                " positions in the delay line; the limit (RunLimits::kMaxDelayLineRows) is " +
+                std::to_string(RunLimits::kMaxDelayLineRows));
   }
 }
 

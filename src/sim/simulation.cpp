@@ -17,9 +17,13 @@ const char* ToString(RunStatus status) {
 FormationTeam MakeTeam(const Scenario& scenario) {
   Graph graph = scenario.MakeGraph();
   Formation formation(graph, scenario.displacements_ne_m);
-  return FormationTeam(
+  FormationTeam team(
       ConsensusController(std::move(graph), std::move(formation), scenario.team.controller),
       scenario.team);
+  if (scenario.network) {
+    team.SetNetwork(Network(team.controller().graph(), *scenario.network, scenario.dt_s));
+  }
+  return team;
 }
 
 namespace {

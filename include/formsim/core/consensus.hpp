@@ -29,6 +29,12 @@ class ConsensusController {
   /// Team command u = -k B e (eq. 18), N x 2 (m/s), from the edge errors of EdgeErrors().
   TeamMatrix CommandFromErrors(const TeamMatrix& edge_errors_ne_m) const;
 
+  /// Team command when the two endpoints of an edge see different errors (the network model,
+  /// core/network.hpp): u_head -= k e_head, u_tail += k e_tail, N x 2 (m/s). With both equal to
+  /// EdgeErrors() this is CommandFromErrors() to the bit.
+  TeamMatrix CommandFromEndpointErrors(const TeamMatrix& head_errors_ne_m,
+                                       const TeamMatrix& tail_errors_ne_m) const;
+
   /// Team command from positions, N x 2 (m/s).
   TeamMatrix Command(const TeamMatrix& positions_ne_m) const {
     return CommandFromErrors(EdgeErrors(positions_ne_m));

@@ -8,6 +8,7 @@
 #include "formsim/core/bias_filter.hpp"
 #include "formsim/core/consensus.hpp"
 #include "formsim/core/engagement.hpp"
+#include "formsim/core/network.hpp"
 
 namespace formsim {
 
@@ -28,7 +29,11 @@ struct TeamParams {
 ///     supervisor records the new bias estimate (the rate is taken over that fusion interval);
 ///  2. every supervisor applies the engagement rule at t (latched);
 ///  3. the consensus command u_formation = -k B (B^T y - delta) is formed (eq. 25); a vehicle that
-///     has not engaged gets zero instead of its row;
+///     has not engaged gets zero instead of its row. With a network (SetNetwork), the network
+///     stage comes first: y enters its delay line, and each endpoint of each edge uses the error
+///     it has from the messages it received (core/network.hpp); the law is then
+///     u_head -= k e_head, u_tail += k e_tail. edge_errors_ne_m() stays B^T y - delta, the true
+///     formation error of the measured positions (what outputs report);
 ///  4. u_sent = u_formation - b_hat (bias compensation, section III), or u_formation if disabled;
 ///  5. Predict(dt): every filter predicts to t + dt with u_sent (eq. 2): its input is what was sent.
 /// The plant then applies v_ref = u_sent + b for one step. Between the two calls the filters hold
@@ -37,6 +42,14 @@ class FormationTeam {
  public:
   /// @throws std::invalid_argument if a parameter is out of range.
   FormationTeam(ConsensusController controller, TeamParams params);
+
+  /// Puts @p network between the measured positions and the law (step 3 of the class comment).
+  /// Its graph must be the controller's. Call before Reset(). Without one, the perfect network:
+  /// today's arithmetic, to the bit.
+  /// @throws std::invalid_argument if the graphs differ in size.
+  void SetNetwork(Network network);
+  /// The network, if any.
+  const std::optional<Network>& network() const { return network_; }
 
   /// Filters start at the given positions with zero bias and P(0) (report section III).
   void Reset(const TeamMatrix& initial_positions_ne_m);
@@ -76,6 +89,7 @@ class FormationTeam {
   TeamParams params_;
   std::vector<BiasFilter> filters_;
   std::vector<EngagementSupervisor> supervisors_;
+  std::optional<Network> network_;
   TeamMatrix u_sent_;
   TeamMatrix u_formation_;
   TeamMatrix edge_errors_;

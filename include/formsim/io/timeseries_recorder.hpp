@@ -39,6 +39,7 @@ class TimeseriesRecorder final : public StepObserver {
   int log_every_;
   std::vector<std::pair<int, int>> pairs_;
   bool per_edge_columns_;
+  bool network_columns_;  ///< links_up, lambda2 and link_up_j (scenario with a network block)
   long last_logged_step_ = -1;
   long rows_ = 0;
   std::vector<double> extras_;

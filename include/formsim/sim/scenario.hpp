@@ -15,6 +15,7 @@
 #include "formsim/core/team.hpp"
 #include "formsim/plants/lagged_plant.hpp"
 #include "formsim/sim/dynamic_params.hpp"
+#include "formsim/sim/network_params.hpp"
 
 namespace formsim {
 
@@ -50,6 +51,7 @@ struct RunLimits {
   static constexpr int kMaxVehicles = 10000;
   static constexpr long kMaxSteps = 100'000'000;
   static constexpr long kMaxLogCells = 200'000'000;  ///< rows x columns of timeseries.csv
+  static constexpr long kMaxDelayLineRows = 20'000'000;  ///< (delay steps + 1) x vehicles (320 MB)
 };
 
 struct Scenario {
@@ -68,6 +70,8 @@ struct Scenario {
   /// inner-loop preset's horizontal time constant.
   bool lagged_time_constant_from_preset = true;
   DynamicParams dynamic;
+  /// The `network:` block (issue 17); empty: the perfect network, today's arithmetic to the bit.
+  std::optional<NetworkParams> network;
 
   /// Number of steps of the run, round(duration_s / dt_s).
   long step_count() const;
