@@ -94,7 +94,7 @@ add_dependencies(render_test formsim)
 # The scenario library (issue 7): every file in scenarios/ on the kinematic plant, four on the
 # dynamic plant (the 3000-vehicle ring for 0.2 s).
 formsim_add_test(scenario_library_test
-  SOURCES app/scenario_library_test.cpp
+  SOURCES app/scenario_library_test.cpp app/network_run_test.cpp
   LIBS formsim_app)
 
 # The figures' Python package (scripts/formsim_plots), run by Debian's interpreter as formsim

@@ -60,6 +60,7 @@ const std::map<std::string, Expectation>& Expectations() {
       {"hexagon-cycle", {K::kConverges, 1e-8}},
       {"ring-12", {K::kConverges, 1e-8}},
       {"per-axis-biases", {K::kConverges, 1e-8}},
+      {"delayed-ring", {K::kConverges, 1e-8}},
       // 1 cm position noise: observed 4.8e-6 m/s.
       {"noisy-positions", {K::kConverges, 5e-5}},
       // Ramps followed with a bias process noise, and 1 cm noise: observed 1.5e-3 m/s.

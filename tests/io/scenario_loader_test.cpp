@@ -244,3 +244,71 @@ TEST(ScenarioLoaderTest, TimeVaryingBiasesRoundTrip) {
 
 }  // namespace
 }  // namespace formsim
+
+namespace formsim {
+namespace {
+
+// The network: block (issue 17): every key of its table is read and validated with the file's
+// line and column; the resolved copy writes the delay actually flown (whole steps of dt_s) and
+// says so; no block, no network and no network key in the resolved copy.
+const std::string kNetworkYaml = std::string(kReportYaml) + R"(network:
+  delay_s: 0.123
+  delay_applies_to: neighbours
+  loss_probability: 0.25
+  range_m: 8
+  seed: 42
+)";
+constexpr int kNetworkLine = 22;  // the line of "network:" (kReportYaml has 21)
+
+TEST(ScenarioLoaderNetworkTest, EveryKeyIsReadAndTheResolvedCopyFliesTheRoundedDelay) {
+  const Scenario s = LoadScenarioText(kNetworkYaml, "s.yaml");
+  ASSERT_TRUE(s.network);
+  EXPECT_EQ(s.network->delay_s, 0.123);
+  EXPECT_EQ(s.network->delay_applies_to, "neighbours");
+  EXPECT_EQ(s.network->loss_probability, 0.25);
+  EXPECT_EQ(s.network->range_m, 8.0);
+  EXPECT_EQ(s.network->seed, 42u);
+  const std::string resolved = ScenarioToYaml(s);
+  EXPECT_NE(resolved.find("delay_s: 0.12\n"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("# network.delay_s: 0.12 s = 12 steps of dt_s (given 0.123, rounded)"),
+            std::string::npos)
+      << resolved;
+  const Scenario again = LoadScenarioText(resolved, "resolved.yaml");
+  ASSERT_TRUE(again.network);
+  EXPECT_EQ(again.network->DelaySteps(again.dt_s), 12);
+  EXPECT_EQ(again.network->range_m, 8.0);
+  EXPECT_EQ(ScenarioToYaml(again).find("given"), std::string::npos);  // already whole steps
+
+  EXPECT_FALSE(LoadScenarioText(kReportYaml, "s.yaml").network);
+  EXPECT_EQ(ScenarioToYaml(LoadScenarioText(kReportYaml, "s.yaml")).find("network"), std::string::npos);
+  // --set creates the block.
+  const Scenario set = LoadScenarioText(kReportYaml, "s.yaml", {"network.delay_s=0.5"});
+  ASSERT_TRUE(set.network);
+  EXPECT_EQ(set.network->DelaySteps(set.dt_s), 50);
+}
+
+TEST(ScenarioLoaderNetworkTest, BadValuesNameFileLineColumnAndKey) {
+  const auto edited = [](const std::string& from, const std::string& to) {
+    std::string text = kNetworkYaml;
+    return text.replace(text.find(from), from.size(), to);
+  };
+  const std::string at = "s.yaml:" + std::to_string(kNetworkLine + 1);
+  EXPECT_EQ(ErrorOf(edited("delay_s: 0.123", "delay_s: -1")).rfind(at + ":12: network.delay_s: must be a finite number >= 0, got -1", 0), 0u)
+      << ErrorOf(edited("delay_s: 0.123", "delay_s: -1"));
+  const std::string at2 = "s.yaml:" + std::to_string(kNetworkLine + 2);
+  EXPECT_EQ(ErrorOf(edited("neighbours", "both")).rfind(at2 + ":21: network.delay_applies_to: must be one of relative, neighbours", 0), 0u)
+      << ErrorOf(edited("neighbours", "both"));
+  const std::string at3 = "s.yaml:" + std::to_string(kNetworkLine + 3);
+  EXPECT_EQ(ErrorOf(edited("0.25", "1")).rfind(at3 + ":21: network.loss_probability: must be in [0, 1), got 1", 0), 0u)
+      << ErrorOf(edited("0.25", "1"));
+  const std::string at4 = "s.yaml:" + std::to_string(kNetworkLine + 4);
+  EXPECT_EQ(ErrorOf(edited("range_m: 8", "range_m: 0")).rfind(at4 + ":12: network.range_m: must be a finite number > 0, got 0", 0), 0u)
+      << ErrorOf(edited("range_m: 8", "range_m: 0"));
+  EXPECT_EQ(ErrorOf(edited("seed: 42", "sed: 42")).rfind("s.yaml:" + std::to_string(kNetworkLine + 5) + ":3: network.sed: unknown key (did you mean 'seed'?)", 0), 0u)
+      << ErrorOf(edited("seed: 42", "sed: 42"));
+  EXPECT_NE(ErrorOf(kReportYaml, {"network.delay_s=1e9"}).find("network.delay_s"), std::string::npos)
+      << ErrorOf(kReportYaml, {"network.delay_s=1e9"});
+}
+
+}  // namespace
+}  // namespace formsim
