@@ -169,6 +169,23 @@ def load_summary(path):
         targets[pair] = float(value)
     out["targets"] = targets
 
+    # Only runs with a `network:` block have it (issue 17).
+    out["network"] = None
+    network = s.get(data, "network", "network", "dict", required=False)
+    if network is not None:
+        out["network"] = {
+            "delay_s": s.get(network, "delay_s", "network.delay_s", "number"),
+            "loss_probability": s.get(network, "loss_probability", "network.loss_probability",
+                                      "number"),
+            "range_m": s.get(network, "range_m", "network.range_m", "number", nullable=True,
+                             required=False),
+            "messages_lost": s.get(network, "messages_lost", "network.messages_lost", "int"),
+            "min_lambda2": s.get(network, "min_algebraic_connectivity",
+                                 "network.min_algebraic_connectivity", "number", nullable=True),
+            "time_disconnected_s": s.get(network, "time_disconnected_s",
+                                         "network.time_disconnected_s", "number"),
+        }
+
     if len(ids) <= ALL_PAIRS_MAX_VEHICLES:
         pairs = [(a, b) for n, a in enumerate(sorted(ids)) for b in sorted(ids)[n + 1:]]
     else:
@@ -183,8 +200,9 @@ def load_summary(path):
 
 PER_VEHICLE_COLUMNS = ("p_north", "p_east", "bhat_north", "bhat_east", "engaged", "bias_rate",
                        "b_north", "b_east")
-# Columns whose cells may be empty ("not yet known"); read as NaN.
-MAY_BE_EMPTY = ("bias_rate",)
+# Columns whose cells may be empty ("not yet known"); read as NaN. lambda2 is empty for teams
+# too large for its eigen-solve.
+MAY_BE_EMPTY = ("bias_rate", "lambda2")
 
 
 def required_columns(summary):
@@ -196,6 +214,10 @@ def required_columns(summary):
     names += [f"d_{i}_{j}" for i, j in summary["pairs"]]
     if len(summary["vehicles"]) <= ALL_PAIRS_MAX_VEHICLES:
         names += [f"enorm_{j}" for j in range(1, len(summary["edges"]) + 1)]
+    if summary.get("network") is not None:
+        names += ["links_up", "lambda2"]
+        if len(summary["vehicles"]) <= ALL_PAIRS_MAX_VEHICLES:
+            names += [f"link_up_{j}" for j in range(1, len(summary["edges"]) + 1)]
     return names
 
 
@@ -233,7 +255,7 @@ def load_timeseries(path, names):
                 raise InputError(f"{path}:1: missing column{plural} {shown}")
             ncells = len(header)
             index = [where[n] for n in names]
-            empty_ok = [any(n.startswith(p + "_") for p in MAY_BE_EMPTY) for n in names]
+            empty_ok = [any(n == p or n.startswith(p + "_") for p in MAY_BE_EMPTY) for n in names]
 
             def slow(cells, lineno):
                 values = []
@@ -308,7 +330,8 @@ class Run:
     """A run folder's summary and time series, checked.
 
     Attributes: dir, summary (see load_summary), t (s), ids, n, and per-vehicle arrays by id:
-    p_n, p_e, bhat_n, bhat_e, b_n, b_e, rate, engaged; V; d[(i, j)]; enorm[j] (1-based).
+    p_n, p_e, bhat_n, bhat_e, b_n, b_e, rate, engaged; V; d[(i, j)]; enorm[j] (1-based);
+    with a network block links_up, lambda2 and link_up[j] (else None / empty).
     """
 
     def __init__(self, run_dir):
@@ -329,6 +352,12 @@ class Run:
         self.enorm = {j: cols[f"enorm_{j}"] for j in range(1, len(s["edges"]) + 1)
                       if f"enorm_{j}" in cols}
         self.engage = {v["id"]: v["engage_time_s"] for v in s["vehicles"]}
+        # The network's columns (None without a network block): links up, lambda_2 of the graph
+        # of up links (NaN where not computed), and per edge 1 up / 0 down (teams of up to 10).
+        self.links_up = cols.get("links_up")
+        self.lambda2 = cols.get("lambda2")
+        self.link_up = {j: cols[f"link_up_{j}"] for j in range(1, len(s["edges"]) + 1)
+                        if f"link_up_{j}" in cols}
 
     @property
     def title_tag(self):

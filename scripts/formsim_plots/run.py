@@ -6,6 +6,7 @@
   side_lengths.png    pair distances against time, target lengths dashed       (side_lengths)
   lyapunov.png        V and every edge's error norm, with the predicted decay  (lyapunov)
   separation.png      minimum pairwise separation, airframe span marked        (separation)
+  network.png         links up and lambda_2 of the up links (network: block)   (network)
 
 For a one-vehicle team only the first three are written. Each PNG is written as NAME.png.partial
 in RUN_DIR and renamed when complete, like every other file formsim writes (so `formsim run
@@ -15,7 +16,7 @@ figure is drawn, so bad input leaves no PNG behind.
 
 import sys
 
-from . import bias, cli, lyapunov, separation, side_lengths, trajectories
+from . import bias, cli, lyapunov, network, separation, side_lengths, trajectories
 from .data import load_run
 from .figure import write_figures
 from .style import load_palette
@@ -32,7 +33,8 @@ def plot_run(run_dir):
     """Checks the run's input, then writes its figures; returns their paths."""
     colours = load_palette()
     run = load_run(run_dir)
-    return write_figures(FIGURES, run, run.n, colours, run_dir)
+    figures = FIGURES + (network.FIGURES if run.summary["network"] is not None else ())
+    return write_figures(figures, run, run.n, colours, run_dir)
 
 
 def main(argv):

@@ -20,8 +20,16 @@ def plot_trajectories(run, colours):
     for a, b in other_pairs:
         if a in final and b in final:
             ax.plot(*zip(final[a], final[b]), color="0.55", ls=":", lw=1.0, zorder=1)
+    # With a network, an edge whose link is down at the end (out of range) is drawn faded and
+    # dotted (its column link_up_j; teams of up to 10).
+    down = {(min(a, b), max(a, b)) for j, (a, b) in enumerate(s["edges"], start=1)
+            if j in run.link_up and run.link_up[j][-1] == 0.0}
     for a, b in sorted(edge_pairs):
-        ax.plot(*zip(final[a], final[b]), color=REFERENCE_INK, ls="--", lw=1.2, zorder=1)
+        if (a, b) in down:
+            ax.plot(*zip(final[a], final[b]), color=REFERENCE_INK, ls=":", lw=1.0, alpha=0.35,
+                    zorder=1)
+        else:
+            ax.plot(*zip(final[a], final[b]), color=REFERENCE_INK, ls="--", lw=1.2, zorder=1)
 
     for k, vid in enumerate(run.ids):
         c = colours[k % len(colours)]
@@ -52,6 +60,9 @@ def plot_trajectories(run, colours):
                label="formation control engaged"),
         Line2D([], [], color=REFERENCE_INK, ls="--", lw=1.2, label="graph edges (final)"),
     ]
+    if down:
+        handles.append(Line2D([], [], color=REFERENCE_INK, ls=":", lw=1.0, alpha=0.35,
+                              label="links down (final)"))
     if other_pairs:
         handles.append(Line2D([], [], color="0.55", ls=":", lw=1.0,
                               label="other sides (final)"))

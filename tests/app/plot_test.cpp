@@ -538,5 +538,21 @@ TEST_F(PlotComparisonTest, RejectsLabelsThatCannotBePassedOn) {
   EXPECT_THROW(PlotComparison(temp_.path().string(), {{"", "x"}}), std::invalid_argument);
 }
 
+// A run with a network block (issue 17) gets network.png besides the six, from the real binary:
+// scenarios/hexagon-cycle.yaml with a range below the hexagon's side, so links go down (the
+// figures then draw them faded).
+TEST(PlotNetworkRunTest, ARunWithANetworkGetsTheNetworkFigure) {
+  TempDir temp;
+  const fs::path dir = temp.path() / "run";
+  const reliability::ProcessResult r = reliability::RunFormsim(
+      {"run", std::string(FORMSIM_SOURCE_DIR) + "/scenarios/hexagon-cycle.yaml", "--out", dir.string(),
+       "--set", "duration_s=100", "--set", "network.range_m=3.9"},
+      temp.path().string());
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  std::set<std::string> expected = kRunFigures;
+  expected.insert("network.png");
+  ExpectFigures(dir, expected, {"summary.json", "timeseries.csv", "scenario.resolved.yaml"});
+}
+
 }  // namespace
 }  // namespace formsim
