@@ -274,10 +274,15 @@ void TeamRenderer::AddOverlayGeoms(const TeamFrame& frame) {
                                ? frame.edge_errors_ne_m.row(static_cast<Eigen::Index>(j)).norm()
                                : 0.0;
     const Eigen::Vector3f c = ErrorColour(error_m, std::max(0.5 * length_m, 0.1));
+    // A link that is down (network out of range) is drawn faded, thin and grey.
+    const bool link_down = j < frame.links_down.size() && frame.links_down[j] != 0;
+    const Eigen::Vector4f rgba = link_down ? Eigen::Vector4f(0.6f, 0.6f, 0.6f, 0.3f)
+                                           : Eigen::Vector4f(c[0], c[1], c[2], 0.95f);
     // Just below the airframes, which then hide the edges' ends.
     const Eigen::Vector3d down(0.0, 0.0, 2.0 * RestingHeightM(config_.airframe) + 1.6 * trail_radius_m);
-    AppendConnector(scn, mjGEOM_LINE, line_px, frame.poses_W[static_cast<size_t>(e.tail)].p_W - down,
-                    frame.poses_W[static_cast<size_t>(e.head)].p_W - down, Eigen::Vector4f(c[0], c[1], c[2], 0.95f));
+    AppendConnector(scn, mjGEOM_LINE, link_down ? 0.5 * line_px : line_px,
+                    frame.poses_W[static_cast<size_t>(e.tail)].p_W - down,
+                    frame.poses_W[static_cast<size_t>(e.head)].p_W - down, rgba);
   }
 
   // The desired formation, centred on the team's centroid, at the team's mean altitude.

@@ -100,6 +100,11 @@ void VideoRecorder::RenderAndPush(const StepView& view, int copies) {
   frame_.bias_estimates_ne_mps = view.team.bias_estimates_ne_mps();
   frame_.true_biases_ne_mps = view.true_biases_ne_mps;
   frame_.edge_errors_ne_m = view.team.edge_errors_ne_m();
+  frame_.links_down.clear();
+  if (const auto& net = view.team.network()) {
+    frame_.links_down.resize(static_cast<size_t>(net->graph().edge_count()));
+    for (int j = 0; j < net->graph().edge_count(); ++j) frame_.links_down[static_cast<size_t>(j)] = !net->link_up(j);
+  }
   frame_.phases.resize(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) frame_.phases[static_cast<size_t>(i)] = PhaseOf(view, i);
   frame_.contacts.clear();

@@ -284,6 +284,36 @@ TEST(TeamRendererTest, APairInContactIsRingedInRed) {
   }
 }
 
+// A link that is down (issue 17, network out of range) is drawn faded and grey: around the
+// middle of edge 1 the frame with the link up shows the edge's error colour (saturated), the one
+// with it down does not, and the rest of the picture is the same.
+TEST(TeamRendererTest, ALinkThatIsDownIsDrawnFadedAndGrey) {
+  const TeamRendererConfig c = KnownConfig(480, 360);
+  TeamFrame f = FrameAt(c, 0.0);
+  TeamRenderer up_renderer(c);
+  RgbImage up;
+  up_renderer.Render(f, up);
+  f.links_down = {1, 0};
+  TeamRenderer down_renderer(c);
+  RgbImage down;
+  down_renderer.Render(f, down);
+  const Eigen::Vector3d middle = 0.5 * (f.poses_W[0].p_W + f.poses_W[2].p_W);
+  const std::optional<Eigen::Vector2d> px =
+      ProjectToPixel(up_renderer.gl_camera(), up_renderer.scene_viewport(), c.height, middle);
+  ASSERT_TRUE(px.has_value());
+  int saturated_up = 0, saturated_down = 0;
+  for (int dy = -4; dy <= 4; ++dy) {
+    for (int dx = -4; dx <= 4; ++dx) {
+      const int x = static_cast<int>(px->x()) + dx, y = static_cast<int>(px->y()) + dy;
+      saturated_up += HueSaturation(up.at(x, y).cast<double>() / 255.0).second > 0.35;
+      saturated_down += HueSaturation(down.at(x, y).cast<double>() / 255.0).second > 0.35;
+    }
+  }
+  EXPECT_GT(saturated_up, 0) << "the edge is not drawn in its colour at " << px->transpose();
+  EXPECT_EQ(saturated_down, 0) << "the edge that is down is still coloured at " << px->transpose();
+  EXPECT_NE(up.rgb, down.rgb);
+}
+
 // Two vehicles at one spot: the later number is not printed over the earlier one. Vehicle 1
 // flies to vehicle 3's spot (clear of the text box); the white ink there must be what vehicle 1's
 // number leaves when vehicle 3 is elsewhere.

@@ -72,6 +72,9 @@ struct TeamFrame {
   TeamMatrix bias_estimates_ne_mps;        ///< N x 2
   TeamMatrix true_biases_ne_mps;           ///< N x 2
   TeamMatrix edge_errors_ne_m;             ///< M x 2 (report eq. 16)
+  /// Per edge, 1 where the network's link is down (issue 17: out of range), drawn faded and thin
+  /// in grey instead of coloured by its error. Empty: every link up (no network block).
+  std::vector<char> links_down;
   std::vector<VehiclePhase> phases;        ///< N
   /// Pairs whose airframes touch now (horizontal centre distance below the airframe's span, as
   /// summary.json's airframe_contacts counts them), each drawn ringed in red with its distance
