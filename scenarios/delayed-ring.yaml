@@ -5,12 +5,16 @@
 # With the `relative` model every vehicle uses p_i(t - tau) - p_j(t - tau), so the team obeys
 # u = -k L x(t - tau), which converges exactly when tau < pi / (2 k lambda_max(L)). The 6-cycle's
 # Laplacian has lambda_max = 4; with k = 0.2 1/s the margin is pi / 1.6 = 1.963 s (with Euler
-# steps of dt = 0.01 s it is 195 whole steps, README "Network model"). At 1.8 s (0.92 of the
-# margin) the hexagon still forms, ringing at about 0.8 rad/s while it does; at
-# `--set network.delay_s=2.0` the ringing grows instead. k is 13 times the report's so that the
-# margin falls within a few seconds.
+# steps of dt = 0.01 s: 195.85 steps, so 1.95 s converges and 1.96 s does not; README "Network
+# model"). At 1.8 s (0.92 of the margin) the hexagon forms on the kinematic plant; with
+# `--set network.delay_s=2.0` the edge errors grow instead. k is 13 times the report's so that
+# the margin falls within a few seconds.
+# A velocity lag adds phase and lowers the margin: on the lagged plant (the `tuned` loop's 1 s
+# time constant) to 1.48 s (closed form; measured between 1.46 and 1.49 s), on the dynamic plant
+# (attitude loop and motors on top) to between 1.0 and 1.2 s. 1.8 s diverges on both: fly them
+# with `--set network.delay_s=1.0`.
 # Look for: lyapunov.png decaying while it oscillates; trajectories.png ending on the hexagon;
-# the connectivity panel (network.png) flat at lambda_2 = 1 (no range limit, every link up).
+# network.png flat at lambda_2 = 1 (no range limit, every link up).
 name: delayed-ring
 description: A hexagon on a cycle through a network delay of 0.92 times the consensus delay margin.
 duration_s: 300

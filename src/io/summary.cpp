@@ -1,5 +1,7 @@
 #include "formsim/io/summary.hpp"
 
+#include <algorithm>
+
 #include "formsim/io/json_util.hpp"
 
 #include "formsim/io/timeseries_recorder.hpp"
@@ -110,6 +112,9 @@ nlohmann::json MakeSummary(const Simulation& sim, const RunOutcome& outcome,
   // Only with a network block, so that runs without one keep their summary to the byte.
   if (const auto& net = team.network()) {
     const NetworkParams& np = net->params();
+    // Each step k < K stands for [k dt, (k + 1) dt); the last instant reached stands for none.
+    const long split_steps = net->steps_disconnected() - (net->connected() ? 0 : 1);
+    const double time_disconnected_s = static_cast<double>(std::max(0L, split_steps)) * s.dt_s;
     j["network"] = {{"delay_s", net->delay_used_s()},
                     {"delay_steps", net->delay_steps()},
                     {"delay_applies_to", np.delay_applies_to},
@@ -118,7 +123,7 @@ nlohmann::json MakeSummary(const Simulation& sim, const RunOutcome& outcome,
                     {"seed", np.seed},
                     {"messages_lost", net->messages_lost()},
                     {"min_algebraic_connectivity", OrNull(net->min_lambda2())},
-                    {"time_disconnected_s", static_cast<double>(net->steps_disconnected()) * s.dt_s}};
+                    {"time_disconnected_s", time_disconnected_s}};
   }
   j["engagement"] = {{"min_time_s", s.team.engagement.min_time_s},
                      {"bias_rate_threshold_mps2", s.team.engagement.bias_rate_threshold_mps2}};
