@@ -202,6 +202,7 @@ int main(int argc, char** argv) {
     }
     if (*validate) {
       const formsim::Scenario scenario = LoadScenario(validate_path, overrides, {});
+      if (const auto note = formsim::DelayRoundingNote(scenario)) std::cerr << "formsim: note: " << *note << "\n";
       std::cout << formsim::ScenarioToYaml(scenario);
       return 0;
     }

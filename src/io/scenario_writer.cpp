@@ -1,4 +1,5 @@
 #include <cctype>
+#include <optional>
 #include <string>
 
 #include <yaml-cpp/yaml.h>
@@ -177,14 +178,24 @@ std::string ScenarioToYaml(const Scenario& s) {
     out << YAML::Key << "network" << YAML::Value << YAML::BeginMap;
     WriteParams(out, NetworkParamTable(), used);
     out << YAML::EndMap;
-    std::string note = "network.delay_s: " + FormatNumber(used.delay_s) + " s = " +
-                       std::to_string(steps) + " steps of dt_s";
-    if (used.delay_s != s.network->delay_s) note += " (given " + FormatNumber(s.network->delay_s) + ", rounded)";
-    out << YAML::Comment(note);
+    // The same text for the copy read back (a resolved scenario resolves to itself); `formsim
+    // validate` says on stderr when the given value was rounded (DelayRoundingNote).
+    out << YAML::Comment("network.delay_s: " + FormatNumber(used.delay_s) + " s = " +
+                         std::to_string(steps) + " steps of dt_s");
   }
 
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
+}
+
+std::optional<std::string> DelayRoundingNote(const Scenario& s) {
+  if (!s.network) return std::nullopt;
+  const long steps = s.network->DelaySteps(s.dt_s);
+  const double used_s = static_cast<double>(steps) * s.dt_s;
+  if (used_s == s.network->delay_s) return std::nullopt;
+  return "network.delay_s " + FormatNumber(s.network->delay_s) + " is not a whole number of steps of dt_s (" +
+         FormatNumber(s.dt_s) + "): flown as " + FormatNumber(used_s) + " s (" + std::to_string(steps) +
+         " steps)";
 }
 
 }  // namespace formsim

@@ -270,14 +270,15 @@ TEST(ScenarioLoaderNetworkTest, EveryKeyIsReadAndTheResolvedCopyFliesTheRoundedD
   EXPECT_EQ(s.network->seed, 42u);
   const std::string resolved = ScenarioToYaml(s);
   EXPECT_NE(resolved.find("delay_s: 0.12\n"), std::string::npos) << resolved;
-  EXPECT_NE(resolved.find("# network.delay_s: 0.12 s = 12 steps of dt_s (given 0.123, rounded)"),
-            std::string::npos)
-      << resolved;
+  EXPECT_NE(resolved.find("# network.delay_s: 0.12 s = 12 steps of dt_s"), std::string::npos) << resolved;
+  EXPECT_EQ(DelayRoundingNote(s),
+            "network.delay_s 0.123 is not a whole number of steps of dt_s (0.01): flown as 0.12 s (12 steps)");
   const Scenario again = LoadScenarioText(resolved, "resolved.yaml");
   ASSERT_TRUE(again.network);
   EXPECT_EQ(again.network->DelaySteps(again.dt_s), 12);
   EXPECT_EQ(again.network->range_m, 8.0);
-  EXPECT_EQ(ScenarioToYaml(again).find("given"), std::string::npos);  // already whole steps
+  EXPECT_EQ(ScenarioToYaml(again), resolved);  // a resolved scenario resolves to itself
+  EXPECT_FALSE(DelayRoundingNote(again));       // already whole steps
 
   EXPECT_FALSE(LoadScenarioText(kReportYaml, "s.yaml").network);
   EXPECT_EQ(ScenarioToYaml(LoadScenarioText(kReportYaml, "s.yaml")).find("network"), std::string::npos);

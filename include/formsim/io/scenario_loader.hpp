@@ -5,6 +5,7 @@
 /// One data path: the built-in report scenario is itself turned into YAML and read back, so a
 /// file, the default and `--set` overrides all go through the same reader and validation.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,5 +47,9 @@ Scenario LoadBuiltInScenario(const std::vector<std::string>& overrides = {},
 
 /// The scenario as YAML with every key explicit: reading it back gives the same scenario.
 std::string ScenarioToYaml(const Scenario& scenario);
+
+/// When network.delay_s is not a whole number of steps of dt_s: one line saying the value flown
+/// (`formsim validate` prints it on stderr; the resolved copy holds the value flown). Else empty.
+std::optional<std::string> DelayRoundingNote(const Scenario& scenario);
 
 }  // namespace formsim
