@@ -28,6 +28,7 @@ formsim_add_test(core_test
           core/bias_profile_test.cpp core/team_test.cpp core/generators_test.cpp
           core/half_plane_qp_test.cpp core/safety_filter_test.cpp core/team_safety_test.cpp
           core/format_test.cpp
+          core/network_test.cpp
   LIBS formsim_core)
 
 formsim_add_test(sim_test
@@ -97,7 +98,7 @@ add_dependencies(render_test formsim)
 # dynamic plant (the 3000-vehicle ring for 0.2 s); the safety filter's files (issue 14) on the
 # kinematic, lagged and dynamic plants (about 8 s of CPU for the two MuJoCo runs).
 formsim_add_test(scenario_library_test
-  SOURCES app/scenario_library_test.cpp app/safety_scenarios_test.cpp
+  SOURCES app/scenario_library_test.cpp app/safety_scenarios_test.cpp app/network_run_test.cpp
   LIBS formsim_app)
 
 # The figures' Python package (scripts/formsim_plots), run by Debian's interpreter as formsim

@@ -22,6 +22,14 @@ FormationTeam::FormationTeam(ConsensusController controller, TeamParams params)
   Reset(TeamMatrix::Zero(n, 2));
 }
 
+void FormationTeam::SetNetwork(Network network) {
+  if (network.graph().vehicle_count() != vehicle_count() ||
+      network.graph().edge_count() != controller_.graph().edge_count()) {
+    throw std::invalid_argument("the network's graph differs from the controller's");
+  }
+  network_.emplace(std::move(network));
+}
+
 void FormationTeam::Reset(const TeamMatrix& initial_positions_ne_m) {
   const int n = vehicle_count();
   bias_estimates_ = TeamMatrix::Zero(n, 2);
@@ -32,6 +40,7 @@ void FormationTeam::Reset(const TeamMatrix& initial_positions_ne_m) {
   u_sent_ = TeamMatrix::Zero(n, 2);
   u_formation_ = TeamMatrix::Zero(n, 2);
   edge_errors_ = controller_.EdgeErrors(initial_positions_ne_m);
+  if (network_) network_->Reset(initial_positions_ne_m);
   fused_this_step_ = false;
   if (safety_) {
     v_safe_ = TeamMatrix::Zero(n, 2);
@@ -55,7 +64,14 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
     supervisor.Update(t_s);
   }
   controller_.EdgeErrors(measured_positions_ne_m, edge_errors_);
-  controller_.CommandFromErrors(edge_errors_, u_formation_);
+  if (network_) {
+    // Network stage (issue 17): what each endpoint knows of its edges, then the law on that.
+    network_->Step(measured_positions_ne_m, controller_.formation().displacements_ne_m());
+    u_formation_ = controller_.CommandFromEndpointErrors(network_->head_errors_ne_m(),
+                                                         network_->tail_errors_ne_m());
+  } else {
+    controller_.CommandFromErrors(edge_errors_, u_formation_);
+  }
   if (law_) {  // a replaceable formation law (issue 16): replaces the consensus command only
     engaged_.resize(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) engaged_[static_cast<size_t>(i)] = supervisors_[static_cast<size_t>(i)].engaged();

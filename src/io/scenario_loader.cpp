@@ -449,7 +449,7 @@ Scenario ReadScenario(YamlReader& r, const YAML::Node& root, const ScenarioConte
   r.ExpectMap(root, "",
               {"name", "description", "duration_s", "dt_s", "vehicles", "graph", "formation",
                "controller", "estimator", "engagement", "measurement", "output", "lagged",
-               "dynamic", "safety"});
+               "dynamic", "safety", "network"});
   Scenario s;
   s.vehicles.clear();
   if (const YAML::Node n = root["name"]) s.name = r.String(n, "name");
@@ -504,6 +504,7 @@ Scenario ReadScenario(YamlReader& r, const YAML::Node& root, const ScenarioConte
   }
   if (const YAML::Node d = root["dynamic"]) ReadDynamicKeys(r, d, "dynamic", s.dynamic);
   if (const YAML::Node b = root["safety"]) ReadParams(r, b, "safety", SafetyParamTable(), s.safety);
+  if (const YAML::Node w = root["network"]) ReadParams(r, w, "network", NetworkParamTable(), s.network.emplace());
   CheckPreset(r, "dynamic.airframe", s.dynamic.airframe, context.airframes, "airframe", " in models/airframes");
   CheckPreset(r, "dynamic.inner_loop", s.dynamic.inner_loop, context.inner_loops, "inner-loop preset", "");
 

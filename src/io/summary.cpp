@@ -1,5 +1,6 @@
 #include "formsim/io/summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "formsim/io/json_util.hpp"
@@ -136,6 +137,22 @@ nlohmann::json MakeSummary(const Simulation& sim, const RunOutcome& outcome,
     safety["tie_break_vehicle_steps"] = t.tie_break_vehicle_steps;
   }
   j["safety"] = safety;
+  // Only with a network block, so that runs without one keep their summary to the byte.
+  if (const auto& net = team.network()) {
+    const NetworkParams& np = net->params();
+    // Each step k < K stands for [k dt, (k + 1) dt); the last instant reached stands for none.
+    const long split_steps = net->steps_disconnected() - (net->connected() ? 0 : 1);
+    const double time_disconnected_s = static_cast<double>(std::max(0L, split_steps)) * s.dt_s;
+    j["network"] = {{"delay_s", net->delay_used_s()},
+                    {"delay_steps", net->delay_steps()},
+                    {"delay_applies_to", np.delay_applies_to},
+                    {"loss_probability", np.loss_probability},
+                    {"range_m", OrNull(np.range_m)},
+                    {"seed", np.seed},
+                    {"messages_lost", net->messages_lost()},
+                    {"min_algebraic_connectivity", OrNull(net->min_lambda2())},
+                    {"time_disconnected_s", time_disconnected_s}};
+  }
   j["engagement"] = {{"min_time_s", s.team.engagement.min_time_s},
                      {"bias_rate_threshold_mps2", s.team.engagement.bias_rate_threshold_mps2}};
   return j;

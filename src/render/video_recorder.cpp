@@ -86,6 +86,11 @@ void FillTeamFrame(const StepView& view, const TeamRendererConfig& config,
   frame.edge_errors_ne_m = view.team.edge_errors_ne_m();
   frame.phases.resize(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) frame.phases[static_cast<size_t>(i)] = PhaseOf(view, i);
+  frame.links_down.clear();
+  if (const auto& net = view.team.network()) {
+    frame.links_down.resize(static_cast<size_t>(net->graph().edge_count()));
+    for (int j = 0; j < net->graph().edge_count(); ++j) frame.links_down[static_cast<size_t>(j)] = !net->link_up(j);
+  }
   frame.safety_active.clear();
   if (const SafetyFilter* f = view.team.safety_filter()) frame.safety_active = f->active();
   frame.contacts.clear();

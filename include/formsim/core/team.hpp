@@ -10,6 +10,7 @@
 #include "formsim/core/consensus.hpp"
 #include "formsim/core/engagement.hpp"
 #include "formsim/core/safety_filter.hpp"
+#include "formsim/core/network.hpp"
 
 namespace formsim {
 
@@ -66,7 +67,12 @@ using FormationLaw = std::function<void(long step_index, double t_s,
 ///  2. every supervisor applies the engagement rule at t (latched);
 ///  3. the consensus command u_formation = -k B (B^T y - delta) is formed (eq. 25), or the
 ///     FormationLaw's command when one is set; a vehicle that has not engaged gets zero instead
-///     of its row;
+///     of its row. With a network (SetNetwork), the network stage comes first: y enters its
+///     delay line, and each endpoint of each edge uses the error it has from the messages it
+///     received (core/network.hpp); the law is then u_head -= k e_head, u_tail += k e_tail.
+///     edge_errors_ne_m() stays B^T y - delta, the true formation error of the measured
+///     positions (what outputs report). A FormationLaw sees the measured positions y, not the
+///     network's (it replaces the networked consensus command too);
 ///  4. safety stage (only with params.safety, issue 14): v_nom = u_formation is the velocity the
 ///     vehicle expects to fly once compensated; v_safe = SafetyFilter(q, v_nom, w) with the lead
 ///     points q = y + tau v_model and the bias error bounds w (TeamSafetyParams); v_safe takes
@@ -82,6 +88,14 @@ class FormationTeam {
  public:
   /// @throws std::invalid_argument if a parameter is out of range.
   FormationTeam(ConsensusController controller, TeamParams params);
+
+  /// Puts @p network between the measured positions and the law (step 3 of the class comment).
+  /// Its graph must be the controller's. Call before Reset(). Without one, the perfect network:
+  /// today's arithmetic, to the bit.
+  /// @throws std::invalid_argument if the graphs differ in size.
+  void SetNetwork(Network network);
+  /// The network, if any.
+  const std::optional<Network>& network() const { return network_; }
 
   /// Filters start at the given positions with zero bias and P(0) (report section III).
   void Reset(const TeamMatrix& initial_positions_ne_m);
@@ -136,6 +150,7 @@ class FormationTeam {
   TeamParams params_;
   std::vector<BiasFilter> filters_;
   std::vector<EngagementSupervisor> supervisors_;
+  std::optional<Network> network_;
   TeamMatrix u_sent_;
   TeamMatrix u_formation_;
   TeamMatrix edge_errors_;

@@ -51,6 +51,7 @@ class TimeseriesRecorder final : public StepObserver {
   std::vector<std::pair<int, int>> pairs_;
   bool per_edge_columns_;
   bool safety_columns_;
+  bool network_columns_;  ///< links_up, lambda2 and link_up_j (scenario with a network block)
   long last_logged_step_ = -1;
   long rows_ = 0;
   std::vector<double> extras_;

@@ -16,6 +16,7 @@
 #include "formsim/plants/lagged_plant.hpp"
 #include "formsim/sim/dynamic_params.hpp"
 #include "formsim/sim/safety_params.hpp"
+#include "formsim/sim/network_params.hpp"
 
 namespace formsim {
 
@@ -51,6 +52,7 @@ struct RunLimits {
   static constexpr int kMaxVehicles = 10000;
   static constexpr long kMaxSteps = 100'000'000;
   static constexpr long kMaxLogCells = 200'000'000;  ///< rows x columns of timeseries.csv
+  static constexpr long kMaxDelayLineRows = 20'000'000;  ///< (delay steps + 1) x vehicles (320 MB)
 };
 
 struct Scenario {
@@ -72,6 +74,8 @@ struct Scenario {
   /// The `safety:` block as given; the app layer resolves it into team.safety for the plant flown
   /// (ResolveSafety, sim/safety_params.hpp). The loader leaves team.safety empty.
   SafetyKeys safety;
+  /// The `network:` block (issue 17); empty: the perfect network, today's arithmetic to the bit.
+  std::optional<NetworkParams> network;
 
   /// Number of steps of the run, round(duration_s / dt_s).
   long step_count() const;
