@@ -1,5 +1,8 @@
 #include "formsim/io/timeseries_recorder.hpp"
 
+#include <sched.h>
+
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 
@@ -58,6 +61,14 @@ class RowText {
   size_t column_ = 0;
 };
 
+// Whether this process may run on 2 CPUs or more (its affinity mask, not the machine's count).
+bool TwoCpusOrMore() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) != 0) return false;
+  return CPU_COUNT(&set) >= 2;
+}
+
 }  // namespace
 
 std::vector<std::pair<int, int>> LoggedPairs(const Scenario& scenario) {
@@ -77,6 +88,10 @@ std::vector<std::pair<int, int>> LoggedPairs(const Scenario& scenario) {
 
 TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& scenario,
                                        const Plant& plant)
+    : TimeseriesRecorder(path, scenario, plant, TwoCpusOrMore()) {}
+
+TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& scenario,
+                                       const Plant& plant, bool writer_thread)
     : file_(path, 1 << 16),  // 64 KiB blocks: a 400 s report run writes 2.9 MB
       log_every_(scenario.output.log_every),
       pairs_(LoggedPairs(scenario)),
@@ -103,8 +118,125 @@ TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& 
   if (per_edge_columns_) {
     for (size_t j = 1; j <= scenario.edges.size(); ++j) h += ",enorm_" + std::to_string(j);
   }
-  for (const std::string& c : plant.ExtraColumnNames()) h += "," + c;
+  const std::vector<std::string> extra_names = plant.ExtraColumnNames();
+  for (const std::string& c : extra_names) h += "," + c;
   file_.stream() << h << '\n';
+
+  // The row's layout, in WriteRow's order.
+  slots_.push_back(Slot::kNumber);  // t_s
+  for (int i = 0; i < n; ++i) {
+    slots_.insert(slots_.end(), 6, Slot::kNumber);
+    slots_.push_back(Slot::kFlag);
+  }
+  slots_.insert(slots_.end(), 1 + pairs_.size(), Slot::kNumber);  // V, d_i_j
+  for (int i = 0; i < n; ++i) {
+    slots_.insert(slots_.end(), 2, Slot::kNumber);
+    slots_.push_back(Slot::kOptional);
+    slots_.insert(slots_.end(), 2, Slot::kNumber);
+  }
+  // Each row: the fixed slots (an optional takes two doubles), then [edge count, norms], then
+  // [extras count, extras].
+  const std::size_t row_doubles = slots_.size() + static_cast<std::size_t>(n) + 2 +
+                                  scenario.edges.size() + extra_names.size();
+  block_fill_ = std::max<std::size_t>(1 << 14, 4 * row_doubles);
+  blocks_.resize(writer_thread ? kBlocks : 1);
+  for (Block& b : blocks_) b.reserve(block_fill_ + 4 * row_doubles);
+  current_ = &blocks_[0];
+  extras_.reserve(extra_names.size());
+  // The writer's buffers at their final size now, so that it never allocates while the run goes.
+  const std::size_t numbers = row_doubles + 8;
+  columns_.reserve(numbers);
+  line_.resize(numbers * (kShortestMaxChars + 2));
+  if (writer_thread) writer_ = std::thread([this] { WriterLoop(); });
+}
+
+TimeseriesRecorder::~TimeseriesRecorder() { StopWriter(); }
+
+void TimeseriesRecorder::StopWriter() {
+  if (!writer_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closing_ = true;
+  }
+  wake_writer_.notify_one();
+  writer_.join();
+}
+
+void TimeseriesRecorder::WriterLoop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    wake_writer_.wait(lock, [this] { return consumed_ < produced_ || closing_; });
+    if (consumed_ == produced_) return;  // closing, and nothing left
+    const Block& block = blocks_[consumed_ % kBlocks];
+    const bool failed = error_ != nullptr;
+    lock.unlock();
+    if (!failed) {  // after an error, blocks are only drained so that the stepper never waits
+      try {
+        Format(block);
+      } catch (...) {
+        lock.lock();
+        error_ = std::current_exception();
+        lock.unlock();
+      }
+    }
+    lock.lock();
+    ++consumed_;
+    wake_stepper_.notify_one();
+  }
+}
+
+void TimeseriesRecorder::HandOver() {
+  if (!writer_.joinable()) {
+    Format(*current_);
+    current_->clear();
+    return;
+  }
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    ++produced_;
+    wake_writer_.notify_one();
+    wake_stepper_.wait(lock, [this] { return produced_ - consumed_ < kBlocks; });
+    current_ = &blocks_[produced_ % kBlocks];
+  }
+  current_->clear();
+}
+
+void TimeseriesRecorder::Format(const Block& b) {
+  std::size_t k = 0;
+  const std::size_t size = b.size();
+  while (k < size) {
+    RowText row(line_, columns_);
+    for (const Slot slot : slots_) {
+      switch (slot) {
+        case Slot::kNumber:
+          row.Number(b[k++]);
+          break;
+        case Slot::kFlag:
+          row.Text(b[k++] != 0.0 ? "1," : "0,", 2);
+          break;
+        case Slot::kOptional:
+          if (b[k] != 0.0) {
+            row.Number(b[k + 1]);
+          } else {
+            row.Text(",", 1);
+          }
+          k += 2;
+          break;
+      }
+    }
+    for (int segment = 0; segment < 2; ++segment) {  // edge norms, then the plant's extras
+      const auto count = static_cast<std::size_t>(b[k++]);
+      for (std::size_t j = 0; j < count; ++j) row.Number(b[k++]);
+    }
+    file_.stream().write(line_.data(), static_cast<std::streamsize>(row.End()));
+  }
+}
+
+void TimeseriesRecorder::Commit() {
+  if (!current_->empty()) HandOver();
+  StopWriter();
+  if (error_) std::rethrow_exception(error_);  // the partial file goes with file_
+  file_.Commit();
 }
 
 void TimeseriesRecorder::WriteRow(const StepView& v) {
@@ -113,40 +245,46 @@ void TimeseriesRecorder::WriteRow(const StepView& v) {
   const TeamMatrix& bhat = team.bias_estimates_ne_mps();
   const TeamMatrix& u = team.u_sent_ne_mps();
   const int n = team.vehicle_count();
-  RowText row(line_, columns_);
-  row.Number(v.t_s);
+  Block& row = *current_;
+  row.push_back(v.t_s);
   for (int i = 0; i < n; ++i) {
-    row.Number(p(i, 0));
-    row.Number(p(i, 1));
-    row.Number(bhat(i, 0));
-    row.Number(bhat(i, 1));
-    row.Number(u(i, 0));
-    row.Number(u(i, 1));
-    row.Text(team.engaged(i) ? "1," : "0,", 2);
+    row.push_back(p(i, 0));
+    row.push_back(p(i, 1));
+    row.push_back(bhat(i, 0));
+    row.push_back(bhat(i, 1));
+    row.push_back(u(i, 0));
+    row.push_back(u(i, 1));
+    row.push_back(team.engaged(i) ? 1.0 : 0.0);
   }
-  row.Number(team.lyapunov_m2());
-  for (const auto& [a, b] : pairs_) row.Number((p.row(a) - p.row(b)).norm());
+  row.push_back(team.lyapunov_m2());
+  for (const auto& [a, b] : pairs_) row.push_back((p.row(a) - p.row(b)).norm());
   for (int i = 0; i < n; ++i) {
-    row.Number(v.v_ref_ne_mps(i, 0));
-    row.Number(v.v_ref_ne_mps(i, 1));
+    row.push_back(v.v_ref_ne_mps(i, 0));
+    row.push_back(v.v_ref_ne_mps(i, 1));
     if (const auto rate = team.bias_rate_mps2(i)) {
-      row.Number(*rate);
+      row.push_back(1.0);
+      row.push_back(*rate);
     } else {
-      row.Text(",", 1);
+      row.push_back(0.0);
+      row.push_back(0.0);
     }
-    row.Number(v.true_biases_ne_mps(i, 0));
-    row.Number(v.true_biases_ne_mps(i, 1));
+    row.push_back(v.true_biases_ne_mps(i, 0));
+    row.push_back(v.true_biases_ne_mps(i, 1));
   }
   if (per_edge_columns_) {
     const TeamMatrix& e = team.edge_errors_ne_m();
-    for (int j = 0; j < e.rows(); ++j) row.Number(e.row(j).norm());
+    row.push_back(static_cast<double>(e.rows()));
+    for (int j = 0; j < e.rows(); ++j) row.push_back(e.row(j).norm());
+  } else {
+    row.push_back(0.0);
   }
   extras_.clear();
   v.plant.AppendExtraColumns(extras_);
-  for (double x : extras_) row.Number(x);
-  file_.stream().write(line_.data(), static_cast<std::streamsize>(row.End()));
+  row.push_back(static_cast<double>(extras_.size()));
+  row.insert(row.end(), extras_.begin(), extras_.end());
   ++rows_;
   last_logged_step_ = v.step;
+  if (row.size() >= block_fill_) HandOver();
 }
 
 void TimeseriesRecorder::OnStep(const StepView& view) {
@@ -155,7 +293,8 @@ void TimeseriesRecorder::OnStep(const StepView& view) {
 
 void TimeseriesRecorder::OnFinish(const StepView& last, const RunOutcome& /*outcome*/) {
   if (last.step != last_logged_step_) WriteRow(last);
-  file_.stream().flush();
+  if (!current_->empty()) HandOver();
+  if (!writer_.joinable()) file_.stream().flush();
 }
 
 }  // namespace formsim

@@ -2,8 +2,12 @@
 /// @file
 /// timeseries.csv: one row every `output.log_every` steps, and always the last instant.
 
+#include <condition_variable>
 #include <cstdint>
+#include <exception>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -23,16 +27,31 @@ std::vector<std::pair<int, int>> LoggedPairs(const Scenario& scenario);
 /// bias_rate_i` (empty until known), `b_north_i, b_east_i` (true bias); per edge j (teams of up to
 /// 10): `enorm_j`; then the plant's ExtraColumnNames(). u is u_sent, the command after bias
 /// compensation. Rows are flushed to "<path>.partial" as the run goes and renamed at the end.
+///
+/// The stepping thread only copies a row's numbers into a block of doubles; the text is made
+/// from full blocks by a writer thread (when the process may use 2 CPUs or more; else by the
+/// stepping thread itself, from the same blocks), so that formatting overlaps the loop. The bytes
+/// are the same either way. Until Commit() has joined the writer and renamed the file, it is
+/// "<path>.partial".
 class TimeseriesRecorder final : public StepObserver {
  public:
   TimeseriesRecorder(const std::string& path, const Scenario& scenario, const Plant& plant);
+  /// As above; @p writer_thread false formats on the calling thread (the 1-CPU path).
+  TimeseriesRecorder(const std::string& path, const Scenario& scenario, const Plant& plant,
+                     bool writer_thread);
+  ~TimeseriesRecorder() override;
+  TimeseriesRecorder(const TimeseriesRecorder&) = delete;
+  TimeseriesRecorder& operator=(const TimeseriesRecorder&) = delete;
 
   void OnStep(const StepView& view) override;
   void OnFinish(const StepView& last, const RunOutcome& outcome) override;
 
-  /// Renames the file into place; call after the run. @throws std::runtime_error on write errors.
-  void Commit() { file_.Commit(); }
+  /// Waits for the writer, then renames the file into place; call after the run.
+  /// @throws std::runtime_error on write errors.
+  void Commit();
   long rows_written() const { return rows_; }
+  /// Whether the text is made on a writer thread.
+  bool threaded() const { return writer_.joinable(); }
 
   /// A column's last number and its text with the ',' (kept to reuse it when the next row
   /// repeats the number).
@@ -43,7 +62,16 @@ class TimeseriesRecorder final : public StepObserver {
   };
 
  private:
+  /// How a row's slots become text: a number; a 0/1 flag; a presence flag then a number (empty
+  /// cell when absent). The plant's extras follow as a count, then that many numbers.
+  enum class Slot : unsigned char { kNumber, kFlag, kOptional };
+  using Block = std::vector<double>;
+
   void WriteRow(const StepView& view);
+  void HandOver();             // the current block to the writer (or formats it, unthreaded)
+  void Format(const Block& block);  // the writer's side
+  void WriterLoop();
+  void StopWriter();
 
   AtomicFile file_;
   int log_every_;
@@ -52,8 +80,24 @@ class TimeseriesRecorder final : public StepObserver {
   long last_logged_step_ = -1;
   long rows_ = 0;
   std::vector<double> extras_;
+  std::vector<Slot> slots_;  // the fixed part of a row
+  std::size_t block_fill_ = 0;  // doubles after which a block is handed over
+  // A ring of blocks: the stepping thread fills blocks_[produced_ % kBlocks] (free while
+  // produced_ - consumed_ < kBlocks), the writer formats blocks_[consumed_ % kBlocks].
+  static constexpr std::size_t kBlocks = 4;
+  std::vector<Block> blocks_;
+  Block* current_ = nullptr;  // stepping thread
+  std::mutex mutex_;          // guards the three below
+  std::condition_variable wake_writer_;
+  std::condition_variable wake_stepper_;
+  std::size_t produced_ = 0;
+  std::size_t consumed_ = 0;
+  bool closing_ = false;
+  std::exception_ptr error_;  // the writer's, rethrown by Commit()
+  // Writer thread only.
   std::string line_;
   std::vector<ColumnText> columns_;
+  std::thread writer_;
 };
 
 }  // namespace formsim
