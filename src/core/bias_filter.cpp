@@ -77,6 +77,12 @@ void BiasKalmanFilter<NB>::Reset(const Vector2d& initial_position_ne_m) {
 
 template <int NB>
 void BiasKalmanFilter<NB>::Predict(const Vector2d& u_ne_mps, double dt_s) {
+  PredictState(u_ne_mps, dt_s);
+  PredictCovariance(dt_s);
+}
+
+template <int NB>
+void BiasKalmanFilter<NB>::PredictState(const Vector2d& u_ne_mps, double dt_s) {
   Covariance F = Covariance::Identity();
   if constexpr (NB == 1) {
     F(0, 2) = dt_s;  // eq. 3: the one bias drives both axes
@@ -88,7 +94,22 @@ void BiasKalmanFilter<NB>::Predict(const Vector2d& u_ne_mps, double dt_s) {
   Eigen::Matrix<double, kStateDim, 2> G = Eigen::Matrix<double, kStateDim, 2>::Zero();
   G(0, 0) = dt_s;
   G(1, 1) = dt_s;
-  q_ = F * q_ + G * u_ne_mps;                                  // eq. 2
+  q_ = F * q_ + G * u_ne_mps;  // eq. 2
+}
+
+template <int NB>
+void BiasKalmanFilter<NB>::PredictCovariance(double dt_s) {
+  Covariance F = Covariance::Identity();
+  if constexpr (NB == 1) {
+    F(0, 2) = dt_s;  // eq. 3: the one bias drives both axes
+    F(1, 2) = dt_s;
+  } else {
+    F(0, 2) = dt_s;
+    F(1, 3) = dt_s;
+  }
+  Eigen::Matrix<double, kStateDim, 2> G = Eigen::Matrix<double, kStateDim, 2>::Zero();
+  G(0, 0) = dt_s;
+  G(1, 1) = dt_s;
   if (!PredictSharedCovariance(dt_s)) {
     P_ = F * P_ * F.transpose() + G * Q_ * G.transpose();     // eq. 5
   }
@@ -133,28 +154,46 @@ bool BiasKalmanFilter<NB>::PredictSharedCovariance(double dt_s) {
 }
 
 template <int NB>
-FusionResult BiasKalmanFilter<NB>::Fuse(const Vector2d& measured_position_ne_m) {
+bool BiasKalmanFilter<NB>::SameModel(const BiasKalmanFilter& o) const {
+  return std::memcmp(Q_.data(), o.Q_.data(), sizeof(double) * 4) == 0 &&
+         std::memcmp(R_.data(), o.R_.data(), sizeof(double) * 4) == 0 &&
+         std::memcmp(&bias_psd_, &o.bias_psd_, sizeof(double)) == 0;
+}
+
+template <int NB>
+typename BiasKalmanFilter<NB>::Gain BiasKalmanFilter<NB>::ComputeGain() const {
+  Gain g;
   // H = [I2 0] (eq. 9): the filter observes the position part of its state.
   const Eigen::Matrix2d S = P_.template topLeftCorner<2, 2>() + R_;      // P_y + P_ym, eqs. 10-11
   const Eigen::Matrix<double, kStateDim, 2> PHt = P_.template leftCols<2>();
-  const Eigen::LDLT<Eigen::Matrix2d> S_ldlt(S);
+  g.S_ldlt.compute(S);
   // eq. 11, K = P H^T S^-1, one row at a time: a vector right-hand side takes Eigen's small
   // fixed-size path (a matrix one its blocked solver), with the same operations per column.
-  Eigen::Matrix<double, kStateDim, 2> K;
   for (int r = 0; r < kStateDim; ++r) {
-    K.row(r) = S_ldlt.solve(PHt.row(r).transpose()).transpose();
+    g.K.row(r) = g.S_ldlt.solve(PHt.row(r).transpose()).transpose();
   }
+  g.P_f = P_ - g.K * PHt.transpose();                                    // eq. 13: P - K H P
+  g.P_f = 0.5 * (g.P_f + g.P_f.transpose());
+  const Eigen::LLT<Covariance> llt(g.P_f);
+  g.positive_definite = llt.info() == Eigen::Success;
+  return g;
+}
+
+template <int NB>
+FusionResult BiasKalmanFilter<NB>::Fuse(const Vector2d& measured_position_ne_m) {
+  return FuseWith(ComputeGain(), measured_position_ne_m);
+}
+
+template <int NB>
+FusionResult BiasKalmanFilter<NB>::FuseWith(const Gain& g, const Vector2d& measured_position_ne_m) {
   FusionResult result;
   result.innovation_ne_m = measured_position_ne_m - q_.template head<2>();
-  result.nis = result.innovation_ne_m.dot(S_ldlt.solve(result.innovation_ne_m));
-  const State q_f = q_ + K * result.innovation_ne_m;                     // eq. 12
-  Covariance P_f = P_ - K * PHt.transpose();                              // eq. 13: P - K H P
-  P_f = 0.5 * (P_f + P_f.transpose());
-  const Eigen::LLT<Covariance> llt(P_f);
-  result.accepted = llt.info() == Eigen::Success && q_f.allFinite();
+  result.nis = result.innovation_ne_m.dot(g.S_ldlt.solve(result.innovation_ne_m));
+  const State q_f = q_ + g.K * result.innovation_ne_m;                   // eq. 12
+  result.accepted = g.positive_definite && q_f.allFinite();
   if (result.accepted) {
     q_ = q_f;
-    P_ = P_f;
+    P_ = g.P_f;
   } else {
     ++fusions_rejected_;
   }
@@ -217,6 +256,57 @@ int BiasFilter::fusions_rejected() const {
 double BiasFilter::Nees(const Vector2d& p, const Vector2d& b) const {
   return std::visit([&](const auto& f) { return f.Nees(p, b); }, filter_);
 }
+namespace {
+// Whether two covariances hold the same bits (not operator==: +0 and -0, NaN).
+template <class M>
+bool SameBits(const M& a, const M& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(typename M::Scalar) * M::SizeAtCompileTime) == 0;
+}
+}  // namespace
+
+void BiasFilter::PredictAll(std::vector<BiasFilter>& filters, const TeamMatrix& u_ne_mps,
+                            double dt_s) {
+  if (filters.empty()) return;
+  std::visit(
+      [&](auto& lead) {
+        using Filter = std::decay_t<decltype(lead)>;
+        const typename Filter::Covariance before = lead.covariance();
+        lead.Predict(u_ne_mps.row(0).transpose(), dt_s);
+        for (size_t i = 1; i < filters.size(); ++i) {
+          const Vector2d u = u_ne_mps.row(static_cast<Eigen::Index>(i)).transpose();
+          Filter* f = std::get_if<Filter>(&filters[i].filter_);
+          if (f != nullptr && f->SameModel(lead) && SameBits(f->covariance(), before)) {
+            f->PredictState(u, dt_s);
+            f->set_covariance(lead.covariance());
+          } else {
+            filters[i].Predict(u, dt_s);
+          }
+        }
+      },
+      filters[0].filter_);
+}
+
+void BiasFilter::FuseAll(std::vector<BiasFilter>& filters, const TeamMatrix& measured_positions_ne_m,
+                         std::vector<double>& nis_out) {
+  if (filters.empty()) return;
+  std::visit(
+      [&](auto& lead) {
+        using Filter = std::decay_t<decltype(lead)>;
+        const typename Filter::Covariance before = lead.covariance();
+        const typename Filter::Gain gain = lead.ComputeGain();
+        for (size_t i = 0; i < filters.size(); ++i) {
+          const Vector2d y = measured_positions_ne_m.row(static_cast<Eigen::Index>(i)).transpose();
+          Filter* f = std::get_if<Filter>(&filters[i].filter_);
+          if (f != nullptr && (i == 0 || (f->SameModel(lead) && SameBits(f->covariance(), before)))) {
+            nis_out[i] = f->FuseWith(gain, y).nis;
+          } else {
+            nis_out[i] = filters[i].Fuse(y).nis;
+          }
+        }
+      },
+      filters[0].filter_);
+}
+
 int BiasFilter::state_dim() const {
   return std::visit([](const auto& f) { return std::decay_t<decltype(f)>::kStateDim; }, filter_);
 }

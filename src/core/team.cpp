@@ -30,11 +30,12 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
                                          const TeamMatrix& measured_positions_ne_m) {
   const int n = vehicle_count();
   fused_this_step_ = step_index > 0 && step_index % params_.estimator.fuse_every == 0;
+  // The gain once for the filters that share P (BiasFilter::FuseAll).
+  if (fused_this_step_) BiasFilter::FuseAll(filters_, measured_positions_ne_m, last_nis_);
   for (int i = 0; i < n; ++i) {
     auto& filter = filters_[static_cast<size_t>(i)];
     auto& supervisor = supervisors_[static_cast<size_t>(i)];
     if (fused_this_step_) {
-      last_nis_[static_cast<size_t>(i)] = filter.Fuse(measured_positions_ne_m.row(i).transpose()).nis;
       bias_estimates_.row(i) = filter.bias_ne_mps().transpose();
       supervisor.OnFusion(t_s, filter.bias_ne_mps());
     }
@@ -51,9 +52,7 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
 }
 
 void FormationTeam::Predict(double dt_s) {
-  for (int i = 0; i < vehicle_count(); ++i) {
-    filters_[static_cast<size_t>(i)].Predict(u_sent_.row(i).transpose(), dt_s);
-  }
+  BiasFilter::PredictAll(filters_, u_sent_, dt_s);  // P once for the filters that share it
 }
 
 }  // namespace formsim

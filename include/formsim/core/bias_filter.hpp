@@ -3,6 +3,7 @@
 /// The report's Kalman filter for a vehicle's velocity-command bias (section II.A, eqs. 2-13).
 
 #include <variant>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -65,9 +66,25 @@ class BiasKalmanFilter {
 
   /// Prediction with the command u actually sent to the vehicle (before its bias acts).
   void Predict(const Vector2d& u_ne_mps, double dt_s);
+  /// Predict()'s two halves: eq. 2 (the state, which depends on u) and eq. 5 (P, which does not).
+  void PredictState(const Vector2d& u_ne_mps, double dt_s);
+  void PredictCovariance(double dt_s);
 
   /// Fusion with a measured absolute position.
   FusionResult Fuse(const Vector2d& measured_position_ne_m);
+
+  /// What a fusion computes from P and R alone (eqs. 10, 11, 13 and the positive-definiteness
+  /// test of P_f): the same for every filter whose P and parameters are the same.
+  struct Gain {
+    Eigen::LDLT<Eigen::Matrix2d> S_ldlt;
+    Eigen::Matrix<double, kStateDim, 2> K;
+    Covariance P_f;
+    bool positive_definite = false;
+  };
+  Gain ComputeGain() const;
+  /// Fuse() with a gain from ComputeGain() of this filter's P (or of a filter with the same P
+  /// and parameters): the same result, to the bit.
+  FusionResult FuseWith(const Gain& gain, const Vector2d& measured_position_ne_m);
 
   /// Bias estimate as a North/East vector (both components equal for the shared model).
   Vector2d bias_ne_mps() const;
@@ -77,6 +94,9 @@ class BiasKalmanFilter {
   /// Replaces P (to restore a saved filter, or to probe the positive-definiteness check).
   void set_covariance(const Covariance& P) { P_ = P; }
   int fusions_rejected() const { return fusions_rejected_; }
+  /// Whether @p other has the same Q, R and bias noise, bit for bit (then the same P evolves the
+  /// same way in both).
+  bool SameModel(const BiasKalmanFilter& other) const;
 
   /// Normalised estimation error squared against the true state (NEES); for the shared model the
   /// true bias is the mean of its two components.
@@ -110,6 +130,18 @@ class BiasFilter {
   double Nees(const Vector2d& true_position_ne_m, const Vector2d& true_bias_ne_mps) const;
   /// Dimension of the state (3 or 4): the expected value of the NEES.
   int state_dim() const;
+
+  /// Predict() of every filter, filter i with row i of @p u_ne_mps. P evolves without the data,
+  /// so a filter whose model (SameModel) and P are bitwise the first filter's (in a team built
+  /// from one BiasFilterParams, all) takes the first filter's predicted P instead of computing it:
+  /// the same bits, once per step instead of once per vehicle.
+  static void PredictAll(std::vector<BiasFilter>& filters, const TeamMatrix& u_ne_mps,
+                         double dt_s);
+  /// Fuse() of every filter with row i of @p measured_positions_ne_m; the NIS goes to
+  /// @p nis_out[i]. The gain is computed once for the filters whose P is bitwise the first's
+  /// (whether each fusion is accepted still depends on its own state).
+  static void FuseAll(std::vector<BiasFilter>& filters, const TeamMatrix& measured_positions_ne_m,
+                      std::vector<double>& nis_out);
 
  private:
   std::variant<BiasKalmanFilter<1>, BiasKalmanFilter<2>> filter_;
