@@ -1,6 +1,7 @@
 #include "formsim/core/bias_filter.hpp"
 
 #include <random>
+#include <vector>
 
 #include "test_util.hpp"
 
@@ -143,6 +144,58 @@ TEST(BiasFilterTest, VariantDispatchesToTheChosenModel) {
   EXPECT_EQ(BiasFilter(params).state_dim(), 3);
   params.axes = BiasAxes::kPerAxis;
   EXPECT_EQ(BiasFilter(params).state_dim(), 4);
+}
+
+// Property: PredictAll / FuseAll, which compute P and the gain once for the filters that share
+// them, leave every filter exactly (to the bit: tolerance 0) as its own Predict / Fuse would, in
+// both models, with a filter of another model in the team (whose P must not be taken from the
+// first) and with different data per vehicle.
+TEST(BiasFilterTest, TeamPredictionAndFusionEqualEachFiltersOwn) {
+  for (const BiasAxes axes : {BiasAxes::kShared, BiasAxes::kPerAxis}) {
+    BiasFilterParams params;
+    params.axes = axes;
+    BiasFilterParams other = params;
+    other.input_covariance_diag = Vector2d(4e-4, 1e-4);
+    other.bias_process_noise_psd = 1e-6;
+    std::vector<BiasFilter> team = {BiasFilter(params), BiasFilter(params), BiasFilter(other),
+                                    BiasFilter(params)};
+    std::vector<BiasFilter> alone = team;
+    const int n = static_cast<int>(team.size());
+    TeamMatrix p(n, 2), u(n, 2);
+    for (int i = 0; i < n; ++i) p.row(i) = Eigen::RowVector2d(0.3 * i, -0.2 * i);
+    for (int i = 0; i < n; ++i) {
+      team[static_cast<size_t>(i)].Reset(p.row(i).transpose());
+      alone[static_cast<size_t>(i)].Reset(p.row(i).transpose());
+    }
+    std::vector<double> nis(static_cast<size_t>(n), -1.0);
+    const Eigen::RowVector2d bias(0.1, -0.05);
+    for (long k = 0; k <= 2000; ++k) {
+      if (k > 0 && k % 10 == 0) {
+        BiasFilter::FuseAll(team, p, nis);
+        for (int i = 0; i < n; ++i) {
+          const double own = alone[static_cast<size_t>(i)].Fuse(p.row(i).transpose()).nis;
+          ASSERT_EQ(nis[static_cast<size_t>(i)], own) << "step " << k << ", vehicle " << i;
+        }
+      }
+      for (int i = 0; i < n; ++i) {
+        u.row(i) = -alone[static_cast<size_t>(i)].bias_ne_mps().transpose() +
+                   Eigen::RowVector2d(0.01 * i, 0.0);
+      }
+      BiasFilter::PredictAll(team, u, 0.01);
+      for (int i = 0; i < n; ++i) alone[static_cast<size_t>(i)].Predict(u.row(i).transpose(), 0.01);
+      p += 0.01 * (u.rowwise() + bias);
+      for (int i = 0; i < n; ++i) {
+        const BiasFilter& a = team[static_cast<size_t>(i)];
+        const BiasFilter& b = alone[static_cast<size_t>(i)];
+        ASSERT_TRUE(MatricesNear(a.bias_ne_mps(), b.bias_ne_mps(), 0.0)) << "vehicle " << i;
+        ASSERT_TRUE(MatricesNear(a.position_ne_m(), b.position_ne_m(), 0.0)) << "vehicle " << i;
+        // The NEES reads P: equal NEES against an arbitrary truth means equal P (as far as it shows).
+        ASSERT_EQ(a.Nees(Vector2d(1.0, 2.0), Vector2d(0.3, 0.1)),
+                  b.Nees(Vector2d(1.0, 2.0), Vector2d(0.3, 0.1)))
+            << "step " << k << ", vehicle " << i;
+      }
+    }
+  }
 }
 
 }  // namespace

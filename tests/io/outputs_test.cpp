@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -91,6 +92,41 @@ TEST(TimeseriesRecorderTest, HeaderFollowsTheContractAndRowsAreComplete) {
   EXPECT_EQ(rows, 12);  // t = 0, 0.1, ..., 1.0 and the last instant 1.01
   EXPECT_EQ(SplitCsv(last)[0], "1.01");
   EXPECT_EQ(rec.rows_written(), 12);
+}
+
+// Property: the writer thread's file equals the one made on the calling thread, byte for byte, and
+// it is only "<path>.partial" until Commit(). 400 s of the report scenario hand over more blocks
+// (about 200,000 doubles, 16,384 a block) than the ring holds (4), so the ring wraps.
+TEST(TimeseriesRecorderTest, WriterThreadWritesTheSameBytes) {
+  const fs::path d = TempDir("threaded");
+  Scenario s = ReportScenario();
+  s.duration_s = 400.0;
+  std::string text[2];
+  for (const bool threaded : {false, true}) {
+    Simulation sim(s, std::make_unique<KinematicPlant>(s.initial_positions_ne_m()));
+    const fs::path path = d / (threaded ? "threaded.csv" : "plain.csv");
+    TimeseriesRecorder rec(path.string(), s, sim.plant(), threaded);
+    EXPECT_EQ(rec.threaded(), threaded);
+    sim.AddObserver(&rec);
+    sim.Run();
+    EXPECT_FALSE(fs::exists(path));
+    EXPECT_TRUE(fs::exists(path.string() + ".partial"));
+    rec.Commit();
+    EXPECT_EQ(rec.rows_written(), 4001);
+    text[threaded ? 1 : 0] = Slurp(path);
+  }
+  EXPECT_EQ(std::count(text[0].begin(), text[0].end(), '\n'), 4002);  // header + rows
+  EXPECT_TRUE(text[0] == text[1]);  // (not EXPECT_EQ: 3 MB of text on failure)
+  {  // Destroyed without Commit() (a run that threw): the writer stops, no file is left.
+    Scenario short_run = ReportScenario();
+    short_run.duration_s = 50.0;
+    Simulation sim(short_run, std::make_unique<KinematicPlant>(short_run.initial_positions_ne_m()));
+    TimeseriesRecorder rec((d / "abandoned.csv").string(), short_run, sim.plant(), true);
+    sim.AddObserver(&rec);
+    sim.Run();
+  }
+  EXPECT_FALSE(fs::exists(d / "abandoned.csv"));
+  EXPECT_FALSE(fs::exists(d / "abandoned.csv.partial"));
 }
 
 TEST(SummaryTest, CarriesTheContractKeys) {
