@@ -70,9 +70,14 @@ if baseline:
 EOF
 
 if [[ "$callgrind" == 1 ]]; then
+  # Per thread (--separate-threads): the main thread (start-up and the loop) is the critical path
+  # when timeseries.csv is formatted on its writer thread, which overlaps the loop on a second CPU.
   for b in "$binary" ${baseline:+"$baseline"}; do
-    refs="$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$b" run --no-plots \
-      --out "$tmp/callgrind" --force "${extra[@]+"${extra[@]}"}" 2>&1 | sed -n 's/.*refs: *//p')"
-    echo "  instructions (callgrind, whole process): $refs  $b"
+    refs="$(valgrind --tool=callgrind --separate-threads=yes --callgrind-out-file="$tmp/cg.out" "$b" \
+      run --no-plots --out "$tmp/callgrind" --force "${extra[@]+"${extra[@]}"}" 2>&1 |
+      sed -n 's/.*refs: *//p')"
+    threads="$(for f in "$tmp"/cg.out-*; do sed -n 's/^summary: *//p' "$f"; done | paste -sd' ')"
+    echo "  instructions (callgrind, whole process): $refs; per thread, main first: $threads  $b"
+    rm -f "$tmp"/cg.out*
   done
 fi
