@@ -125,7 +125,7 @@ TEST(SafetyFilterTest, ApplyEqualsThePerVehicleQpOnAllSensedRows) {
       // (~1e-9 x scale); observed differences ~1e-15 when feasible.
       EXPECT_LE((v.row(i).transpose() - expected.v).norm(), expected.feasible ? 1e-9 : 1e-6)
           << "team " << team << " vehicle " << i;
-      EXPECT_EQ(filter.active()[static_cast<size_t>(i)], expected.active > 0 ? 1 : 0)
+      EXPECT_EQ(filter.active()[static_cast<size_t>(i)], expected.active > 0 || !expected.feasible ? 1 : 0)
           << "team " << team << " vehicle " << i;
       expected_infeasible += expected.feasible ? 0 : 1;
       active += expected.active > 0;
