@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine:
-#   bash scripts/setup.sh run    install what is missing, build formsim only, fly the report's
+#   bash scripts/setup.sh run    install what is missing, build formsim and its Python module
+#                                only (no tests, no benchmarks), fly the report's
 #                                scenario on the kinematic, lagged and MuJoCo plants into
 #                                runs/compare-report-triangle-<time>/ (comparison.md, the video
 #                                of the MuJoCo run with kinematic ghosts, the figures), print
@@ -23,7 +24,11 @@ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release >/dev/null
 
 case "$mode" in
   run)
-    cmake --build "$build_dir" -j "$jobs" --target formsim
+    # formsim, and the Python module when CMake configured it (pybind11 found): after this,
+    # PYTHONPATH=build/python /usr/bin/python3 -c "import formsim" works.
+    targets=(formsim)
+    if cmake --build "$build_dir" --target help | grep -q '_formsim'; then targets+=(_formsim); fi
+    cmake --build "$build_dir" -j "$jobs" --target "${targets[@]}"
     if [ "$#" -gt 0 ]; then
       exec "$formsim" run "$@"
     fi
