@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates renders/studies/: the figures of the two shipped studies (studies/*.yaml), flown by
+# Regenerates renders/studies/: the figures of the three shipped studies (studies/*.yaml), flown by
 # the built formsim with `formsim sweep` (issue 15), and their tables.
 #
 #   scripts/make-study-figures.sh [path/to/formsim]      (default: build/src/cli/formsim)
@@ -9,6 +9,7 @@
 #   renders/studies/gain-vs-lag-vs-lag.png          the same against the lag, one line per gain
 #   renders/studies/false-trigger-mc-vs-noise.png   the Monte-Carlo against the position noise
 #   renders/studies/gain-vs-lag-runs.csv            the first study's runs.csv
+#   renders/studies/delay-vs-gain.png               delay x gain over the closed-form delay margin
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -26,4 +27,6 @@ cp "$tmp/gain-vs-lag/runs.csv" "$out/gain-vs-lag-runs.csv"
 
 "$formsim" sweep "$here/studies/false-trigger-mc.yaml" --out "$tmp/false-trigger-mc" >/dev/null
 cp "$tmp/false-trigger-mc/study_vs_measurement_noise_std_m.png" "$out/false-trigger-mc-vs-noise.png"
+"$formsim" sweep "$here/studies/delay-vs-gain.yaml" --out "$tmp/delay-vs-gain" --no-plots >/dev/null
+/usr/bin/python3 "$here/scripts/plot_delay_margin.py" "$tmp/delay-vs-gain/runs.csv" "$out/delay-vs-gain.png"
 ls -l "$out"
