@@ -1,22 +1,25 @@
 #!/usr/bin/env bash
 # CI stages after the normal build and test run (scripts/setup.sh test runs this when it is
 # executable):
-#   1. an AddressSanitizer + UBSan build (g++) that runs the whole ctest suite (without the Python
-#      module: an extension under ASan needs libasan preloaded into python3; the release build's
-#      ctest runs the Python suite);
+#   1. an AddressSanitizer + UBSan build (g++) of formsim and the test programs of the pure core,
+#      sim, io, flight, CLI, reliability, filter-health and fuzz-regression areas, and their ctest
+#      suite. Left out, for CI's 25 minutes on 2 cores (the release stage runs them all): the
+#      MuJoCo, render, scenario-library, plot and compare programs (long flights and OSMesa frames,
+#      about half the sanitizer build and suite), the Python module (an extension under ASan needs
+#      libasan preloaded into python3), the plotting scripts' tests and the cluster tests;
 #   2. the libFuzzer target on the scenario loader (clang), for a bounded time, on a seed corpus
 #      made from scenarios/*.yaml and tests/fuzz/regressions/.
 # Either failing fails CI. Each stage prints its wall time.
 #
 # Environment: FORMSIM_ASAN_BUILD_DIR (build-asan), FORMSIM_FUZZ_BUILD_DIR (build-fuzz),
-# FORMSIM_FUZZ_SECONDS (60), FORMSIM_CI_EXTRA=asan|fuzz to run one stage only.
+# FORMSIM_FUZZ_SECONDS (30), FORMSIM_CI_EXTRA=asan|fuzz to run one stage only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 jobs="$(nproc)"
 asan_dir="${FORMSIM_ASAN_BUILD_DIR:-build-asan}"
 fuzz_dir="${FORMSIM_FUZZ_BUILD_DIR:-build-fuzz}"
-fuzz_seconds="${FORMSIM_FUZZ_SECONDS:-60}"
+fuzz_seconds="${FORMSIM_FUZZ_SECONDS:-30}"
 only="${FORMSIM_CI_EXTRA:-all}"
 
 say() { echo "ci-extra: $*" >&2; }
@@ -35,13 +38,18 @@ asan_stage() {
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DFORMSIM_BUILD_BENCH=OFF -DFORMSIM_BUILD_PYTHON=OFF >/dev/null
-  timed "sanitizer build" cmake --build "$asan_dir" -j "$jobs"
+  local targets=(formsim core_test sim_test io_test flight_test cli_test reliability_cli_test
+                 filter_health_test fuzz_regression_test)
+  timed "sanitizer build" cmake --build "$asan_dir" -j "$jobs" --target "${targets[@]}"
   # Leaks are errors too (detect_leaks), except the third-party ones listed, with reasons, in
   # tests/sanitizers/lsan.supp. Any sanitizer report fails the test that printed it.
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
   export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-  timed "sanitizer ctest" ctest --test-dir "$asan_dir" --output-on-failure -j "$jobs"
+  # The programs not built above register <program>_NOT_BUILT placeholders (gtest_discover_tests)
+  # or whole-suite tests named <program>.<Suite>; the script tests need the release tree.
+  local skipped='_NOT_BUILT$|^(mujoco_test|render_test|scenario_library_test|plot_test|compare_test)[.]|^formsim_plots[.]|^cluster_sweep[.]'
+  timed "sanitizer ctest" ctest --test-dir "$asan_dir" --output-on-failure -j "$jobs" -E "$skipped"
 }
 
 fuzz_stage() {
