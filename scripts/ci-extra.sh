@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # CI stages after the normal build and test run (scripts/setup.sh test runs this when it is
 # executable):
-#   1. an AddressSanitizer + UBSan build (g++) of formsim and the test programs of the pure core,
-#      sim, io, flight, CLI, reliability, filter-health and fuzz-regression areas, and their ctest
-#      suite. Left out, for CI's 25 minutes on 2 cores (the release stage runs them all): the
-#      MuJoCo, render, scenario-library, plot and compare programs (long flights and OSMesa frames,
-#      about half the sanitizer build and suite), the Python module (an extension under ASan needs
-#      libasan preloaded into python3), the plotting scripts' tests and the cluster tests;
+#   1. an AddressSanitizer + UBSan build (g++) of the test programs of the pure core, sim, io,
+#      flight, filter-health and fuzz-regression areas, and their ctest suite. Left out, for CI's
+#      25 minutes on 2 cores (the release stage runs them all): the formsim program and what only
+#      it needs (app, MuJoCo, render, CLI), so the CLI, reliability, MuJoCo, render, library, plot
+#      and compare programs, the Python module (an extension under ASan needs libasan preloaded
+#      into python3), the plotting scripts' tests and the cluster tests;
 #   2. the libFuzzer target on the scenario loader (clang), for a bounded time, on a seed corpus
 #      made from scenarios/*.yaml and tests/fuzz/regressions/.
 # Either failing fails CI. Each stage prints its wall time.
@@ -38,8 +38,7 @@ asan_stage() {
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DFORMSIM_BUILD_BENCH=OFF -DFORMSIM_BUILD_PYTHON=OFF >/dev/null
-  local targets=(formsim core_test sim_test io_test flight_test cli_test reliability_cli_test
-                 filter_health_test fuzz_regression_test)
+  local targets=(core_test sim_test io_test flight_test filter_health_test fuzz_regression_test)
   timed "sanitizer build" cmake --build "$asan_dir" -j "$jobs" --target "${targets[@]}"
   # Leaks are errors too (detect_leaks), except the third-party ones listed, with reasons, in
   # tests/sanitizers/lsan.supp. Any sanitizer report fails the test that printed it.

@@ -20,14 +20,17 @@ jobs="$(nproc)"
 formsim="$build_dir/src/cli/formsim"
 
 bash scripts/install-deps.sh
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release >/dev/null
+# FORMSIM_BUILD_BENCH=OFF leaves out the Google Benchmark programs (.ci/run does, for time).
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release \
+  -DFORMSIM_BUILD_BENCH="${FORMSIM_BUILD_BENCH:-ON}" >/dev/null
 
 case "$mode" in
   run)
     # formsim, and the Python module when CMake configured it (pybind11 found): after this,
     # PYTHONPATH=build/python /usr/bin/python3 -c "import formsim" works.
     targets=(formsim)
-    if cmake --build "$build_dir" --target help | grep -q '_formsim'; then targets+=(_formsim); fi
+    # (grep -c reads to the end: -q would close the pipe on make, a failure under pipefail)
+    if cmake --build "$build_dir" --target help | grep -c '_formsim' >/dev/null; then targets+=(_formsim); fi
     cmake --build "$build_dir" -j "$jobs" --target "${targets[@]}"
     if [ "$#" -gt 0 ]; then
       exec "$formsim" run "$@"
