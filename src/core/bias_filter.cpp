@@ -83,7 +83,7 @@ void BiasKalmanFilter<NB>::Predict(const Vector2d& u_ne_mps, double dt_s) {
 }
 
 template <int NB>
-void BiasKalmanFilter<NB>::PredictState(const Vector2d& u_ne_mps, double dt_s) {
+typename BiasKalmanFilter<NB>::Covariance BiasKalmanFilter<NB>::Transition(double dt_s) {
   Covariance F = Covariance::Identity();
   if constexpr (NB == 1) {
     F(0, 2) = dt_s;  // eq. 3: the one bias drives both axes
@@ -92,25 +92,28 @@ void BiasKalmanFilter<NB>::PredictState(const Vector2d& u_ne_mps, double dt_s) {
     F(0, 2) = dt_s;
     F(1, 3) = dt_s;
   }
-  Eigen::Matrix<double, kStateDim, 2> G = Eigen::Matrix<double, kStateDim, 2>::Zero();
+  return F;
+}
+
+template <int NB>
+typename BiasKalmanFilter<NB>::InputMatrix BiasKalmanFilter<NB>::Input(double dt_s) {
+  InputMatrix G = InputMatrix::Zero();
   G(0, 0) = dt_s;
   G(1, 1) = dt_s;
+  return G;
+}
+
+template <int NB>
+void BiasKalmanFilter<NB>::PredictState(const Vector2d& u_ne_mps, double dt_s) {
+  const Covariance F = Transition(dt_s);
+  const InputMatrix G = Input(dt_s);
   q_ = F * q_ + G * u_ne_mps;  // eq. 2
 }
 
 template <int NB>
 void BiasKalmanFilter<NB>::PredictCovariance(double dt_s) {
-  Covariance F = Covariance::Identity();
-  if constexpr (NB == 1) {
-    F(0, 2) = dt_s;  // eq. 3: the one bias drives both axes
-    F(1, 2) = dt_s;
-  } else {
-    F(0, 2) = dt_s;
-    F(1, 3) = dt_s;
-  }
-  Eigen::Matrix<double, kStateDim, 2> G = Eigen::Matrix<double, kStateDim, 2>::Zero();
-  G(0, 0) = dt_s;
-  G(1, 1) = dt_s;
+  const Covariance F = Transition(dt_s);
+  const InputMatrix G = Input(dt_s);
   if (!PredictSharedCovariance(dt_s)) {
     P_ = F * P_ * F.transpose() + G * Q_ * G.transpose();     // eq. 5
   }

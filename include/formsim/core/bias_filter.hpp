@@ -107,6 +107,9 @@ class BiasKalmanFilter {
   double Nees(const Vector2d& true_position_ne_m, const Vector2d& true_bias_ne_mps) const;
 
  private:
+  using InputMatrix = Eigen::Matrix<double, kStateDim, 2>;
+  static Covariance Transition(double dt_s);  ///< F of eq. 3
+  static InputMatrix Input(double dt_s);      ///< G of eq. 2: the command's effect over dt
   /// Eq. 5 for NB = 1 with scalar operations; false (P untouched) where it would not be
   /// bit-identical to the general products.
   bool PredictSharedCovariance(double dt_s);
