@@ -3,10 +3,17 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
+#include <variant>
 
 #include <Eigen/Dense>
+
+#include "formsim/core/format.hpp"
 
 namespace formsim::testing {
 
@@ -31,6 +38,56 @@ template <typename A, typename B>
       << actual << "\ndifference:\n"
       << (actual - expected);
   return ::testing::AssertionFailure() << msg.str();
+}
+
+/// The value of a parameter-table row's member in @p owner as text: numbers as FormatNumber
+/// writes them, bools as true/false, "(empty)" for an empty optional.
+template <class Row, class Owner>
+std::string ParamMemberText(const Row& row, const Owner& owner) {
+  return std::visit(
+      [&](auto m) -> std::string {
+        const auto& v = owner.*m;
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, double>) {
+          return FormatNumber(v);
+        } else if constexpr (std::is_same_v<T, std::optional<double>>) {
+          return v ? FormatNumber(*v) : "(empty)";
+        } else if constexpr (std::is_same_v<T, bool>) {
+          return v ? "true" : "false";
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          return v;
+        } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+          return std::to_string(v);
+        } else {
+          static_assert(std::is_same_v<T, std::optional<std::uint64_t>>, "a new row type");
+          return v ? std::to_string(*v) : "(empty)";
+        }
+      },
+      row.member);
+}
+
+/// Passes when README.md has a line starting with @p row_prefix (the last one counts) that names
+/// every key of @p table in backquotes; @p block names the block in the messages.
+template <class Table>
+::testing::AssertionResult ReadmeRowNamesEveryKey(const std::string& row_prefix,
+                                                  const Table& table, const std::string& block) {
+  std::ifstream in(std::string(FORMSIM_SOURCE_DIR) + "/README.md");
+  if (!in) return ::testing::AssertionFailure() << "cannot read README.md";
+  std::string row;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(row_prefix, 0) == 0) row = line;
+  }
+  if (row.empty()) {
+    return ::testing::AssertionFailure()
+           << "the scenario-key table of README.md has no `" << block << "` row";
+  }
+  for (const auto& p : table) {
+    if (row.find(std::string("`") + p.key + "`") == std::string::npos) {
+      return ::testing::AssertionFailure()
+             << "README.md's `" << block << "` row does not name `" << p.key << "`";
+    }
+  }
+  return ::testing::AssertionSuccess();
 }
 
 }  // namespace formsim::testing

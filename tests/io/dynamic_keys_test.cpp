@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "formsim/core/format.hpp"
+#include "test_util.hpp"
 #include "formsim/io/scenario_loader.hpp"
 
 namespace formsim {
@@ -48,28 +49,6 @@ template <class T>
 constexpr bool kIsInteger =
     std::is_same_v<T, std::uint64_t> || std::is_same_v<T, std::optional<std::uint64_t>>;
 
-// The row's value in @p d as the text the test wrote ("(empty)" for an empty override).
-std::string MemberText(const Row& row, const DynamicParams& d) {
-  return std::visit(
-      [&](auto m) -> std::string {
-        const auto& v = d.*m;
-        using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, double>) {
-          return FormatNumber(v);
-        } else if constexpr (std::is_same_v<T, std::optional<double>>) {
-          return v ? FormatNumber(*v) : "(empty)";
-        } else if constexpr (std::is_same_v<T, bool>) {
-          return v ? "true" : "false";
-        } else if constexpr (std::is_same_v<T, std::string>) {
-          return v;
-        } else if constexpr (std::is_same_v<T, std::uint64_t>) {
-          return std::to_string(v);
-        } else {
-          return v ? std::to_string(*v) : "(empty)";
-        }
-      },
-      row.member);
-}
 
 bool IsInteger(const Row& row) {
   return std::visit([](auto m) { return kIsInteger<std::decay_t<decltype(DynamicParams{}.*m)>>; },
@@ -85,7 +64,7 @@ std::string ValidValue(const Row& row) {
   const DynamicParams defaults;
   if (IsInteger(row)) return "12345";
   if (std::holds_alternative<bool DynamicParams::*>(row.member)) {
-    return MemberText(row, defaults) == "true" ? "false" : "true";
+    return formsim::testing::ParamMemberText(row, defaults) == "true" ? "false" : "true";
   }
   if (std::holds_alternative<std::string DynamicParams::*>(row.member)) {
     return row.range.choices.empty() ? "some-other-name" : row.range.choices.back();
@@ -127,12 +106,12 @@ TEST(DynamicKeysTest, EveryRowLoadsIntoItsMemberFromTheFileAndFromSet) {
   const DynamicParams defaults;
   for (const Row& row : DynamicParamTable()) {
     const std::string value = ValidValue(row);
-    ASSERT_NE(MemberText(row, defaults), value) << row.key << ": the test value is the default";
+    ASSERT_NE(formsim::testing::ParamMemberText(row, defaults), value) << row.key << ": the test value is the default";
     const Scenario s = LoadScenarioText(WithKey(row.key, value), "s.yaml");
-    EXPECT_EQ(MemberText(row, s.dynamic), value) << "dynamic." << row.key;
+    EXPECT_EQ(formsim::testing::ParamMemberText(row, s.dynamic), value) << "dynamic." << row.key;
     const Scenario set = LoadScenarioText(kScenario, "s.yaml",
                                           {std::string("dynamic.") + row.key + "=" + value});
-    EXPECT_EQ(MemberText(row, set.dynamic), value) << "--set dynamic." << row.key;
+    EXPECT_EQ(formsim::testing::ParamMemberText(row, set.dynamic), value) << "--set dynamic." << row.key;
   }
 }
 
@@ -146,10 +125,10 @@ TEST(DynamicKeysTest, EveryRowRoundTripsThroughTheResolvedScenario) {
     const std::string value = ValidValue(row);
     const std::string resolved = ScenarioToYaml(LoadScenarioText(WithKey(row.key, value), "s.yaml"));
     const Scenario again = LoadScenarioText(resolved, "resolved.yaml");
-    EXPECT_EQ(MemberText(row, again.dynamic), value) << "dynamic." << row.key << " in\n" << resolved;
+    EXPECT_EQ(formsim::testing::ParamMemberText(row, again.dynamic), value) << "dynamic." << row.key << " in\n" << resolved;
     // An override not given is not written, so the resolved scenario keeps following its preset.
     const bool written = plain.find(std::string("  ") + row.key + ":") != std::string::npos;
-    EXPECT_EQ(written, MemberText(row, defaults) != "(empty)") << "dynamic." << row.key;
+    EXPECT_EQ(written, formsim::testing::ParamMemberText(row, defaults) != "(empty)") << "dynamic." << row.key;
   }
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "formsim/core/format.hpp"
+#include "test_util.hpp"
 #include "formsim/io/scenario_loader.hpp"
 #include "formsim/sim/safety_params.hpp"
 
@@ -53,30 +54,12 @@ std::string ValidValue(const Row& row) {
   return std::string(row.key) == "sensing_radius_m" ? "7.5" : "0.25";
 }
 
-// Reads the row's member as text ("(empty)" for an empty optional).
-std::string MemberText(const Row& row, const SafetyKeys& k) {
-  return std::visit(
-      [&](auto m) -> std::string {
-        const auto& v = k.*m;
-        using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, double>) {
-          return FormatNumber(v);
-        } else if constexpr (std::is_same_v<T, std::optional<double>>) {
-          return v ? FormatNumber(*v) : "(empty)";
-        } else if constexpr (std::is_same_v<T, bool>) {
-          return v ? "true" : "false";
-        } else {
-          return "(other)";
-        }
-      },
-      row.member);
-}
 
 TEST(SafetyKeysTest, EveryRowLoadsFromTheFileAndFromSetAndRoundTrips) {
   const SafetyKeys defaults;
   for (const Row& row : SafetyParamTable()) {
     const std::string value = ValidValue(row);
-    ASSERT_NE(MemberText(row, defaults), value) << row.key;
+    ASSERT_NE(formsim::testing::ParamMemberText(row, defaults), value) << row.key;
     // Enabled, so that the resolved scenario writes the block.
     const bool is_enabled = std::string(row.key) == "enabled";
     std::vector<std::pair<std::string, std::string>> keys = {{row.key, value}};
@@ -86,11 +69,11 @@ TEST(SafetyKeysTest, EveryRowLoadsFromTheFileAndFromSetAndRoundTrips) {
       sets.insert(sets.begin(), "safety.enabled=true");
     }
     const Scenario s = LoadScenarioText(WithKeys(keys), "s.yaml");
-    EXPECT_EQ(MemberText(row, s.safety), value) << "safety." << row.key;
+    EXPECT_EQ(formsim::testing::ParamMemberText(row, s.safety), value) << "safety." << row.key;
     const Scenario set = LoadScenarioText(kScenario, "s.yaml", sets);
-    EXPECT_EQ(MemberText(row, set.safety), value) << "--set safety." << row.key;
+    EXPECT_EQ(formsim::testing::ParamMemberText(row, set.safety), value) << "--set safety." << row.key;
     const std::string resolved = ScenarioToYaml(s);
-    EXPECT_EQ(MemberText(row, LoadScenarioText(resolved, "r.yaml").safety), value) << resolved;
+    EXPECT_EQ(formsim::testing::ParamMemberText(row, LoadScenarioText(resolved, "r.yaml").safety), value) << resolved;
   }
 }
 
@@ -180,17 +163,7 @@ TEST(SafetyKeysTest, ResolveSafetyDerivesTheRadiusAndTheLagMargin) {
 
 // README.md's scenario-key table has a `safety` row naming every key of the table.
 TEST(SafetyKeysTest, TheReadmesSafetyRowNamesEveryKey) {
-  std::ifstream in(std::string(FORMSIM_SOURCE_DIR) + "/README.md");
-  ASSERT_TRUE(in);
-  std::string row;
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("| `safety` |", 0) == 0) row = line;
-  }
-  ASSERT_NE(row, "") << "the scenario-key table of README.md has no `safety` row";
-  for (const Row& p : SafetyParamTable()) {
-    EXPECT_NE(row.find(std::string("`") + p.key + "`"), std::string::npos)
-        << "README.md's `safety` row does not name `" << p.key << "`";
-  }
+  EXPECT_TRUE(formsim::testing::ReadmeRowNamesEveryKey("| `safety` |", SafetyParamTable(), "safety"));
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "formsim/sim/dynamic_params.hpp"
+#include "test_util.hpp"
 
 namespace formsim {
 namespace {
@@ -132,17 +133,7 @@ TEST(DynamicParamTableTest, KeysAreUniqueDefaultsInRangeAndOverridesNameAPresetF
 }
 
 TEST(DynamicParamTableTest, TheReadmesDynamicRowNamesEveryKey) {
-  std::ifstream in(std::string(FORMSIM_SOURCE_DIR) + "/README.md");
-  ASSERT_TRUE(in);
-  std::string row;
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("| `dynamic` | `airframe`", 0) == 0) row = line;
-  }
-  ASSERT_NE(row, "") << "the scenario-key table of README.md has no `dynamic` row";
-  for (const auto& p : DynamicParamTable()) {
-    EXPECT_NE(row.find(std::string("`") + p.key + "`"), std::string::npos)
-        << "README.md's `dynamic` row does not name `" << p.key << "`";
-  }
+  EXPECT_TRUE(formsim::testing::ReadmeRowNamesEveryKey("| `dynamic` | `airframe`", DynamicParamTable(), "dynamic"));
 }
 
 }  // namespace
