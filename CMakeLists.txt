@@ -23,10 +23,14 @@ if(FORMSIM_BUILD_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "FORMSIM_BUILD_FUZZ needs clang (CC=clang CXX=clang++)")
   endif()
-  # Coverage instrumentation for libFuzzer in every library; the fuzz targets link the fuzzer.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+  # ASan and UBSan everywhere; libFuzzer's coverage instrumentation only where the scenario
+  # loader's inputs go (FORMSIM_FUZZ_COVERAGE, on formsim_io and formsim_sim), so that the same
+  # tree also runs the sanitizer tests of the core at ASan's speed (scripts/ci-extra.sh). The
+  # fuzz targets link the fuzzer itself.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  set(FORMSIM_FUZZ_COVERAGE -fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

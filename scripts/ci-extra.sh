@@ -1,24 +1,24 @@
 #!/usr/bin/env bash
 # CI stages after the normal build and test run (scripts/setup.sh test runs this when it is
 # executable):
-#   1. an AddressSanitizer + UBSan build (g++) of the test programs of the pure core, sim, io,
-#      flight, filter-health and fuzz-regression areas, and their ctest suite. Left out, for CI's
-#      25 minutes on 2 cores (the release stage runs them all): the formsim program and what only
-#      it needs (app, MuJoCo, render, CLI), so the CLI, reliability, MuJoCo, render, library, plot
-#      and compare programs, the Python module (an extension under ASan needs libasan preloaded
-#      into python3), the plotting scripts' tests and the cluster tests;
-#   2. the libFuzzer target on the scenario loader (clang), for a bounded time, on a seed corpus
-#      made from scenarios/*.yaml and tests/fuzz/regressions/.
+#   1. one clang build with AddressSanitizer, UBSan and libFuzzer's coverage instrumentation of
+#      the test programs of the pure core, sim, io, flight, filter-health and fuzz-regression
+#      areas, and their ctest suite. Left out, for CI's 25 minutes on 2 cores (the release stage
+#      runs them all): the formsim program and what only it needs (app, MuJoCo, render, CLI), so
+#      the CLI, reliability, MuJoCo, render, library, plot and compare programs, the Python
+#      module (an extension under ASan needs libasan preloaded into python3), the plotting
+#      scripts' tests and the cluster tests;
+#   2. the libFuzzer target on the scenario loader, from the same build, for a bounded time, on
+#      a seed corpus made from scenarios/*.yaml and tests/fuzz/regressions/.
 # Either failing fails CI. Each stage prints its wall time.
 #
-# Environment: FORMSIM_ASAN_BUILD_DIR (build-asan), FORMSIM_FUZZ_BUILD_DIR (build-fuzz),
-# FORMSIM_FUZZ_SECONDS (30), FORMSIM_CI_EXTRA=asan|fuzz to run one stage only.
+# Environment: FORMSIM_ASAN_BUILD_DIR (build-asan), FORMSIM_FUZZ_SECONDS (30),
+# FORMSIM_CI_EXTRA=asan|fuzz to run one stage only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 jobs="$(nproc)"
 asan_dir="${FORMSIM_ASAN_BUILD_DIR:-build-asan}"
-fuzz_dir="${FORMSIM_FUZZ_BUILD_DIR:-build-fuzz}"
 fuzz_seconds="${FORMSIM_FUZZ_SECONDS:-30}"
 only="${FORMSIM_CI_EXTRA:-all}"
 
@@ -30,15 +30,24 @@ timed() {  # timed LABEL COMMAND...: runs COMMAND, then reports how long LABEL t
   say "$label took $((SECONDS - start)) s"
 }
 
-asan_stage() {
-  say "AddressSanitizer + UBSan build in $asan_dir"
+# One clang build serves both stages: every library and test program is compiled with ASan,
+# UBSan and libFuzzer's coverage instrumentation (FORMSIM_BUILD_FUZZ), so that the fuzz target
+# links the same objects the sanitizer tests ran (a second build cost CI about 3 minutes).
+configure_sanitizer_build() {
   # -O1 -g1: ASan's recommended optimisation, with line tables for the reports; it compiles
   # about a third faster than -O2 -g, which matters on a 2-core CI machine.
-  cmake -S . -B "$asan_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFORMSIM_SANITIZE=ON \
+  CC=clang CXX=clang++ cmake -S . -B "$asan_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DFORMSIM_BUILD_FUZZ=ON \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DFORMSIM_BUILD_BENCH=OFF -DFORMSIM_BUILD_PYTHON=OFF >/dev/null
-  local targets=(core_test sim_test io_test flight_test filter_health_test fuzz_regression_test)
+}
+
+asan_stage() {
+  say "AddressSanitizer + UBSan build (clang) in $asan_dir"
+  configure_sanitizer_build
+  local targets=(core_test sim_test io_test flight_test filter_health_test fuzz_regression_test
+                 scenario_loader_fuzz)
   timed "sanitizer build" cmake --build "$asan_dir" -j "$jobs" --target "${targets[@]}"
   # Leaks are errors too (detect_leaks), except the third-party ones listed, with reasons, in
   # tests/sanitizers/lsan.supp. Any sanitizer report fails the test that printed it.
@@ -52,29 +61,31 @@ asan_stage() {
 }
 
 fuzz_stage() {
-  say "libFuzzer build in $fuzz_dir"
-  CC=clang CXX=clang++ cmake -S . -B "$fuzz_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DFORMSIM_BUILD_FUZZ=ON -DFORMSIM_BUILD_TESTS=OFF -DFORMSIM_BUILD_BENCH=OFF \
-    -DFORMSIM_BUILD_PYTHON=OFF >/dev/null
-  timed "fuzzer build" cmake --build "$fuzz_dir" -j "$jobs" --target scenario_loader_fuzz
+  if [ ! -x "$asan_dir/tests/fuzz/scenario_loader_fuzz" ]; then
+    say "libFuzzer build in $asan_dir"
+    configure_sanitizer_build
+    timed "fuzzer build" cmake --build "$asan_dir" -j "$jobs" --target scenario_loader_fuzz
+  fi
   # The corpus grows across runs in the build folder; the seeds are always read again.
-  local corpus="$fuzz_dir/corpus" seeds="$fuzz_dir/seeds" artifacts="$fuzz_dir/artifacts/"
+  local corpus="$asan_dir/corpus" seeds="$asan_dir/seeds" artifacts="$asan_dir/artifacts/"
   mkdir -p "$corpus" "$seeds" "$artifacts"
   cp scenarios/*.yaml tests/fuzz/regressions/* "$seeds"/ 2>/dev/null || true
-  rm -f "$seeds/README.md"
+  # Not the 3000-vehicle rings: their generators expand to 3000 vehicles, 6 s an input under
+  # ASan, so that the fuzzer ran 2 inputs a second; the small generator files seed those keys.
+  rm -f "$seeds/README.md" "$seeds"/ring-3000*.yaml
   say "fuzzing the scenario loader for $fuzz_seconds s"
   local start=$SECONDS
-  if ! "$fuzz_dir/tests/fuzz/scenario_loader_fuzz" \
+  if ! "$asan_dir/tests/fuzz/scenario_loader_fuzz" \
       -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
       -dict=tests/fuzz/scenario.dict -artifact_prefix="$artifacts" -print_final_stats=1 \
-      "$corpus" "$seeds" 2> "$fuzz_dir/fuzz.log"; then
-    tail -n 60 "$fuzz_dir/fuzz.log" >&2
+      "$corpus" "$seeds" 2> "$asan_dir/fuzz.log"; then
+    tail -n 60 "$asan_dir/fuzz.log" >&2
     say "the fuzzer found a defect; its input is in $artifacts. Fix it, then copy the input"
     say "into tests/fuzz/regressions/ (see tests/fuzz/README.md)."
     return 1
   fi
   say "fuzzing took $((SECONDS - start)) s"
-  grep -E "^stat::number_of_executed_units|^stat::new_units_added" "$fuzz_dir/fuzz.log" >&2 || true
+  grep -E "^stat::number_of_executed_units|^stat::new_units_added" "$asan_dir/fuzz.log" >&2 || true
 }
 
 case "$only" in

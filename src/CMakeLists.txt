@@ -36,6 +36,8 @@ add_library(formsim_sim
   sim/worker_pool.cpp
 )
 target_link_libraries(formsim_sim PUBLIC formsim_core Threads::Threads)
+# The scenario loader's inputs reach here (FORMSIM_BUILD_FUZZ: libFuzzer's coverage, top level).
+target_compile_options(formsim_sim PRIVATE ${FORMSIM_FUZZ_COVERAGE})
 
 add_subdirectory(flight)
 add_subdirectory(model)

@@ -11,6 +11,18 @@ function(formsim_add_test name)
   target_compile_definitions(${name} PRIVATE
     FORMSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FORMSIM_BINARY="$<TARGET_FILE:formsim>")
+  # Build time (CI has 25 minutes on 2 cores): GoogleTest and Eigen's dense headers take about 4 s
+  # to parse per file; every test program shares one precompiled copy, made for core_test. The
+  # test files themselves are compiled at -O1 (the libraries they test keep the build type's
+  # flags): about a quarter faster to compile, and no test's arithmetic changes with it (no
+  # -ffast-math, no FMA contraction without -march). GCC's -Wmaybe-uninitialized at -O1 flags
+  # Eigen's comma initialiser (a known false positive); the sanitizer stage checks the real thing.
+  if(name STREQUAL "core_test")
+    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Dense> <string> <vector>)
+  else()
+    target_precompile_headers(${name} REUSE_FROM core_test)
+  endif()
+  target_compile_options(${name} PRIVATE -O1 $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   set(whole "")
   foreach(suite IN LISTS ARG_WHOLE_SUITES)
     add_test(NAME ${name}.${suite} COMMAND ${name} --gtest_filter=${suite}.*)

@@ -12,3 +12,5 @@ add_library(formsim_io
   study_loader.cpp
 )
 target_link_libraries(formsim_io PUBLIC formsim_sim formsim_flight formsim_model yaml-cpp nlohmann_json::nlohmann_json)
+# FORMSIM_BUILD_FUZZ: libFuzzer's coverage instrumentation (top-level CMakeLists.txt).
+target_compile_options(formsim_io PRIVATE ${FORMSIM_FUZZ_COVERAGE})

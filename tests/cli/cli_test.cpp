@@ -122,7 +122,9 @@ TEST(CliTest, SafetyOffChangesNoByteAndSafetyOnAddsItsColumns) {
     // Kinematic: h >= 0 throughout (observed 1.4e-3 m^2). The lagged plant (10 s lag, no speed
     // limit, so no margin) is not checked here: its bias estimate errs by more than w while the
     // team moves (the inertia effect), README "Safety filter".
-    if (std::string(plant) == "kinematic") EXPECT_GT(js["min_barrier"].get<double>(), 0.0);
+    if (std::string(plant) == "kinematic") {
+      EXPECT_GT(js["min_barrier"].get<double>(), 0.0);
+    }
 
     ASSERT_EQ(RunProcess({FORMSIM_BINARY, "run", (on / "scenario.resolved.yaml").string(), "--plant",
                           plant, "--no-plots", "--out", again.string()})
