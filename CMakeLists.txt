@@ -59,6 +59,17 @@ if(FORMSIM_BUILD_PYTHON)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 
+# Build time (CI has 25 minutes on 2 cores): Eigen's dense headers take about 2 s to parse, and
+# nlohmann/json and yaml-cpp 2.6 and 1.4 s, in every file that includes them; each library
+# parses them once, into a precompiled header of its own (a shared one would need the same flags
+# in every library, which the fuzz build's coverage options break). FORMSIM_PCH=OFF turns it off.
+option(FORMSIM_PCH "Precompile the heavy third-party headers per target" ON)
+function(formsim_precompile target)
+  if(FORMSIM_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
+
 # Where the binary finds models/ and scripts/ at run time (overridable with FORMSIM_DATA_DIR).
 set(FORMSIM_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 

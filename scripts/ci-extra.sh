@@ -2,12 +2,13 @@
 # CI stages after the normal build and test run (scripts/setup.sh test runs this when it is
 # executable):
 #   1. one clang build with AddressSanitizer, UBSan and libFuzzer's coverage instrumentation of
-#      the test programs of the pure core, sim, io, flight, filter-health and fuzz-regression
-#      areas, and their ctest suite. Left out, for CI's 25 minutes on 2 cores (the release stage
-#      runs them all): the formsim program and what only it needs (app, MuJoCo, render, CLI), so
-#      the CLI, reliability, MuJoCo, render, library, plot and compare programs, the Python
-#      module (an extension under ASan needs libasan preloaded into python3), the plotting
-#      scripts' tests and the cluster tests;
+#      the test programs of the pure core, sim, io and fuzz-regression areas, and their ctest
+#      suite. Left out, for CI's 25 minutes on 2 cores (the release stage runs them all): the
+#      formsim program and what only it needs (app, MuJoCo, render, CLI), so the CLI,
+#      reliability, MuJoCo, render, library, plot and compare programs, the Python module (an
+#      extension under ASan needs libasan preloaded into python3), the plotting scripts' tests,
+#      the cluster tests, and the flight and filter-health programs (the inner loop's
+#      arithmetic, and 10^6 filter steps that took 80 s under ASan);
 #   2. the libFuzzer target on the scenario loader, from the same build, for a bounded time, on
 #      a seed corpus made from scenarios/*.yaml and tests/fuzz/regressions/.
 # Either failing fails CI. Each stage prints its wall time.
@@ -36,7 +37,9 @@ timed() {  # timed LABEL COMMAND...: runs COMMAND, then reports how long LABEL t
 configure_sanitizer_build() {
   # -O1 -g1: ASan's recommended optimisation, with line tables for the reports; it compiles
   # about a third faster than -O2 -g, which matters on a 2-core CI machine.
-  CC=clang CXX=clang++ cmake -S . -B "$asan_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  local generator=()
+  if [ ! -f "$asan_dir/CMakeCache.txt" ] && command -v ninja >/dev/null; then generator=(-G Ninja); fi
+  CC=clang CXX=clang++ cmake -S . -B "$asan_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DFORMSIM_BUILD_FUZZ=ON \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
@@ -46,8 +49,7 @@ configure_sanitizer_build() {
 asan_stage() {
   say "AddressSanitizer + UBSan build (clang) in $asan_dir"
   configure_sanitizer_build
-  local targets=(core_test sim_test io_test flight_test filter_health_test fuzz_regression_test
-                 scenario_loader_fuzz)
+  local targets=(core_test sim_test io_test fuzz_regression_test scenario_loader_fuzz)
   timed "sanitizer build" cmake --build "$asan_dir" -j "$jobs" --target "${targets[@]}"
   # Leaks are errors too (detect_leaks), except the third-party ones listed, with reasons, in
   # tests/sanitizers/lsan.supp. Any sanitizer report fails the test that printed it.

@@ -5,7 +5,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config ninja-build  # ninja: the build tool setup.sh configures
   libmujoco-dev libqhull-dev        # MuJoCo 2.2.2; its CMake config needs qhull
   libmujoco-samples                 # mujoco-testxml (a test checks the exported scene), mujoco-simulate
   libeigen3-dev

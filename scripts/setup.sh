@@ -21,7 +21,11 @@ formsim="$build_dir/src/cli/formsim"
 
 bash scripts/install-deps.sh
 # FORMSIM_BUILD_BENCH=OFF leaves out the Google Benchmark programs (.ci/run does, for time).
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release \
+# A new build folder uses Ninja (it keeps both cores busy across targets, where make waits at
+# each library); one configured before keeps its generator, which CMake cannot change.
+generator=()
+if [ ! -f "$build_dir/CMakeCache.txt" ] && command -v ninja >/dev/null; then generator=(-G Ninja); fi
+cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release \
   -DFORMSIM_BUILD_BENCH="${FORMSIM_BUILD_BENCH:-ON}" >/dev/null
 
 case "$mode" in

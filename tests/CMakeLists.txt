@@ -3,10 +3,15 @@ include(GoogleTest)
 # One test binary per area; every TEST is registered with CTest by gtest_discover_tests, except
 # the suites named in WHOLE_SUITES: each of those is one CTest test that runs the whole suite in
 # one process, so that a run its tests share (a static cache) is flown once, not once a test.
+# Reference decompositions shared by the tests (support/linalg_reference.hpp), compiled once.
+add_library(formsim_test_support STATIC support/linalg_reference.cpp)
+target_include_directories(formsim_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(formsim_test_support PUBLIC Eigen3::Eigen)
+
 function(formsim_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;WHOLE_SUITES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} formsim_test_support GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     FORMSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -17,7 +22,8 @@ function(formsim_add_test name)
   # flags): about a quarter faster to compile, and no test's arithmetic changes with it (no
   # -ffast-math, no FMA contraction without -march). GCC's -Wmaybe-uninitialized at -O1 flags
   # Eigen's comma initialiser (a known false positive); the sanitizer stage checks the real thing.
-  if(name STREQUAL "core_test")
+  if(NOT FORMSIM_PCH)
+  elseif(name STREQUAL "core_test")
     target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Dense> <string> <vector>)
   else()
     target_precompile_headers(${name} REUSE_FROM core_test)

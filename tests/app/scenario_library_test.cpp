@@ -26,6 +26,7 @@
 #include "formsim/core/separation.hpp"
 #include "formsim/io/scenario_loader.hpp"
 #include "formsim/sim/simulation.hpp"
+#include "support/linalg_reference.hpp"
 #include "test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -196,7 +197,7 @@ TEST_P(ScenarioLibraryTest, LoadsRunsAndShowsWhatItsCommentSays) {
     ASSERT_FALSE(s.team.compensate);
     const Graph g = s.MakeGraph();
     const Eigen::MatrixXd B = g.IncidenceMatrix();
-    const Eigen::MatrixXd L_pinv = g.Laplacian().completeOrthogonalDecomposition().pseudoInverse();
+    const Eigen::MatrixXd L_pinv = testing::PseudoInverse(g.Laplacian());
     const TeamMatrix& b = f.true_biases_ne_mps;  // constant biases
     // 1^T B = 0: the centroid moves at the mean bias, exactly (observed 2e-15 m/s: rounding).
     ASSERT_TRUE(f.centroid_time_s.has_value());

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "support/linalg_reference.hpp"
 #include "test_util.hpp"
 
 namespace formsim {
@@ -76,13 +77,13 @@ TEST(ConsensusTest, EdgeErrorDecaysAtKTimesAlgebraicConnectivityForEveryFamily) 
     SCOPED_TRACE(f.name);
     const int n = f.graph.vehicle_count();
     const ConsensusController c = Make(f.graph, RandomPositions(n, 10), k);
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(f.graph.Laplacian());
-    const double lambda2 = eig.eigenvalues()(1);
+    const Eigen::VectorXd eigenvalues = testing::SymmetricEigenvalues(f.graph.Laplacian());
+    const double lambda2 = eigenvalues(1);
     // First eigenvalue above lambda_2 (cycles repeat lambda_2); its mode must have died out.
     double lambda_next = lambda2;
     for (int i = 2; i < n; ++i) {
-      if (eig.eigenvalues()(i) > lambda2 + 1e-9) {
-        lambda_next = eig.eigenvalues()(i);
+      if (eigenvalues(i) > lambda2 + 1e-9) {
+        lambda_next = eigenvalues(i);
         break;
       }
     }
@@ -122,9 +123,9 @@ TEST(ConsensusTest, UncompensatedBiasGivesTheClosedFormDriftAndShapeErrorForEver
     const TeamMatrix b = 0.01 * RandomPositions(n, 21);  // different per vehicle and axis, m/s
     const Eigen::MatrixXd B = f.graph.IncidenceMatrix();
     const Eigen::MatrixXd L = f.graph.Laplacian();
-    const Eigen::MatrixXd L_pinv = L.completeOrthogonalDecomposition().pseudoInverse();
+    const Eigen::MatrixXd L_pinv = testing::PseudoInverse(L);
     const Eigen::MatrixXd expected_e = (1.0 / k) * B.transpose() * L_pinv * b;
-    const double lambda2 = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(L).eigenvalues()(1);
+    const double lambda2 = testing::SymmetricEigenvalues(L)(1);
     const long steps = std::lround(30.0 / (k * lambda2) / dt);
     TeamMatrix p = RandomPositions(n, 22);
     const Eigen::RowVector2d centroid0 = p.colwise().mean();

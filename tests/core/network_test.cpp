@@ -27,6 +27,7 @@
 #include "formsim/core/consensus.hpp"
 #include "formsim/core/formation.hpp"
 #include "formsim/core/team.hpp"
+#include "support/linalg_reference.hpp"
 
 namespace formsim {
 namespace {
@@ -35,8 +36,7 @@ constexpr double kDt = 0.01;
 constexpr double kPi = 3.14159265358979323846;
 
 double LambdaMax(const Graph& g) {
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> s(g.Laplacian(), Eigen::EigenvaluesOnly);
-  return s.eigenvalues()(g.vehicle_count() - 1);
+  return testing::SymmetricEigenvalues(g.Laplacian())(g.vehicle_count() - 1);
 }
 
 double ContinuousMargin_s(const Graph& g, double k) { return kPi / (2.0 * k * LambdaMax(g)); }
@@ -148,10 +148,10 @@ TEST(NetworkDelayMarginTest, ConvergesBelowAndGrowsAboveTheMarginOnSeveralGraphs
 /// so the ratio is e^{+0.28} or e^{-1.6}: growth or decay is unmistakable.
 bool Grows(const Graph& graph, double k, long delay_steps) {
   const int n = graph.vehicle_count();
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> s(graph.Laplacian());
+  const Eigen::MatrixXd modes = testing::SymmetricEigenvectors(graph.Laplacian());
   TeamMatrix x(n, 2);
-  x.col(0) = s.eigenvectors().col(n - 1);
-  x.col(1) = 0.5 * s.eigenvectors().col(n - 1);
+  x.col(0) = modes.col(n - 1);
+  x.col(1) = 0.5 * modes.col(n - 1);
   ConsensusParams cp;
   cp.gain_per_s = k;
   const TeamMatrix delta = TeamMatrix::Zero(graph.edge_count(), 2);

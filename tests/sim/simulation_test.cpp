@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include "formsim/plants/kinematic_plant.hpp"
+#include "support/linalg_reference.hpp"
 #include "test_util.hpp"
 
 namespace formsim {
@@ -72,7 +73,7 @@ TEST(SimulationTest, WithoutCompensationTheShapeErrorIsTheClosedForm) {
   // Steady state of e_dot = -k B^T B e + B^T b: e = (1/k) B^T L^+ b.
   const Graph g = s.MakeGraph();
   const Eigen::MatrixXd B = g.IncidenceMatrix();
-  const Eigen::MatrixXd L_pinv = g.Laplacian().completeOrthogonalDecomposition().pseudoInverse();
+  const Eigen::MatrixXd L_pinv = testing::PseudoInverse(g.Laplacian());
   const Eigen::MatrixXd expected = (1.0 / 0.5) * B.transpose() * L_pinv * TrueBiases(s);
   const TeamMatrix actual = sim.team().controller().EdgeErrors(sim.plant().positions_ne_m());
   // The transient decays like exp(-k lambda_2 t) = exp(-0.5 * 0.586 * 80) ~ 1e-10.
