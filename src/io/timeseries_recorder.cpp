@@ -176,7 +176,13 @@ TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& 
   const std::size_t numbers = row_doubles + 8;
   columns_.reserve(numbers);
   line_.resize(numbers * (kShortestMaxChars + 2));
-  if (writer_thread) writer_ = std::thread([this] { WriterLoop(); });
+  if (writer_thread) {
+    writer_ = std::thread([this] { WriterLoop(); });
+    // Whatever a new thread's start costs (its thread-local storage, say) happens now, not at
+    // some step of the run: the steps allocate nothing (tests/io/step_allocations_test.cpp).
+    std::unique_lock<std::mutex> lock(mutex_);
+    wake_stepper_.wait(lock, [this] { return writer_started_; });
+  }
 }
 
 TimeseriesRecorder::~TimeseriesRecorder() { StopWriter(); }
@@ -193,6 +199,8 @@ void TimeseriesRecorder::StopWriter() {
 
 void TimeseriesRecorder::WriterLoop() {
   std::unique_lock<std::mutex> lock(mutex_);
+  writer_started_ = true;
+  wake_stepper_.notify_one();
   for (;;) {
     wake_writer_.wait(lock, [this] { return consumed_ < produced_ || closing_; });
     if (consumed_ == produced_) return;  // closing, and nothing left

@@ -90,12 +90,13 @@ class TimeseriesRecorder final : public StepObserver {
   static constexpr std::size_t kBlocks = 4;
   std::vector<Block> blocks_;
   Block* current_ = nullptr;  // stepping thread
-  std::mutex mutex_;          // guards the three below
+  std::mutex mutex_;          // guards the four below
   std::condition_variable wake_writer_;
   std::condition_variable wake_stepper_;
   std::size_t produced_ = 0;
   std::size_t consumed_ = 0;
   bool closing_ = false;
+  bool writer_started_ = false;  // the constructor waits for it (see WriterLoop)
   std::exception_ptr error_;  // the writer's, rethrown by Commit()
   // Writer thread only.
   std::string line_;
