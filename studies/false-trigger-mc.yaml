@@ -7,7 +7,7 @@
 name: false-trigger-mc
 plants: [kinematic, lagged]
 set:
-  duration_s: 200
+  duration_s: 400   # the report's: at 200 s no run had every edge within 5 cm yet (time_to_5cm_s)
   estimator.model: per_axis
   estimator.initial_covariance_diag: [1, 1, 1, 1]
 grid:

@@ -18,7 +18,9 @@ runs.csv), the largest relative estimate error at engagement over the run's vehi
 (vehicles.csv bias_error_at_engage_ratio) and the false-trigger rate: of the vehicles that
 engaged, the fraction whose estimate was off by more than 10% at engagement (vehicles.csv
 false_trigger).
-Runs whose status is not "completed" are left out.
+Runs whose status is not "completed" are left out. time_to_5cm_s is empty for a run that never
+got every edge within 5 cm: its median counts such runs as later than every reached time (so it
+exists only where at least half the runs got there), and the panels say how many did.
 """
 
 import csv
@@ -49,6 +51,12 @@ METRICS = (
     ("false_trigger_rate", "false-trigger rate (error > 10% at engagement)"),
 )
 FALSE_TRIGGER = "false_trigger_rate"
+# Times to an event that a run may never reach before its end (an empty cell in runs.csv). A
+# median over the runs that reached it alone would show the lucky few (two runs of forty, say)
+# as the typical run: these count the others as reaching it after every reached time, so the
+# median exists only when at least half the runs got there; the band spans the reached times and
+# the figures say how many of the runs reached it.
+EVENT_TIMES = {"time_to_5cm_s"}
 
 
 def read_csv(path):
@@ -120,10 +128,36 @@ def summarize(rows, metric):
         n = sum(r["_triggers"][1] for r in rows)
         return wilson(k, n)
     values = np.array([number(r.get(metric)) for r in rows], dtype=float)
-    values = values[np.isfinite(values)]
-    if values.size == 0:
+    reached = values[np.isfinite(values)]
+    if reached.size == 0:
         return math.nan, math.nan, math.nan
-    return float(np.median(values)), float(values.min()), float(values.max())
+    if metric in EVENT_TIMES and reached.size < values.size:
+        median = float(np.median(np.where(np.isfinite(values), values, math.inf)))
+        if not math.isfinite(median):
+            median = math.nan  # fewer than half reached it (or exactly half: no finite median)
+        return median, float(reached.min()), float(reached.max())
+    return float(np.median(reached)), float(reached.min()), float(reached.max())
+
+
+def reached_count(rows, metric):
+    """(runs with a value, runs) of an event time over rows."""
+    values = [number(r.get(metric)) for r in rows]
+    return sum(math.isfinite(v) for v in values), len(values)
+
+
+def note_reached(ax, runs, metric, duration_s):
+    """The panel's note for an event time: how many runs reached it, or that none did."""
+    k, n = reached_count(runs, metric)
+    if k == n:
+        return
+    if k == 0:
+        text = "no run got there before its end"
+    else:
+        text = f"{k} of {n} runs got there; median only where half did"
+    if duration_s is not None:
+        text += f" ({duration_s:g} s runs)"
+    ax.text(0.5, 0.97, text, transform=ax.transAxes, ha="center", va="top", fontsize=7,
+            color="0.35")
 
 
 def file_part(key):
@@ -166,6 +200,15 @@ def plot_vs_key(study, runs, key, other, colours):
                 ax.plot(xs, stats[:, 0], styles.get(plant, "-"), color=colour, marker="o",
                         markersize=3, label=name)
                 ax.fill_between(xs, stats[:, 1], stats[:, 2], color=colour, alpha=0.18, lw=0)
+                if metric in EVENT_TIMES:
+                    for x, v in zip(xs, values):
+                        k, n = reached_count([r for r in group if r[key] == v], metric)
+                        if 0 < k < n:  # the band's runs: how many of the point's samples
+                            y = stats[values.index(v), 2]
+                            ax.annotate(f"{k}/{n}", (x, y), textcoords="offset points",
+                                        xytext=(0, 3), ha="center", fontsize=6, color=colour)
+        if metric in EVENT_TIMES:
+            note_reached(ax, runs, metric, duration_of(study))
         ax.set_title(label, fontsize=9)
         ax.set_xlabel(key, fontsize=8)
         if not numeric:
@@ -174,6 +217,16 @@ def plot_vs_key(study, runs, key, other, colours):
     if axes[0].get_legend_handles_labels()[0]:
         axes[0].legend(fontsize=6)
     return fig
+
+
+def duration_of(study):
+    """The runs' duration (s) when the study sets it for all of them, else None."""
+    for item in study.get("set", []):  # "key=value", as --set takes them
+        key, _, value = str(item).partition("=")
+        if key.strip() == "duration_s":
+            v = number(value.strip())
+            return v if math.isfinite(v) else None
+    return None
 
 
 def plot_heatmap(study, runs, keys, plant):
@@ -199,6 +252,8 @@ def plot_heatmap(study, runs, keys, plant):
         ax.set_yticks(range(len(rows_values)), rows_values, fontsize=7)
         ax.set_xlabel(cols_key, fontsize=8)
         ax.set_ylabel(rows_key, fontsize=8)
+        if metric in EVENT_TIMES:
+            note_reached(ax, [r for r in runs if r["plant"] == plant], metric, duration_of(study))
         ax.set_title(label, fontsize=9)
         ax.grid(False)
     return fig
@@ -218,6 +273,8 @@ def plot_samples(study, runs, colours):
                 values = values[np.isfinite(values)]
                 if values.size:
                     ax.boxplot([values], positions=[k], widths=0.6)
+        if metric in EVENT_TIMES:
+            note_reached(ax, runs, metric, duration_of(study))
         ax.set_xticks(range(len(study["plants"])), study["plants"], fontsize=7)
         ax.set_title(label, fontsize=9)
         ax.tick_params(labelsize=7)

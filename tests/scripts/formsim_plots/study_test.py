@@ -56,6 +56,26 @@ class StudyFolderTest(unittest.TestCase):
         self.assertEqual(study.summarize(runs, "engage_time_s_max"), (20.0, 10.0, 30.0))
         self.assertEqual(study.summarize(runs, "peak_excursion_mps"), (0.3, 0.1, 0.5))
 
+    def test_event_time_median_counts_runs_that_never_got_there(self):
+        # Three of five reached 5 cm: the median of (10, 20, 30, never, never) is the third, 30,
+        # not the 20 of the reached runs alone; two of five: no median, but the band stays.
+        runs = [{"time_to_5cm_s": t} for t in ("10", "20", "30", "", "")]
+        self.assertEqual(study.summarize(runs, "time_to_5cm_s"), (30.0, 10.0, 30.0))
+        self.assertEqual(study.reached_count(runs, "time_to_5cm_s"), (3, 5))
+        median, lo, hi = study.summarize(runs[1:], "time_to_5cm_s")
+        self.assertTrue(math.isnan(median))
+        self.assertEqual((lo, hi), (20.0, 30.0))
+        # Every run reached it: the plain median.
+        self.assertEqual(study.summarize(runs[:3], "time_to_5cm_s"), (20.0, 10.0, 30.0))
+        # Any other metric skips empty cells: the median of the three values.
+        other = [{"min_separation_m": t} for t in ("10", "20", "30", "", "")]
+        self.assertEqual(study.summarize(other, "min_separation_m"), (20.0, 10.0, 30.0))
+
+    def test_duration_comes_from_the_studys_fixed_overrides(self):
+        self.assertEqual(study.duration_of({"set": ["duration_s=400", "controller.gain=0.01"]}),
+                         400.0)
+        self.assertIsNone(study.duration_of({"set": ["controller.gain=0.01"]}))
+
     def test_false_trigger_rate_counts_engaged_vehicles_only(self):
         _, runs = study.load_study(self.dir)
         p, _, _ = study.summarize(runs, study.FALSE_TRIGGER)
