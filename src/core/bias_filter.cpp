@@ -157,11 +157,25 @@ bool BiasKalmanFilter<NB>::PredictSharedCovariance(double dt_s) {
   }
 }
 
+namespace {
+// Whether n doubles hold the same bits (not operator==: +0 and -0, NaN), as 64-bit words: a
+// loop the compiler unrolls, where memcmp was a library call on every step of every filter.
+bool SameWords(const double* a, const double* b, int n) {
+  bool same = true;
+  for (int i = 0; i < n; ++i) {
+    std::uint64_t x, y;
+    std::memcpy(&x, a + i, sizeof(x));
+    std::memcpy(&y, b + i, sizeof(y));
+    same = same && x == y;
+  }
+  return same;
+}
+}  // namespace
+
 template <int NB>
 bool BiasKalmanFilter<NB>::SameModel(const BiasKalmanFilter& o) const {
-  return std::memcmp(Q_.data(), o.Q_.data(), sizeof(double) * 4) == 0 &&
-         std::memcmp(R_.data(), o.R_.data(), sizeof(double) * 4) == 0 &&
-         std::memcmp(&bias_psd_, &o.bias_psd_, sizeof(double)) == 0;
+  return SameWords(Q_.data(), o.Q_.data(), 4) && SameWords(R_.data(), o.R_.data(), 4) &&
+         SameWords(&bias_psd_, &o.bias_psd_, 1);
 }
 
 template <int NB>
@@ -281,7 +295,7 @@ namespace {
 // Whether two covariances hold the same bits (not operator==: +0 and -0, NaN).
 template <class M>
 bool SameBits(const M& a, const M& b) {
-  return std::memcmp(a.data(), b.data(), sizeof(typename M::Scalar) * M::SizeAtCompileTime) == 0;
+  return SameWords(a.data(), b.data(), M::SizeAtCompileTime);
 }
 }  // namespace
 

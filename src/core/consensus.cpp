@@ -29,12 +29,21 @@ TeamMatrix ConsensusController::EdgeErrors(const TeamMatrix& positions_ne_m) con
   return e;
 }
 
+// The two loops below work on the column-major N x 2 storage directly (North column, then East):
+// the same operations, in the same order, as the row expressions they replace, without the cost
+// of a dynamic-size Eigen expression per edge, which dominated for a small team.
 void ConsensusController::EdgeErrors(const TeamMatrix& positions_ne_m, TeamMatrix& e) const {
-  e.resize(graph_.edge_count(), 2);
-  const TeamMatrix& delta = formation_.displacements_ne_m();
-  for (int j = 0; j < graph_.edge_count(); ++j) {
-    const Edge& edge = graph_.edges()[static_cast<size_t>(j)];
-    e.row(j) = positions_ne_m.row(edge.head) - positions_ne_m.row(edge.tail) - delta.row(j);
+  const Eigen::Index m = graph_.edge_count();
+  const Eigen::Index n = positions_ne_m.rows();
+  e.resize(m, 2);
+  const double* p = positions_ne_m.data();
+  const double* delta = formation_.displacements_ne_m().data();
+  double* out = e.data();
+  const std::vector<Edge>& edges = graph_.edges();
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Edge& edge = edges[static_cast<size_t>(j)];
+    out[j] = p[edge.head] - p[edge.tail] - delta[j];                  // e = p_head - p_tail - delta
+    out[j + m] = p[edge.head + n] - p[edge.tail + n] - delta[j + m];
   }
 }
 
@@ -47,12 +56,19 @@ TeamMatrix ConsensusController::CommandFromErrors(const TeamMatrix& edge_errors_
 void ConsensusController::CommandFromErrors(const TeamMatrix& edge_errors_ne_m,
                                             TeamMatrix& u) const {
   // (B e)_i = sum over edges of +e_j at the head, -e_j at the tail; u = -k B e.
-  u.setZero(graph_.vehicle_count(), 2);
+  const Eigen::Index n = graph_.vehicle_count();
+  const Eigen::Index m = graph_.edge_count();
+  u.setZero(n, 2);
   const double k = params_.gain_per_s;
-  for (int j = 0; j < graph_.edge_count(); ++j) {
-    const Edge& edge = graph_.edges()[static_cast<size_t>(j)];
-    u.row(edge.head) -= k * edge_errors_ne_m.row(j);
-    u.row(edge.tail) += k * edge_errors_ne_m.row(j);
+  const double* e = edge_errors_ne_m.data();
+  double* out = u.data();
+  const std::vector<Edge>& edges = graph_.edges();
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Edge& edge = edges[static_cast<size_t>(j)];
+    out[edge.head] -= k * e[j];
+    out[edge.head + n] -= k * e[j + m];
+    out[edge.tail] += k * e[j];
+    out[edge.tail + n] += k * e[j + m];
   }
 }
 

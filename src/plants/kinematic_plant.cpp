@@ -14,8 +14,19 @@ KinematicPlant::KinematicPlant(const TeamMatrix& initial_positions_ne_m)
 
 std::optional<PlantFault> KinematicPlant::Step(const TeamMatrix& v_ref_ne_mps, double dt_s) {
   v_ne_mps_ = v_ref_ne_mps;
-  p_ne_m_ += dt_s * v_ref_ne_mps;
-  if (!p_ne_m_.allFinite()) return PlantFault{"non-finite position", std::nullopt};
+  // p += dt v, coefficient by coefficient as Eigen forms it, with the finiteness check in the
+  // same pass (x - x is 0 for a finite x, NaN for inf and NaN, and NaN != 0): one loop over 2N
+  // numbers instead of Eigen's dynamic-size expression and a second pass, which cost a small
+  // team's step more than the arithmetic.
+  const Eigen::Index size = p_ne_m_.size();
+  double* p = p_ne_m_.data();
+  const double* v = v_ref_ne_mps.data();
+  double finite = 0.0;
+  for (Eigen::Index k = 0; k < size; ++k) {
+    p[k] += dt_s * v[k];
+    finite += p[k] - p[k];
+  }
+  if (finite != 0.0) return PlantFault{"non-finite position", std::nullopt};
   return std::nullopt;
 }
 
