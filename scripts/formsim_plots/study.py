@@ -150,13 +150,12 @@ def note_reached(ax, runs, metric, duration_s):
     k, n = reached_count(runs, metric)
     if k == n:
         return
-    if k == 0:
-        text = "no run got there before its end"
-    else:
-        text = f"{k} of {n} runs got there; median only where half did"
+    text = "no run got there" if k == 0 else f"{k} of {n} runs got there"
     if duration_s is not None:
-        text += f" ({duration_s:g} s runs)"
-    ax.text(0.5, 0.97, text, transform=ax.transAxes, ha="center", va="top", fontsize=7,
+        text += f" in {duration_s:g} s"
+    if k > 0:
+        text += "; median where half did"
+    ax.text(0.02, 0.02, text, transform=ax.transAxes, ha="left", va="bottom", fontsize=7,
             color="0.35")
 
 
