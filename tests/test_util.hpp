@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 
 #include "formsim/core/format.hpp"
+#include "formsim/sim/param_table.hpp"
 
 namespace formsim::testing {
 
@@ -40,27 +41,18 @@ template <typename A, typename B>
   return ::testing::AssertionFailure() << msg.str();
 }
 
-/// The value of a parameter-table row's member in @p owner as text: numbers as FormatNumber
-/// writes them, bools as true/false, "(empty)" for an empty optional.
+/// The value of a parameter-table row's member in @p owner as text: as ParamValueText writes
+/// it, "(empty)" for an empty optional.
 template <class Row, class Owner>
 std::string ParamMemberText(const Row& row, const Owner& owner) {
   return std::visit(
       [&](auto m) -> std::string {
         const auto& v = owner.*m;
         using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, double>) {
-          return FormatNumber(v);
-        } else if constexpr (std::is_same_v<T, std::optional<double>>) {
-          return v ? FormatNumber(*v) : "(empty)";
-        } else if constexpr (std::is_same_v<T, bool>) {
-          return v ? "true" : "false";
-        } else if constexpr (std::is_same_v<T, std::string>) {
-          return v;
-        } else if constexpr (std::is_same_v<T, std::uint64_t>) {
-          return std::to_string(v);
+        if constexpr (IsOptionalParam<T>::value) {
+          return v ? ParamValueText(*v) : "(empty)";
         } else {
-          static_assert(std::is_same_v<T, std::optional<std::uint64_t>>, "a new row type");
-          return v ? std::to_string(*v) : "(empty)";
+          return ParamValueText(v);
         }
       },
       row.member);

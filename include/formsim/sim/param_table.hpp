@@ -195,6 +195,28 @@ std::optional<std::pair<std::string, std::string>> FirstInvalidPresetField(
   return std::nullopt;
 }
 
+/// A member's value as text: numbers as FormatNumber writes them, bools as true/false, strings
+/// as they are, integers in decimal (the member types a row may point to, optionals aside).
+template <class T>
+std::string ParamValueText(const T& v) {
+  if constexpr (std::is_same_v<T, double>) {
+    return FormatNumber(v);
+  } else if constexpr (std::is_same_v<T, bool>) {
+    return v ? "true" : "false";
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    return v;
+  } else {
+    static_assert(std::is_same_v<T, std::uint64_t>, "a new row type");
+    return std::to_string(v);
+  }
+}
+
+/// Whether T is a std::optional (the override rows' members).
+template <class T>
+struct IsOptionalParam : std::false_type {};
+template <class T>
+struct IsOptionalParam<std::optional<T>> : std::true_type {};
+
 /// The default of @p row as text: the in-class initialiser of its member ("0.002", "true",
 /// "report-quad"), or "(preset)" / "(unset)" for an empty override.
 template <class Owner, class Preset>
@@ -204,14 +226,8 @@ std::string ParamDefaultText(const Param<Owner, Preset>& row) {
       [&](auto m) -> std::string {
         const auto& v = defaults.*m;
         using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, double>) {
-          return FormatNumber(v);
-        } else if constexpr (std::is_same_v<T, bool>) {
-          return v ? "true" : "false";
-        } else if constexpr (std::is_same_v<T, std::string>) {
-          return v;
-        } else if constexpr (std::is_same_v<T, std::uint64_t>) {
-          return std::to_string(v);
+        if constexpr (!IsOptionalParam<T>::value) {
+          return ParamValueText(v);
         } else {
           if (v) return "(set)";  // an optional with an in-class value: unusual, but shown
           return row.preset_field ? "(preset)" : "(unset)";
