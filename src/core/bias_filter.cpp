@@ -292,10 +292,16 @@ double BiasFilter::Nees(const Vector2d& p, const Vector2d& b) const {
   return std::visit([&](const auto& f) { return f.Nees(p, b); }, filter_);
 }
 namespace {
-// Whether two covariances hold the same bits (not operator==: +0 and -0, NaN).
-template <class M>
-bool SameBits(const M& a, const M& b) {
-  return SameWords(a.data(), b.data(), M::SizeAtCompileTime);
+// The filter of @p slot if it may take the lead's P (or gain) instead of computing its own: the
+// same model (SameModel) and, bit for bit, the P the lead had before (@p lead_before); else null.
+template <class Filter>
+Filter* SharingFilter(std::variant<BiasKalmanFilter<1>, BiasKalmanFilter<2>>& slot,
+                      const Filter& lead, const typename Filter::Covariance& lead_before) {
+  Filter* f = std::get_if<Filter>(&slot);
+  if (f == nullptr || !f->SameModel(lead)) return nullptr;
+  const bool same_p =
+      SameWords(f->covariance().data(), lead_before.data(), Filter::Covariance::SizeAtCompileTime);
+  return same_p ? f : nullptr;
 }
 }  // namespace
 
@@ -309,8 +315,7 @@ void BiasFilter::PredictAll(std::vector<BiasFilter>& filters, const TeamMatrix& 
         lead.Predict(u_ne_mps.row(0).transpose(), dt_s);
         for (size_t i = 1; i < filters.size(); ++i) {
           const Vector2d u = u_ne_mps.row(static_cast<Eigen::Index>(i)).transpose();
-          Filter* f = std::get_if<Filter>(&filters[i].filter_);
-          if (f != nullptr && f->SameModel(lead) && SameBits(f->covariance(), before)) {
+          if (Filter* f = SharingFilter(filters[i].filter_, lead, before)) {
             f->PredictState(u, dt_s);
             f->set_covariance(lead.covariance());
           } else {
@@ -331,8 +336,8 @@ void BiasFilter::FuseAll(std::vector<BiasFilter>& filters, const TeamMatrix& mea
         const typename Filter::Gain gain = lead.ComputeGain();
         for (size_t i = 0; i < filters.size(); ++i) {
           const Vector2d y = measured_positions_ne_m.row(static_cast<Eigen::Index>(i)).transpose();
-          Filter* f = std::get_if<Filter>(&filters[i].filter_);
-          if (f != nullptr && (i == 0 || (f->SameModel(lead) && SameBits(f->covariance(), before)))) {
+          Filter* f = i == 0 ? &lead : SharingFilter(filters[i].filter_, lead, before);
+          if (f != nullptr) {
             nis_out[i] = f->FuseWith(gain, y).nis;
           } else {
             nis_out[i] = filters[i].Fuse(y).nis;

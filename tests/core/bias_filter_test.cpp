@@ -149,7 +149,8 @@ TEST(BiasFilterTest, VariantDispatchesToTheChosenModel) {
 // Property: PredictAll / FuseAll, which compute P and the gain once for the filters that share
 // them, leave every filter exactly (to the bit: tolerance 0) as its own Predict / Fuse would, in
 // both models, with a filter of another model in the team (whose P must not be taken from the
-// first) and with different data per vehicle.
+// first), one of the same model whose P differs (it fused once on its own before: its P must not
+// be taken either) and with different data per vehicle.
 TEST(BiasFilterTest, TeamPredictionAndFusionEqualEachFiltersOwn) {
   for (const BiasAxes axes : {BiasAxes::kShared, BiasAxes::kPerAxis}) {
     BiasFilterParams params;
@@ -158,7 +159,7 @@ TEST(BiasFilterTest, TeamPredictionAndFusionEqualEachFiltersOwn) {
     other.input_covariance_diag = Vector2d(4e-4, 1e-4);
     other.bias_process_noise_psd = 1e-6;
     std::vector<BiasFilter> team = {BiasFilter(params), BiasFilter(params), BiasFilter(other),
-                                    BiasFilter(params)};
+                                    BiasFilter(params), BiasFilter(params)};
     std::vector<BiasFilter> alone = team;
     const int n = static_cast<int>(team.size());
     TeamMatrix p(n, 2), u(n, 2);
@@ -167,6 +168,8 @@ TEST(BiasFilterTest, TeamPredictionAndFusionEqualEachFiltersOwn) {
       team[static_cast<size_t>(i)].Reset(p.row(i).transpose());
       alone[static_cast<size_t>(i)].Reset(p.row(i).transpose());
     }
+    team.back().Fuse(p.row(n - 1).transpose());  // the same model, another P
+    alone.back().Fuse(p.row(n - 1).transpose());
     std::vector<double> nis(static_cast<size_t>(n), -1.0);
     const Eigen::RowVector2d bias(0.1, -0.05);
     for (long k = 0; k <= 2000; ++k) {
