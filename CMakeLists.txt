@@ -64,6 +64,10 @@ endif()
 # parses them once, into a precompiled header of its own (a shared one would need the same flags
 # in every library, which the fuzz build's coverage options break). FORMSIM_PCH=OFF turns it off.
 option(FORMSIM_PCH "Precompile the heavy third-party headers per target" ON)
+# The headers: FORMSIM_PCH_CORE for the pure libraries, FORMSIM_PCH_IO for those that read and
+# write files (io, app, render).
+set(FORMSIM_PCH_CORE <Eigen/Dense> <optional> <string> <vector>)
+set(FORMSIM_PCH_IO ${FORMSIM_PCH_CORE} <nlohmann/json.hpp> <yaml-cpp/yaml.h>)
 function(formsim_precompile target)
   if(FORMSIM_PCH)
     target_precompile_headers(${target} PRIVATE ${ARGN})

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # CI stages after the normal build and test run (scripts/setup.sh test runs this when it is
 # executable):
-#   1. one clang build with AddressSanitizer, UBSan and libFuzzer's coverage instrumentation of
-#      the test programs of the pure core, sim, io and fuzz-regression areas, and their ctest
-#      suite. Left out, for CI's 25 minutes on 2 cores (the release stage runs them all): the
+#   1. one clang build with AddressSanitizer and UBSan (and libFuzzer's coverage instrumentation
+#      on the io and sim libraries) of the test programs of the pure core, sim, io and
+#      fuzz-regression areas, and their ctest suite. Left out, for CI's 25 minutes on 2 cores (the release stage runs them all): the
 #      formsim program and what only it needs (app, MuJoCo, render, CLI), so the CLI,
 #      reliability, MuJoCo, render, library, plot and compare programs, the Python module (an
 #      extension under ASan needs libasan preloaded into python3), the plotting scripts' tests,
@@ -31,9 +31,10 @@ timed() {  # timed LABEL COMMAND...: runs COMMAND, then reports how long LABEL t
   say "$label took $((SECONDS - start)) s"
 }
 
-# One clang build serves both stages: every library and test program is compiled with ASan,
-# UBSan and libFuzzer's coverage instrumentation (FORMSIM_BUILD_FUZZ), so that the fuzz target
-# links the same objects the sanitizer tests ran (a second build cost CI about 3 minutes).
+# One clang build serves both stages (FORMSIM_BUILD_FUZZ): every library and test program is
+# compiled with ASan and UBSan, io and sim also with libFuzzer's coverage instrumentation, so that
+# the fuzz target links the same objects the sanitizer tests ran (a second build cost CI about 3
+# minutes).
 configure_sanitizer_build() {
   # -O1 -g1: ASan's recommended optimisation, with line tables for the reports; it compiles
   # about a third faster than -O2 -g, which matters on a 2-core CI machine.

@@ -19,7 +19,7 @@ add_library(formsim_core
 )
 target_include_directories(formsim_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(formsim_core PUBLIC Eigen3::Eigen)
-formsim_precompile(formsim_core <Eigen/Dense> <optional> <string> <vector>)
+formsim_precompile(formsim_core ${FORMSIM_PCH_CORE})
 
 # Plants without physics engines, the scenario and the simulation loop: still pure.
 add_library(formsim_sim
@@ -37,7 +37,7 @@ add_library(formsim_sim
   sim/worker_pool.cpp
 )
 target_link_libraries(formsim_sim PUBLIC formsim_core Threads::Threads)
-formsim_precompile(formsim_sim <Eigen/Dense> <optional> <string> <vector>)
+formsim_precompile(formsim_sim ${FORMSIM_PCH_CORE})
 # The scenario loader's inputs reach here (FORMSIM_BUILD_FUZZ: libFuzzer's coverage, top level).
 target_compile_options(formsim_sim PRIVATE ${FORMSIM_FUZZ_COVERAGE})
 

@@ -9,5 +9,5 @@ add_library(formsim_app
   sweep.cpp
 )
 target_link_libraries(formsim_app PUBLIC formsim_io formsim_mujoco formsim_render)
-formsim_precompile(formsim_app <Eigen/Dense> <nlohmann/json.hpp> <yaml-cpp/yaml.h> <optional> <string> <vector>)
+formsim_precompile(formsim_app ${FORMSIM_PCH_IO})
 target_compile_definitions(formsim_app PRIVATE FORMSIM_SOURCE_DATA_DIR="${FORMSIM_SOURCE_DATA_DIR}")

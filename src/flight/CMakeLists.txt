@@ -8,4 +8,4 @@ add_library(formsim_flight
 # InnerLoopParams::Validate checks the gains with the ranges of the dynamic.* keys that override
 # them (sim/dynamic_params.hpp: one table).
 target_link_libraries(formsim_flight PUBLIC formsim_sim)
-formsim_precompile(formsim_flight <Eigen/Dense> <optional> <string> <vector>)
+formsim_precompile(formsim_flight ${FORMSIM_PCH_CORE})

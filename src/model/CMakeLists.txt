@@ -5,4 +5,4 @@ add_library(formsim_model
   scene_xml.cpp
 )
 target_link_libraries(formsim_model PUBLIC formsim_flight)
-formsim_precompile(formsim_model <Eigen/Dense> <optional> <string> <vector>)
+formsim_precompile(formsim_model ${FORMSIM_PCH_CORE})

@@ -6,4 +6,4 @@ add_library(formsim_mujoco
 )
 # MuJoCo and the pure layers only: files are read by io, scenarios resolved by app.
 target_link_libraries(formsim_mujoco PUBLIC formsim_sim formsim_flight formsim_model mujoco::mujoco)
-formsim_precompile(formsim_mujoco <Eigen/Dense> <optional> <string> <vector>)
+formsim_precompile(formsim_mujoco ${FORMSIM_PCH_CORE})

@@ -17,4 +17,4 @@ add_library(formsim_render
 )
 target_include_directories(formsim_render PRIVATE ${OSMESA_INCLUDE_DIR})
 target_link_libraries(formsim_render PUBLIC formsim_mujoco formsim_io PRIVATE PNG::PNG Threads::Threads ${CMAKE_DL_LIBS})
-formsim_precompile(formsim_render <Eigen/Dense> <nlohmann/json.hpp> <yaml-cpp/yaml.h> <optional> <string> <vector>)
+formsim_precompile(formsim_render ${FORMSIM_PCH_IO})
