@@ -103,11 +103,23 @@ typename BiasKalmanFilter<NB>::InputMatrix BiasKalmanFilter<NB>::Input(double dt
   return G;
 }
 
+// Eq. 2. For the shared model, the products F q + G u written out term by term, in the order
+// in which Eigen sums them (j = 0, 1, 2 for F q, then 0, 1 for G u) and with its multiplications
+// by the exact zeros of F and G kept (0 x can be -0 or NaN), so that the bits are the same;
+// BiasFilterTest.SharedStatePredictionEqualsTheMatrixProducts compares the two.
 template <int NB>
 void BiasKalmanFilter<NB>::PredictState(const Vector2d& u_ne_mps, double dt_s) {
-  const Covariance F = Transition(dt_s);
-  const InputMatrix G = Input(dt_s);
-  q_ = F * q_ + G * u_ne_mps;  // eq. 2
+  if constexpr (NB == 1) {
+    const double pn = q_(0), pe = q_(1), b = q_(2);
+    const double un = u_ne_mps(0), ue = u_ne_mps(1);
+    q_(0) = ((pn + 0.0 * pe) + dt_s * b) + (dt_s * un + 0.0 * ue);
+    q_(1) = ((0.0 * pn + pe) + dt_s * b) + (0.0 * un + dt_s * ue);
+    q_(2) = ((0.0 * pn + 0.0 * pe) + b) + (0.0 * un + 0.0 * ue);
+  } else {
+    const Covariance F = Transition(dt_s);
+    const InputMatrix G = Input(dt_s);
+    q_ = F * q_ + G * u_ne_mps;
+  }
 }
 
 template <int NB>
@@ -244,6 +256,13 @@ double BiasKalmanFilter<NB>::bias_error_sigma_mps() const {
 template <int NB>
 double BiasKalmanFilter<NB>::Nees(const Vector2d& true_position_ne_m,
                                   const Vector2d& true_bias_ne_mps) const {
+  return NeesWith(P_.ldlt(), true_position_ne_m, true_bias_ne_mps);
+}
+
+template <int NB>
+double BiasKalmanFilter<NB>::NeesWith(const Eigen::LDLT<Covariance>& P_ldlt,
+                                      const Vector2d& true_position_ne_m,
+                                      const Vector2d& true_bias_ne_mps) const {
   State truth;
   truth.template head<2>() = true_position_ne_m;
   if constexpr (NB == 1) {
@@ -252,7 +271,7 @@ double BiasKalmanFilter<NB>::Nees(const Vector2d& true_position_ne_m,
     truth.template tail<2>() = true_bias_ne_mps;
   }
   const State err = q_ - truth;
-  return err.dot(P_.ldlt().solve(err));
+  return err.dot(P_ldlt.solve(err));
 }
 
 template class BiasKalmanFilter<1>;
@@ -291,60 +310,113 @@ int BiasFilter::fusions_rejected() const {
 double BiasFilter::Nees(const Vector2d& p, const Vector2d& b) const {
   return std::visit([&](const auto& f) { return f.Nees(p, b); }, filter_);
 }
-namespace {
-// The filter of @p slot if it may take the lead's P (or gain) instead of computing its own: the
-// same model (SameModel) and, bit for bit, the P the lead had before (@p lead_before); else null.
-template <class Filter>
-Filter* SharingFilter(std::variant<BiasKalmanFilter<1>, BiasKalmanFilter<2>>& slot,
-                      const Filter& lead, const typename Filter::Covariance& lead_before) {
-  Filter* f = std::get_if<Filter>(&slot);
-  if (f == nullptr || !f->SameModel(lead)) return nullptr;
-  const bool same_p =
-      SameWords(f->covariance().data(), lead_before.data(), Filter::Covariance::SizeAtCompileTime);
-  return same_p ? f : nullptr;
+BiasFilterBank::BiasFilterBank(std::vector<BiasFilter> filters) : filters_(std::move(filters)) {
+  FindSharing();
 }
-}  // namespace
 
-void BiasFilter::PredictAll(std::vector<BiasFilter>& filters, const TeamMatrix& u_ne_mps,
-                            double dt_s) {
-  if (filters.empty()) return;
+void BiasFilterBank::FindSharing() {
+  shares_lead_.assign(filters_.size(), 0);
+  if (filters_.empty()) return;
+  std::visit(
+      [&](const auto& lead) {
+        using Filter = std::decay_t<decltype(lead)>;
+        for (size_t i = 1; i < filters_.size(); ++i) {
+          const Filter* f = std::get_if<Filter>(&filters_[i].filter_);
+          shares_lead_[i] = f != nullptr && f->SameModel(lead) &&
+                            SameWords(f->covariance().data(), lead.covariance().data(),
+                                      Filter::Covariance::SizeAtCompileTime);
+        }
+      },
+      filters_[0].filter_);
+}
+
+int BiasFilterBank::sharing_count() const {
+  if (filters_.empty()) return 0;
+  int count = 1;
+  for (size_t i = 1; i < shares_lead_.size(); ++i) count += shares_lead_[i];
+  return count;
+}
+
+void BiasFilterBank::Reset(const TeamMatrix& initial_positions_ne_m) {
+  for (size_t i = 0; i < filters_.size(); ++i) {
+    filters_[i].Reset(initial_positions_ne_m.row(static_cast<Eigen::Index>(i)).transpose());
+  }
+  FindSharing();
+}
+
+// The rows of an N x 2 matrix are read from its column-major storage (North column, then East).
+void BiasFilterBank::Predict(const TeamMatrix& u_ne_mps, double dt_s) {
+  if (filters_.empty()) return;
+  const Eigen::Index n = u_ne_mps.rows();
+  const double* u = u_ne_mps.data();
   std::visit(
       [&](auto& lead) {
         using Filter = std::decay_t<decltype(lead)>;
-        const typename Filter::Covariance before = lead.covariance();
-        lead.Predict(u_ne_mps.row(0).transpose(), dt_s);
-        for (size_t i = 1; i < filters.size(); ++i) {
-          const Vector2d u = u_ne_mps.row(static_cast<Eigen::Index>(i)).transpose();
-          if (Filter* f = SharingFilter(filters[i].filter_, lead, before)) {
-            f->PredictState(u, dt_s);
+        lead.Predict(Vector2d(u[0], u[n]), dt_s);
+        for (size_t i = 1; i < filters_.size(); ++i) {
+          const Vector2d ui(u[i], u[static_cast<Eigen::Index>(i) + n]);
+          if (shares_lead_[i] != 0) {
+            Filter* f = std::get_if<Filter>(&filters_[i].filter_);
+            f->PredictState(ui, dt_s);
             f->set_covariance(lead.covariance());
           } else {
-            filters[i].Predict(u, dt_s);
+            filters_[i].Predict(ui, dt_s);
           }
         }
       },
-      filters[0].filter_);
+      filters_[0].filter_);
 }
 
-void BiasFilter::FuseAll(std::vector<BiasFilter>& filters, const TeamMatrix& measured_positions_ne_m,
-                         std::vector<double>& nis_out) {
-  if (filters.empty()) return;
+void BiasFilterBank::Fuse(const TeamMatrix& measured_positions_ne_m,
+                          std::vector<double>& nis_out) {
+  nis_out.resize(filters_.size());
+  if (filters_.empty()) return;
+  const Eigen::Index n = measured_positions_ne_m.rows();
+  const double* y = measured_positions_ne_m.data();
   std::visit(
       [&](auto& lead) {
         using Filter = std::decay_t<decltype(lead)>;
-        const typename Filter::Covariance before = lead.covariance();
         const typename Filter::Gain gain = lead.ComputeGain();
-        for (size_t i = 0; i < filters.size(); ++i) {
-          const Vector2d y = measured_positions_ne_m.row(static_cast<Eigen::Index>(i)).transpose();
-          Filter* f = i == 0 ? &lead : SharingFilter(filters[i].filter_, lead, before);
-          if (f != nullptr) {
-            nis_out[i] = f->FuseWith(gain, y).nis;
+        const FusionResult first = lead.FuseWith(gain, Vector2d(y[0], y[n]));
+        nis_out[0] = first.nis;
+        for (size_t i = 1; i < filters_.size(); ++i) {
+          const Vector2d yi(y[i], y[static_cast<Eigen::Index>(i) + n]);
+          if (shares_lead_[i] != 0) {
+            const FusionResult r = std::get_if<Filter>(&filters_[i].filter_)->FuseWith(gain, yi);
+            nis_out[i] = r.nis;
+            // One took P_f and the other kept P: their P differ from now on.
+            if (r.accepted != first.accepted) shares_lead_[i] = 0;
           } else {
-            nis_out[i] = filters[i].Fuse(y).nis;
+            nis_out[i] = filters_[i].Fuse(yi).nis;
           }
         }
       },
-      filters[0].filter_);
+      filters_[0].filter_);
+}
+
+void BiasFilterBank::Nees(const TeamMatrix& true_positions_ne_m,
+                          const TeamMatrix& true_biases_ne_mps,
+                          std::vector<double>& nees_out) const {
+  nees_out.resize(filters_.size());
+  if (filters_.empty()) return;
+  const auto row = [](const TeamMatrix& m, size_t i) {
+    return Vector2d(m(static_cast<Eigen::Index>(i), 0), m(static_cast<Eigen::Index>(i), 1));
+  };
+  std::visit(
+      [&](const auto& lead) {
+        using Filter = std::decay_t<decltype(lead)>;
+        const Eigen::LDLT<typename Filter::Covariance> ldlt(lead.covariance());
+        for (size_t i = 0; i < filters_.size(); ++i) {
+          const Vector2d p = row(true_positions_ne_m, i);
+          const Vector2d b = row(true_biases_ne_mps, i);
+          if (i == 0 || shares_lead_[i] != 0) {
+            nees_out[i] = std::get_if<Filter>(&filters_[i].filter_)->NeesWith(ldlt, p, b);
+          } else {
+            nees_out[i] = filters_[i].Nees(p, b);
+          }
+        }
+      },
+      filters_[0].filter_);
 }
 
 int BiasFilter::state_dim() const {

@@ -12,7 +12,7 @@ FormationTeam::FormationTeam(ConsensusController controller, TeamParams params)
   params_.estimator.Validate();
   params_.engagement.Validate();
   const int n = controller_.graph().vehicle_count();
-  filters_.assign(static_cast<size_t>(n), BiasFilter(params_.estimator));
+  filters_ = BiasFilterBank(std::vector<BiasFilter>(static_cast<size_t>(n), BiasFilter(params_.estimator)));
   supervisors_.assign(static_cast<size_t>(n), EngagementSupervisor(params_.engagement));
   last_nis_.assign(static_cast<size_t>(n), 0.0);
   if (params_.safety) {
@@ -33,10 +33,8 @@ void FormationTeam::SetNetwork(Network network) {
 void FormationTeam::Reset(const TeamMatrix& initial_positions_ne_m) {
   const int n = vehicle_count();
   bias_estimates_ = TeamMatrix::Zero(n, 2);
-  for (int i = 0; i < n; ++i) {
-    filters_[static_cast<size_t>(i)].Reset(initial_positions_ne_m.row(i).transpose());
-    supervisors_[static_cast<size_t>(i)].Reset(0.0, Vector2d::Zero());
-  }
+  filters_.Reset(initial_positions_ne_m);
+  for (int i = 0; i < n; ++i) supervisors_[static_cast<size_t>(i)].Reset(0.0, Vector2d::Zero());
   u_sent_ = TeamMatrix::Zero(n, 2);
   u_formation_ = TeamMatrix::Zero(n, 2);
   edge_errors_ = controller_.EdgeErrors(initial_positions_ne_m);
@@ -53,8 +51,7 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
                                          const TeamMatrix& measured_positions_ne_m) {
   const int n = vehicle_count();
   fused_this_step_ = step_index > 0 && step_index % params_.estimator.fuse_every == 0;
-  // The gain once for the filters that share P (BiasFilter::FuseAll).
-  if (fused_this_step_) BiasFilter::FuseAll(filters_, measured_positions_ne_m, last_nis_);
+  if (fused_this_step_) filters_.Fuse(measured_positions_ne_m, last_nis_);
   for (int i = 0; i < n; ++i) {
     auto& filter = filters_[static_cast<size_t>(i)];
     auto& supervisor = supervisors_[static_cast<size_t>(i)];
@@ -112,7 +109,7 @@ void FormationTeam::ApplySafety(const TeamMatrix& measured_positions_ne_m) {
 }
 
 void FormationTeam::Predict(double dt_s) {
-  BiasFilter::PredictAll(filters_, u_sent_, dt_s);  // P once for the filters that share it
+  filters_.Predict(u_sent_, dt_s);
   if (safety_ && params_.safety->lag_time_constant_s > 0.0) {
     // Exact over dt for a command held constant: v <- v_safe + (v - v_safe) e^(-dt/tau).
     const double decay = std::exp(-dt_s / params_.safety->lag_time_constant_s);

@@ -97,10 +97,10 @@ void RunStatistics::OnStep(const StepView& view) {
   if (view.team.fused_this_step()) {
     nis_sum_.resize(static_cast<size_t>(n), 0.0);
     nees_sum_.resize(static_cast<size_t>(n), 0.0);
+    view.team.filters().Nees(p, view.true_biases_ne_mps, nees_);
     for (int i = 0; i < n; ++i) {
       nis_sum_[static_cast<size_t>(i)] += view.team.last_nis()[static_cast<size_t>(i)];
-      nees_sum_[static_cast<size_t>(i)] += view.team.filter(i).Nees(
-          p.row(i).transpose(), view.true_biases_ne_mps.row(i).transpose());
+      nees_sum_[static_cast<size_t>(i)] += nees_[static_cast<size_t>(i)];
     }
     ++fusions_;
   }

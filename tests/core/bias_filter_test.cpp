@@ -1,6 +1,8 @@
 #include "formsim/core/bias_filter.hpp"
 
 #include <random>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "test_util.hpp"
@@ -146,35 +148,34 @@ TEST(BiasFilterTest, VariantDispatchesToTheChosenModel) {
   EXPECT_EQ(BiasFilter(params).state_dim(), 4);
 }
 
-// Property: PredictAll / FuseAll, which compute P and the gain once for the filters that share
-// them, leave every filter exactly (to the bit: tolerance 0) as its own Predict / Fuse would, in
-// both models, with a filter of another model in the team (whose P must not be taken from the
-// first), one of the same model whose P differs (it fused once on its own before: its P must not
-// be taken either) and with different data per vehicle.
-TEST(BiasFilterTest, TeamPredictionAndFusionEqualEachFiltersOwn) {
+// Property: a BiasFilterBank, which computes P, the gain and P's factorisation once for the
+// filters that share them, leaves every filter exactly (to the bit: tolerance 0) as its own
+// Predict / Fuse / Nees would, in both models, with a filter of another model in the team (whose
+// P must not be taken from the lead), one of the same model whose P differs (it fused once on its
+// own before: its P must not be taken either) and with different data per vehicle.
+TEST(BiasFilterTest, BankPredictionFusionAndNeesEqualEachFiltersOwn) {
   for (const BiasAxes axes : {BiasAxes::kShared, BiasAxes::kPerAxis}) {
     BiasFilterParams params;
     params.axes = axes;
     BiasFilterParams other = params;
     other.input_covariance_diag = Vector2d(4e-4, 1e-4);
     other.bias_process_noise_psd = 1e-6;
-    std::vector<BiasFilter> team = {BiasFilter(params), BiasFilter(params), BiasFilter(other),
-                                    BiasFilter(params), BiasFilter(params)};
-    std::vector<BiasFilter> alone = team;
-    const int n = static_cast<int>(team.size());
-    TeamMatrix p(n, 2), u(n, 2);
+    std::vector<BiasFilter> filters = {BiasFilter(params), BiasFilter(params), BiasFilter(other),
+                                       BiasFilter(params), BiasFilter(params)};
+    const int n = static_cast<int>(filters.size());
+    TeamMatrix p(n, 2), u(n, 2), b_true(n, 2);
     for (int i = 0; i < n; ++i) p.row(i) = Eigen::RowVector2d(0.3 * i, -0.2 * i);
-    for (int i = 0; i < n; ++i) {
-      team[static_cast<size_t>(i)].Reset(p.row(i).transpose());
-      alone[static_cast<size_t>(i)].Reset(p.row(i).transpose());
-    }
-    team.back().Fuse(p.row(n - 1).transpose());  // the same model, another P
-    alone.back().Fuse(p.row(n - 1).transpose());
-    std::vector<double> nis(static_cast<size_t>(n), -1.0);
+    for (int i = 0; i < n; ++i) filters[static_cast<size_t>(i)].Reset(p.row(i).transpose());
+    filters.back().Fuse(p.row(n - 1).transpose());  // the same model, another P
+    std::vector<BiasFilter> alone = filters;
+    BiasFilterBank bank(filters);
+    EXPECT_EQ(bank.sharing_count(), 3);  // the lead and filters 1 and 3
+    std::vector<double> nis(static_cast<size_t>(n), -1.0), nees;
     const Eigen::RowVector2d bias(0.1, -0.05);
+    for (int i = 0; i < n; ++i) b_true.row(i) = Eigen::RowVector2d(0.3 - 0.05 * i, 0.1);
     for (long k = 0; k <= 2000; ++k) {
       if (k > 0 && k % 10 == 0) {
-        BiasFilter::FuseAll(team, p, nis);
+        bank.Fuse(p, nis);
         for (int i = 0; i < n; ++i) {
           const double own = alone[static_cast<size_t>(i)].Fuse(p.row(i).transpose()).nis;
           ASSERT_EQ(nis[static_cast<size_t>(i)], own) << "step " << k << ", vehicle " << i;
@@ -184,21 +185,111 @@ TEST(BiasFilterTest, TeamPredictionAndFusionEqualEachFiltersOwn) {
         u.row(i) = -alone[static_cast<size_t>(i)].bias_ne_mps().transpose() +
                    Eigen::RowVector2d(0.01 * i, 0.0);
       }
-      BiasFilter::PredictAll(team, u, 0.01);
+      bank.Predict(u, 0.01);
       for (int i = 0; i < n; ++i) alone[static_cast<size_t>(i)].Predict(u.row(i).transpose(), 0.01);
       p += 0.01 * (u.rowwise() + bias);
+      bank.Nees(p, b_true, nees);
       for (int i = 0; i < n; ++i) {
-        const BiasFilter& a = team[static_cast<size_t>(i)];
+        const BiasFilter& a = bank[static_cast<size_t>(i)];
         const BiasFilter& b = alone[static_cast<size_t>(i)];
         ASSERT_TRUE(MatricesNear(a.bias_ne_mps(), b.bias_ne_mps(), 0.0)) << "vehicle " << i;
         ASSERT_TRUE(MatricesNear(a.position_ne_m(), b.position_ne_m(), 0.0)) << "vehicle " << i;
-        // The NEES reads P: equal NEES against an arbitrary truth means equal P (as far as it shows).
-        ASSERT_EQ(a.Nees(Vector2d(1.0, 2.0), Vector2d(0.3, 0.1)),
-                  b.Nees(Vector2d(1.0, 2.0), Vector2d(0.3, 0.1)))
+        // The NEES reads P: equal NEES means equal P (as far as it shows).
+        ASSERT_EQ(nees[static_cast<size_t>(i)],
+                  b.Nees(p.row(i).transpose(), b_true.row(i).transpose()))
             << "step " << k << ", vehicle " << i;
       }
     }
+    EXPECT_EQ(bank.sharing_count(), 3);
   }
+}
+
+// A fusion that one sharing filter rejects (a non-finite measurement makes q_f non-finite) and
+// the lead accepts leaves the two with different P: the bank must stop giving that filter the
+// lead's P, and it must still match the filter run on its own.
+TEST(BiasFilterTest, BankStopsSharingWhenAFusionGoesAnotherWay) {
+  BiasFilterParams params;
+  std::vector<BiasFilter> alone(3, BiasFilter(params));
+  TeamMatrix p(3, 2);
+  p << 0.0, 1.0, 2.0, 3.0, -1.0, 0.5;
+  for (int i = 0; i < 3; ++i) alone[static_cast<size_t>(i)].Reset(p.row(i).transpose());
+  BiasFilterBank bank(alone);
+  ASSERT_EQ(bank.sharing_count(), 3);
+  TeamMatrix y = p;
+  y(1, 0) = std::numeric_limits<double>::infinity();
+  std::vector<double> nis;
+  bank.Fuse(y, nis);
+  for (int i = 0; i < 3; ++i) alone[static_cast<size_t>(i)].Fuse(y.row(i).transpose());
+  EXPECT_EQ(bank[1].fusions_rejected(), 1);
+  EXPECT_EQ(bank.sharing_count(), 2);
+  const TeamMatrix u = TeamMatrix::Constant(3, 2, 0.02);
+  for (int k = 0; k < 50; ++k) {
+    bank.Predict(u, 0.01);
+    for (int i = 0; i < 3; ++i) alone[static_cast<size_t>(i)].Predict(u.row(i).transpose(), 0.01);
+  }
+  std::vector<double> nees;
+  bank.Nees(p, TeamMatrix::Zero(3, 2), nees);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(nees[static_cast<size_t>(i)],
+              alone[static_cast<size_t>(i)].Nees(p.row(i).transpose(), Vector2d::Zero()))
+        << "vehicle " << i;
+  }
+  bank.Reset(p);  // all at P(0) again: all share
+  EXPECT_EQ(bank.sharing_count(), 3);
+}
+
+// The shared model's state prediction is written out term by term; it must give the bits of the
+// matrix products F q + G u of eq. 2, also with signed zeros, for any state and command.
+TEST(BiasFilterTest, SharedStatePredictionEqualsTheMatrixProducts) {
+  BiasFilterParams params;
+  const double dt = 0.01;
+  Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+  F(0, 2) = dt;
+  F(1, 2) = dt;
+  Eigen::Matrix<double, 3, 2> G = Eigen::Matrix<double, 3, 2>::Zero();
+  G(0, 0) = dt;
+  G(1, 1) = dt;
+  const double inf = std::numeric_limits<double>::infinity();
+  const double values[] = {0.0, -0.0, 1.0, -2.5, 0.1, 1e-300, -3e7, inf};
+  // The same number, signed zeros told apart; any NaN matches any NaN.
+  const auto same = [](double a, double b) {
+    return (std::isnan(a) && std::isnan(b)) || (a == b && std::signbit(a) == std::signbit(b));
+  };
+  int cases = 0;
+  for (double pn : values) {
+    for (double pe : values) {
+      for (double un : values) {
+        for (double ue : values) {
+          for (const bool with_bias : {false, true}) {
+          BiasKalmanFilter<1> f(params);
+          f.Reset(Vector2d(pn, pe));
+          if (with_bias) {  // P's position-bias terms, then a fusion: a nonzero bias estimate
+            if (!std::isfinite(pn) || !std::isfinite(pe)) continue;
+            f.PredictCovariance(dt);
+            f.Fuse(Vector2d(pn + 0.3, pe - 0.2));
+            ASSERT_NE(f.state()(2), 0.0);
+          }
+          const Eigen::Vector3d q = f.state();
+          const Vector2d u(un, ue);
+          f.PredictState(u, dt);
+          const Eigen::Vector3d expected = F * q + G * u;
+          for (int r = 0; r < 3; ++r) {
+            ASSERT_TRUE(same(f.state()(r), expected(r)))
+                << "row " << r << ": " << f.state()(r) << " against " << expected(r) << " for p "
+                << pn << ", " << pe << ", u " << un << ", " << ue << ", bias " << with_bias;
+          }
+          // Once more from there.
+          const Eigen::Vector3d q2 = f.state();
+          f.PredictState(-u, dt);
+          const Eigen::Vector3d expected2 = F * q2 + G * (-u);
+          for (int r = 0; r < 3; ++r) ASSERT_TRUE(same(f.state()(r), expected2(r)));
+          ++cases;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(cases, (8 * 8 + 7 * 7) * 8 * 8);
 }
 
 }  // namespace

@@ -105,6 +105,9 @@ class BiasKalmanFilter {
   /// Normalised estimation error squared against the true state (NEES); for the shared model the
   /// true bias is the mean of its two components.
   double Nees(const Vector2d& true_position_ne_m, const Vector2d& true_bias_ne_mps) const;
+  /// Nees() with the factorisation of this filter's P (or of a filter with the same P).
+  double NeesWith(const Eigen::LDLT<Covariance>& P_ldlt, const Vector2d& true_position_ne_m,
+                  const Vector2d& true_bias_ne_mps) const;
 
  private:
   using InputMatrix = Eigen::Matrix<double, kStateDim, 2>;
@@ -140,20 +143,50 @@ class BiasFilter {
   /// Dimension of the state (3 or 4): the expected value of the NEES.
   int state_dim() const;
 
-  /// Predict() of every filter, filter i with row i of @p u_ne_mps. P evolves without the data,
-  /// so a filter whose model (SameModel) and P are bitwise the first filter's (in a team built
-  /// from one BiasFilterParams, all) takes the first filter's predicted P instead of computing it:
-  /// the same bits, once per step instead of once per vehicle.
-  static void PredictAll(std::vector<BiasFilter>& filters, const TeamMatrix& u_ne_mps,
-                         double dt_s);
-  /// Fuse() of every filter with row i of @p measured_positions_ne_m; the NIS goes to
-  /// @p nis_out[i]. The gain is computed once for the filters whose P is bitwise the first's
-  /// (whether each fusion is accepted still depends on its own state).
-  static void FuseAll(std::vector<BiasFilter>& filters, const TeamMatrix& measured_positions_ne_m,
-                      std::vector<double>& nis_out);
+ private:
+  friend class BiasFilterBank;
+  std::variant<BiasKalmanFilter<1>, BiasKalmanFilter<2>> filter_;
+};
+
+/// A team's bias filters, filter i for vehicle i, predicted and fused together.
+///
+/// P evolves without the data, so filters of the same model (SameModel) whose P is, bit for bit,
+/// the first filter's (the lead's) keep it so through every prediction, and through every fusion
+/// that they and the lead both accept or both reject. The bank finds those filters when it is
+/// built or reset (in a team built from one BiasFilterParams, all of them), and then computes P,
+/// the gain and the factorisation of P once per step for all of them, where each filter's own
+/// Predict() / Fuse() / Nees() would each compute it: the same bits, since the same operations
+/// run on the same numbers. A filter drops out of the sharing at the first fusion whose outcome
+/// differs from the lead's, and computes its own from then on.
+class BiasFilterBank {
+ public:
+  BiasFilterBank() = default;
+  /// The filters as they are (their P may differ): the sharing is found by comparing bits.
+  explicit BiasFilterBank(std::vector<BiasFilter> filters);
+
+  /// Reset() of filter i at row i of @p initial_positions_ne_m; the sharing is found again.
+  void Reset(const TeamMatrix& initial_positions_ne_m);
+  /// Predict() of filter i with row i of @p u_ne_mps.
+  void Predict(const TeamMatrix& u_ne_mps, double dt_s);
+  /// Fuse() of filter i with row i of @p measured_positions_ne_m; its NIS goes to @p nis_out[i]
+  /// (resized to the team).
+  void Fuse(const TeamMatrix& measured_positions_ne_m, std::vector<double>& nis_out);
+  /// Nees() of filter i against row i of the true positions and biases, into @p nees_out[i]
+  /// (resized to the team).
+  void Nees(const TeamMatrix& true_positions_ne_m, const TeamMatrix& true_biases_ne_mps,
+            std::vector<double>& nees_out) const;
+
+  size_t size() const { return filters_.size(); }
+  const BiasFilter& operator[](size_t i) const { return filters_[i]; }
+  /// How many filters (the lead included) use the lead's P now; size() while every fusion has
+  /// gone the same way in a team of one model and P(0).
+  int sharing_count() const;
 
  private:
-  std::variant<BiasKalmanFilter<1>, BiasKalmanFilter<2>> filter_;
+  void FindSharing();
+
+  std::vector<BiasFilter> filters_;
+  std::vector<unsigned char> shares_lead_;  ///< filter i's P and model are the lead's (i >= 1)
 };
 
 }  // namespace formsim

@@ -130,6 +130,8 @@ class FormationTeam {
     return supervisors_[static_cast<size_t>(vehicle)].bias_rate_mps2();
   }
   const BiasFilter& filter(int vehicle) const { return filters_[static_cast<size_t>(vehicle)]; }
+  /// All the filters, advanced together (BiasFilterBank).
+  const BiasFilterBank& filters() const { return filters_; }
   /// True if this step fused measurements.
   bool fused_this_step() const { return fused_this_step_; }
   /// NIS of each vehicle's last fusion (valid when fused_this_step()).
@@ -148,7 +150,7 @@ class FormationTeam {
  private:
   ConsensusController controller_;
   TeamParams params_;
-  std::vector<BiasFilter> filters_;
+  BiasFilterBank filters_;
   std::vector<EngagementSupervisor> supervisors_;
   std::optional<Network> network_;
   TeamMatrix u_sent_;

@@ -92,6 +92,7 @@ class RunStatistics final : public StepObserver {
   TeamMatrix last_true_biases_ne_mps_;
   std::vector<double> nis_sum_;
   std::vector<double> nees_sum_;
+  std::vector<double> nees_;  ///< scratch: this fusion's NEES per vehicle
   long fusions_ = 0;
   int sample_every_ = 1;
   long last_sampled_step_ = -1;
