@@ -2,6 +2,7 @@
 
 #include <limits>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -33,6 +34,39 @@ TEST(SeparationTest, MatchesAllPairsOnMovingRandomTeams) {
       ASSERT_LT(fast.first, fast.second);
       EXPECT_DOUBLE_EQ((p.row(fast.first) - p.row(fast.second)).norm(), fast.distance_m);
       for (int i = 0; i < n; ++i) p.row(i) += Eigen::RowVector2d(step(rng), step(rng));
+    }
+  }
+}
+
+// On a lattice many pairs are exactly as close as the closest: both paths (all pairs for a small
+// team, the sweep for a large one) must name the smallest (first, second) of them, and report
+// every pair below the threshold, sorted, as all pairs do.
+TEST(SeparationTest, TiesGoToTheSmallestPairOnBothPaths) {
+  for (int n : {3, SeparationTracker::kAllPairsBelow, SeparationTracker::kAllPairsBelow + 1, 30}) {
+    TeamMatrix p(n, 2);
+    // Vehicles on a 1 m lattice, numbered against the North order so that the sweep sees them in
+    // another order than (first, second).
+    for (int i = 0; i < n; ++i) p.row(i) << static_cast<double>((n - 1 - i) % 5), static_cast<double>((n - 1 - i) / 5);
+    SeparationTracker tracker;
+    std::vector<ClosestPair> close;
+    const ClosestPair c = tracker.Sweep(p, 1.5, close);
+    std::vector<ClosestPair> expected;
+    ClosestPair best{std::numeric_limits<double>::infinity(), 0, 1};
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        const double d = (p.row(i) - p.row(j)).norm();
+        if (d < best.distance_m) best = {d, i, j};
+        if (d < 1.5) expected.push_back({d, i, j});
+      }
+    }
+    EXPECT_EQ(c.distance_m, 1.0) << "n = " << n;
+    EXPECT_EQ(c.first, best.first) << "n = " << n;
+    EXPECT_EQ(c.second, best.second) << "n = " << n;
+    ASSERT_EQ(close.size(), expected.size()) << "n = " << n;
+    for (size_t k = 0; k < close.size(); ++k) {
+      EXPECT_EQ(close[k].first, expected[k].first) << "n = " << n << ", pair " << k;
+      EXPECT_EQ(close[k].second, expected[k].second) << "n = " << n << ", pair " << k;
+      EXPECT_DOUBLE_EQ(close[k].distance_m, expected[k].distance_m) << "n = " << n;
     }
   }
 }
