@@ -24,6 +24,7 @@ void ContactIntervalTracker::Observe(double t_s, const std::vector<ClosestPair>&
   }
   observed_ = true;
   last_t_s_ = t_s;
+  if (pairs.empty() && open_.empty()) return;  // nothing open, nothing new: most instants
   // Merge the open intervals (sorted by pair) with the pairs in contact now (sorted by pair):
   // a pair in both goes on, an open interval whose pair is not in contact now is closed (its end
   // stays the previous instant), a new pair opens an interval.

@@ -50,11 +50,11 @@ void RunStatistics::Sample(const StepView& view) {
 }
 
 void RunStatistics::OnFinish(const StepView& last, const RunOutcome&) {
+  last_true_biases_ne_mps_ = last.true_biases_ne_mps;
   if (last.step != last_sampled_step_) Sample(last);
 }
 
 void RunStatistics::OnStep(const StepView& view) {
-  last_true_biases_ne_mps_ = view.true_biases_ne_mps;
   const int n = view.team.vehicle_count();
   engage_bias_errors_ne_mps_.resize(static_cast<size_t>(n));
   engage_bias_error_ratios_.resize(static_cast<size_t>(n));

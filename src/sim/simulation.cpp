@@ -65,24 +65,37 @@ void Simulation::Start() {
   ObserveStep();
 }
 
+// The N x 2 matrices are handled on their column-major storage (North column, then East): for a
+// small team, Eigen's dynamic-size expressions cost more than the arithmetic.
 void Simulation::ObserveStep() {
   const long k = k_;
   const double dt = scenario_.dt_s;
   const int n = plant_->vehicle_count();
   const double t = static_cast<double>(k) * dt;
+  double* b = true_biases_.data();
   for (int i = 0; i < n; ++i) {
-    if (k > 0) biases_[static_cast<size_t>(i)].Advance(t, dt);
-    true_biases_.row(i) = biases_[static_cast<size_t>(i)].value_ne_mps().transpose();
+    BiasProcess& process = biases_[static_cast<size_t>(i)];
+    if (k > 0 && process.varies()) process.Advance(t, dt);
+    b[i] = process.value_ne_mps()(0);
+    b[i + n] = process.value_ne_mps()(1);
   }
   sensor_.Measure(plant_->positions_ne_m(), measured_);
-  v_ref_ = team_.Command(k, t, measured_) + true_biases_;
-  const StepView v = view();
-  for (StepObserver* o : observers_) o->OnStep(v);
+  // v_ref = u + b, and whether every entry is finite in the same pass (x - x is 0 for a finite
+  // x, NaN for inf and NaN).
+  const double* u = team_.Command(k, t, measured_).data();
+  double* v = v_ref_.data();
+  double finite = 0.0;
+  for (int c = 0; c < 2 * n; ++c) {
+    v[c] = u[c] + b[c];
+    finite += v[c] - v[c];
+  }
+  const StepView view_now = view();
+  for (StepObserver* o : observers_) o->OnStep(view_now);
   outcome_.steps = k;
   outcome_.sim_time_s = t;
   // A non-finite command (an overflowing gain, say) must never reach a plant. Observers have
   // seen it, so the outputs end with the row that shows it.
-  if (!v_ref_.allFinite()) {
+  if (finite != 0.0) {
     int bad = 0;
     while (bad + 1 < n && v_ref_.row(bad).allFinite()) ++bad;
     outcome_.status = RunStatus::kDiverged;

@@ -37,6 +37,8 @@ class BiasProcess {
   const Vector2d& value_ne_mps() const { return value_ne_mps_; }
   /// Moves the bias to time t_s, which is dt_s after the current time.
   void Advance(double t_s, double dt_s);
+  /// False for a constant bias, which Advance() leaves as it is.
+  bool varies() const { return profile_.kind != BiasProfile::Kind::kConstant; }
 
  private:
   BiasProfile profile_;

@@ -48,7 +48,8 @@ class RunStatistics final : public StepObserver {
   /// Intervals in which the plant reported two vehicles touching (Plant::vehicle_contacts), with
   /// their centre distance; empty (nullopt) if the plant has no vehicle-to-vehicle contact.
   std::optional<std::vector<ContactInterval>> plant_contacts() const;
-  /// The true biases at the last instant observed (N x 2, m/s), as the simulation applied them.
+  /// The true biases at the run's last instant (N x 2, m/s), as the simulation applied them;
+  /// empty until OnFinish.
   const TeamMatrix& last_true_biases_ne_mps() const { return last_true_biases_ne_mps_; }
   /// Averages over the fusions of the run; empty before the first fusion.
   std::optional<double> mean_nis(int vehicle) const;
