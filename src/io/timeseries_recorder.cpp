@@ -13,11 +13,17 @@ namespace {
 
 // One row's text, built in a buffer that keeps room for the next number (WriteShortest writes
 // its std::to_chars text with a few stores; the buffer grows only in the first rows). A number
-// whose bits equal that column's in the previous row (a constant bias, say) reuses its text.
+// whose bits equal that column's in the previous row (a constant bias, say) reuses its text, and
+// so does one whose bits equal a number's earlier in the same row (b_hat North and East of the
+// shared-bias model, the vehicles' equal bias rates): the row remembers where it wrote its last
+// numbers, in a small table indexed by a hash of the bits.
 class RowText {
  public:
-  RowText(std::string& buffer, std::vector<TimeseriesRecorder::ColumnText>& columns)
-      : buffer_(buffer), cursor_(buffer.data()), columns_(columns) {}
+  RowText(std::string& buffer, std::vector<TimeseriesRecorder::ColumnText>& columns,
+          TimeseriesRecorder::RowSeen& seen)
+      : buffer_(buffer), cursor_(buffer.data()), columns_(columns), seen_(seen) {
+    ++seen_.row;
+  }
   void Number(double value) {
     Reserve();
     if (column_ == columns_.size()) columns_.emplace_back();
@@ -29,8 +35,19 @@ class RowText {
       cursor_ += c.size;
       return;
     }
-    char* end = WriteShortest(cursor_, value);
-    *end++ = ',';
+    TimeseriesRecorder::RowSeen::Entry& e =
+        seen_.entries[(bits * 0x9e3779b97f4a7c15ull) >> (64 - TimeseriesRecorder::RowSeen::kBits)];
+    char* end;
+    if (e.row == seen_.row && e.bits == bits) {
+      // Earlier in this row, so it ends at or before the cursor: the ranges do not overlap.
+      std::memcpy(cursor_, buffer_.data() + e.offset, e.size);
+      end = cursor_ + e.size;
+    } else {
+      end = WriteShortest(cursor_, value);
+      *end++ = ',';
+      e = {bits, seen_.row, static_cast<std::uint32_t>(cursor_ - buffer_.data()),
+           static_cast<std::uint32_t>(end - cursor_)};
+    }
     c.bits = bits;
     c.size = static_cast<unsigned char>(end - cursor_);
     std::memcpy(c.text, cursor_, c.size);
@@ -58,6 +75,7 @@ class RowText {
   std::string& buffer_;
   char* cursor_;
   std::vector<TimeseriesRecorder::ColumnText>& columns_;
+  TimeseriesRecorder::RowSeen& seen_;
   size_t column_ = 0;
 };
 
@@ -242,7 +260,7 @@ void TimeseriesRecorder::Format(const Block& b) {
   std::size_t k = 0;
   const std::size_t size = b.size();
   while (k < size) {
-    RowText row(line_, columns_);
+    RowText row(line_, columns_, seen_);
     for (const Slot slot : slots_) {
       switch (slot) {
         case Slot::kNumber:

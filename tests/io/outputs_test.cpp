@@ -1,4 +1,8 @@
 #include <algorithm>
+#include <charconv>
+#include <optional>
+#include <string>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -127,6 +131,76 @@ TEST(TimeseriesRecorderTest, WriterThreadWritesTheSameBytes) {
   }
   EXPECT_FALSE(fs::exists(d / "abandoned.csv"));
   EXPECT_FALSE(fs::exists(d / "abandoned.csv.partial"));
+}
+
+// The recorder reuses a number's text when the number comes again (in its column's previous row,
+// or earlier in the row). Every cell of the columns below must still be the shortest text of the
+// value the team held at that step, taken here from the simulation itself and formatted with
+// std::to_chars, whichever texts were reused.
+class LoggedValues final : public StepObserver {
+ public:
+  explicit LoggedValues(int log_every) : log_every_(log_every) {}
+  void OnStep(const StepView& v) override {
+    if (v.step % log_every_ != 0) return;
+    std::vector<std::string> row;
+    for (int i = 0; i < v.team.vehicle_count(); ++i) {
+      row.push_back(Text(v.plant.positions_ne_m()(i, 0)));
+      row.push_back(Text(v.team.bias_estimates_ne_mps()(i, 0)));
+      row.push_back(Text(v.team.bias_estimates_ne_mps()(i, 1)));
+      row.push_back(Text(v.team.u_sent_ne_mps()(i, 1)));
+      const std::optional<double> rate = v.team.bias_rate_mps2(i);
+      row.push_back(rate ? Text(*rate) : "");
+    }
+    rows.push_back(row);
+  }
+  static std::string Text(double x) {
+    char buf[64];
+    return std::string(buf, std::to_chars(buf, buf + sizeof(buf), x).ptr);
+  }
+  std::vector<std::vector<std::string>> rows;
+
+ private:
+  int log_every_;
+};
+
+TEST(TimeseriesRecorderTest, ReusedTextsAreThoseOfTheirValues) {
+  const fs::path d = TempDir("reuse");
+  const Scenario s = ReportScenario();
+  Simulation sim(s, std::make_unique<KinematicPlant>(s.initial_positions_ne_m()));
+  TimeseriesRecorder rec((d / "timeseries.csv").string(), s, sim.plant());
+  LoggedValues truth(s.output.log_every);
+  sim.AddObserver(&rec);
+  sim.AddObserver(&truth);
+  sim.Run();
+  rec.Commit();
+  std::ifstream in(d / "timeseries.csv");
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> h = SplitCsv(line);
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(h.begin(), h.end(), name);
+    EXPECT_NE(it, h.end()) << name;
+    return static_cast<size_t>(it - h.begin());
+  };
+  std::vector<size_t> columns;
+  for (int i = 1; i <= 3; ++i) {
+    const std::string id = std::to_string(i);
+    for (const char* name : {"p_north_", "bhat_north_", "bhat_east_", "u_east_", "bias_rate_"}) {
+      columns.push_back(column(name + id));
+    }
+  }
+  size_t row = 0, equal_in_row = 0;
+  while (std::getline(in, line) && row < truth.rows.size()) {
+    const std::vector<std::string> cells = SplitCsv(line);
+    for (size_t c = 0; c < columns.size(); ++c) {
+      ASSERT_EQ(cells[columns[c]], truth.rows[row][c]) << "row " << row + 2 << ", " << h[columns[c]];
+    }
+    equal_in_row += cells[columns[1]] == cells[columns[2]] ? 1 : 0;
+    ++row;
+  }
+  EXPECT_EQ(row, truth.rows.size());
+  EXPECT_EQ(row, 4001u);
+  EXPECT_EQ(equal_in_row, row);  // the shared-bias model: b_hat North = East, texts reused
 }
 
 TEST(SummaryTest, CarriesTheContractKeys) {

@@ -61,6 +61,19 @@ class TimeseriesRecorder final : public StepObserver {
     unsigned char size = 0;  ///< 0: none yet
     char text[kShortestMaxChars] = {};
   };
+  /// Where the row being written has its last numbers' texts (offsets in the row), to reuse one
+  /// when a number comes again in the same row.
+  struct RowSeen {
+    static constexpr int kBits = 4;  ///< 16 entries
+    struct Entry {
+      std::uint64_t bits = 0;
+      std::uint64_t row = 0;  ///< 0: never; a row's entries are those with its number
+      std::uint32_t offset = 0;
+      std::uint32_t size = 0;
+    };
+    std::uint64_t row = 0;
+    Entry entries[1 << kBits];
+  };
 
  private:
   /// How a row's slots become text: a number; a 0/1 flag; a presence flag then a number (empty
@@ -101,6 +114,7 @@ class TimeseriesRecorder final : public StepObserver {
   // Writer thread only.
   std::string line_;
   std::vector<ColumnText> columns_;
+  RowSeen seen_;
   std::thread writer_;
 };
 
