@@ -186,14 +186,23 @@ TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& 
                                  (safety_columns_ ? static_cast<std::size_t>(n) : 0);
   const std::size_t row_doubles = slots_.size() + static_cast<std::size_t>(n) + 1 + 2 * tail_cells;
   block_fill_ = std::max<std::size_t>(1 << 14, 4 * row_doubles);
-  blocks_.resize(writer_thread ? kBlocks : 1);
+  const std::size_t slots = writer_thread ? kBlocks : 1;
+  blocks_.resize(slots);
   for (Block& b : blocks_) b.reserve(block_fill_ + 4 * row_doubles);
   current_ = &blocks_[0];
   extras_.reserve(extra_names.size());
-  // The writer's buffers at their final size now, so that it never allocates while the run goes.
+  // The formatters' buffers at their final size now, so that nothing allocates while the run
+  // goes: a row's text is at most its numbers' longest texts, and a block is handed over at the
+  // row that takes it to block_fill_ doubles (a row holds slots_.size() + 1 at least).
   const std::size_t numbers = row_doubles + 8;
-  columns_.reserve(numbers);
-  line_.resize(numbers * (kShortestMaxChars + 2));
+  for (Formatter* f : {&writer_formatter_, &stepper_formatter_}) {
+    f->columns.reserve(numbers);
+    f->line.resize(numbers * (kShortestMaxChars + 2));
+  }
+  const std::size_t block_rows = block_fill_ / (slots_.size() + 1) + 2;
+  texts_.resize(slots);
+  for (std::string& t : texts_) t.reserve(block_rows * writer_formatter_.line.size());
+  states_.assign(slots, BlockState::kFilling);
   if (writer_thread) {
     writer_ = std::thread([this] { WriterLoop(); });
     // Whatever a new thread's start costs (its thread-local storage, say) happens now, not at
@@ -215,52 +224,105 @@ void TimeseriesRecorder::StopWriter() {
   writer_.join();
 }
 
+void TimeseriesRecorder::FormatBlock(std::size_t seq, Formatter& formatter,
+                                     std::unique_lock<std::mutex>& lock) {
+  const std::size_t slot = seq % kBlocks;
+  states_[slot] = BlockState::kFormatting;
+  const bool failed = error_ != nullptr;
+  lock.unlock();
+  std::exception_ptr error;
+  if (!failed) {  // after an error, blocks only go through so that no thread waits for ever
+    try {
+      Format(blocks_[slot], formatter, texts_[slot]);
+    } catch (...) {
+      error = std::current_exception();
+    }
+  }
+  lock.lock();
+  if (error && !error_) error_ = error;
+  states_[slot] = BlockState::kFormatted;
+  wake_writer_.notify_one();
+  wake_stepper_.notify_one();
+}
+
+bool TimeseriesRecorder::Help(std::unique_lock<std::mutex>& lock) {
+  for (std::size_t seq = produced_; seq > consumed_; --seq) {
+    if (states_[(seq - 1) % kBlocks] == BlockState::kFilled) {
+      FormatBlock(seq - 1, stepper_formatter_, lock);
+      return true;
+    }
+  }
+  return false;
+}
+
 void TimeseriesRecorder::WriterLoop() {
   std::unique_lock<std::mutex> lock(mutex_);
   writer_started_ = true;
   wake_stepper_.notify_one();
-  for (;;) {
-    wake_writer_.wait(lock, [this] { return consumed_ < produced_ || closing_; });
-    if (consumed_ == produced_) return;  // closing, and nothing left
-    const Block& block = blocks_[consumed_ % kBlocks];
-    const bool failed = error_ != nullptr;
-    lock.unlock();
-    if (!failed) {  // after an error, blocks are only drained so that the stepper never waits
-      try {
-        Format(block);
-      } catch (...) {
-        lock.lock();
-        error_ = std::current_exception();
-        lock.unlock();
-      }
+  // The oldest handed-over block nobody has taken, if any.
+  const auto oldest_filled = [this] {
+    for (std::size_t seq = consumed_; seq < produced_; ++seq) {
+      if (states_[seq % kBlocks] == BlockState::kFilled) return seq;
     }
-    lock.lock();
-    ++consumed_;
-    wake_stepper_.notify_one();
+    return produced_;
+  };
+  for (;;) {
+    wake_writer_.wait(lock, [&] {
+      return (consumed_ < produced_ && states_[consumed_ % kBlocks] == BlockState::kFormatted) ||
+             oldest_filled() < produced_ || (closing_ && consumed_ == produced_);
+    });
+    if (consumed_ < produced_ && states_[consumed_ % kBlocks] == BlockState::kFormatted) {
+      const std::string& text = texts_[consumed_ % kBlocks];
+      const bool failed = error_ != nullptr;
+      lock.unlock();
+      std::exception_ptr error;
+      if (!failed) {
+        try {
+          file_.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
+        } catch (...) {
+          error = std::current_exception();
+        }
+      }
+      lock.lock();
+      if (error && !error_) error_ = error;
+      states_[consumed_ % kBlocks] = BlockState::kFilling;
+      ++consumed_;
+      wake_stepper_.notify_one();
+    } else if (const std::size_t seq = oldest_filled(); seq < produced_) {
+      FormatBlock(seq, writer_formatter_, lock);
+    } else {
+      return;  // closing, and everything written
+    }
   }
 }
 
 void TimeseriesRecorder::HandOver() {
   if (!writer_.joinable()) {
-    Format(*current_);
+    Format(*current_, writer_formatter_, texts_[0]);
+    file_.stream().write(texts_[0].data(), static_cast<std::streamsize>(texts_[0].size()));
     current_->clear();
     return;
   }
   {
     std::unique_lock<std::mutex> lock(mutex_);
+    states_[produced_ % kBlocks] = BlockState::kFilled;
     ++produced_;
     wake_writer_.notify_one();
-    wake_stepper_.wait(lock, [this] { return produced_ - consumed_ < kBlocks; });
+    // A free block for the next rows; while there is none, format instead of waiting.
+    while (produced_ - consumed_ >= kBlocks) {
+      if (!Help(lock)) wake_stepper_.wait(lock);
+    }
     current_ = &blocks_[produced_ % kBlocks];
   }
   current_->clear();
 }
 
-void TimeseriesRecorder::Format(const Block& b) {
+void TimeseriesRecorder::Format(const Block& b, Formatter& f, std::string& text) const {
+  text.clear();
   std::size_t k = 0;
   const std::size_t size = b.size();
   while (k < size) {
-    RowText row(line_, columns_, seen_);
+    RowText row(f.line, f.columns, f.seen);
     for (const Slot slot : slots_) {
       switch (slot) {
         case Slot::kNumber:
@@ -293,12 +355,17 @@ void TimeseriesRecorder::Format(const Block& b) {
           break;
       }
     }
-    file_.stream().write(line_.data(), static_cast<std::streamsize>(row.End()));
+    text.append(f.line.data(), row.End());
   }
 }
 
 void TimeseriesRecorder::Commit() {
   if (!current_->empty()) HandOver();
+  if (writer_.joinable()) {  // the last blocks: formatted by both threads
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (Help(lock)) {
+    }
+  }
   StopWriter();
   if (error_) std::rethrow_exception(error_);  // the partial file goes with file_
   file_.Commit();

@@ -80,10 +80,25 @@ class TimeseriesRecorder final : public StepObserver {
   /// cell when absent). The plant's extras follow as a count, then that many numbers.
   enum class Slot : unsigned char { kNumber, kFlag, kOptional };
   using Block = std::vector<double>;
+  /// A ring slot's state: being filled by the stepping thread (or free), handed over, being
+  /// formatted (by either thread), formatted and waiting to be written in order.
+  enum class BlockState : unsigned char { kFilling, kFilled, kFormatting, kFormatted };
+  /// One formatting thread's memory: the row being built and the texts it may reuse.
+  struct Formatter {
+    std::string line;
+    std::vector<ColumnText> columns;
+    RowSeen seen;
+  };
 
   void WriteRow(const StepView& view);
-  void HandOver();             // the current block to the writer (or formats it, unthreaded)
-  void Format(const Block& block);  // the writer's side
+  void HandOver();  // the current block to the writer (or formats and writes it, unthreaded)
+  void Format(const Block& block, Formatter& formatter, std::string& text) const;
+  /// Formats block number @p seq (kFilled) with @p formatter; @p lock is held on entry and exit,
+  /// released while formatting.
+  void FormatBlock(std::size_t seq, Formatter& formatter, std::unique_lock<std::mutex>& lock);
+  /// The stepping thread formats the newest handed-over block nobody has taken, if any, instead
+  /// of waiting for the writer; false if there was none.
+  bool Help(std::unique_lock<std::mutex>& lock);
   void WriterLoop();
   void StopWriter();
 
@@ -98,23 +113,26 @@ class TimeseriesRecorder final : public StepObserver {
   std::vector<double> extras_;
   std::vector<Slot> slots_;  // the fixed part of a row
   std::size_t block_fill_ = 0;  // doubles after which a block is handed over
-  // A ring of blocks: the stepping thread fills blocks_[produced_ % kBlocks] (free while
-  // produced_ - consumed_ < kBlocks), the writer formats blocks_[consumed_ % kBlocks].
+  // A ring of blocks, numbered in the order they are handed over: the stepping thread fills
+  // blocks_[produced_ % kBlocks] (free while produced_ - consumed_ < kBlocks). Each handed-over
+  // block is formatted into texts_[its slot] by the writer (oldest first) or, when the ring is
+  // full or the run is over, by the stepping thread (newest first); the writer writes the texts
+  // in order, consumed_ being the number written.
   static constexpr std::size_t kBlocks = 4;
   std::vector<Block> blocks_;
+  std::vector<std::string> texts_;  // reserved for a full block's rows: never reallocated
   Block* current_ = nullptr;  // stepping thread
-  std::mutex mutex_;          // guards the four below
+  std::mutex mutex_;          // guards the members below, to error_
   std::condition_variable wake_writer_;
   std::condition_variable wake_stepper_;
+  std::vector<BlockState> states_;
   std::size_t produced_ = 0;
   std::size_t consumed_ = 0;
   bool closing_ = false;
   bool writer_started_ = false;  // the constructor waits for it (see WriterLoop)
-  std::exception_ptr error_;  // the writer's, rethrown by Commit()
-  // Writer thread only.
-  std::string line_;
-  std::vector<ColumnText> columns_;
-  RowSeen seen_;
+  std::exception_ptr error_;  // a formatter's or the file's, rethrown by Commit()
+  Formatter writer_formatter_;   // the writer thread's (and the unthreaded recorder's)
+  Formatter stepper_formatter_;  // the stepping thread's, when it helps
   std::thread writer_;
 };
 
