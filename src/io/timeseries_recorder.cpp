@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 
 #include "formsim/core/format.hpp"
@@ -11,27 +12,28 @@
 namespace formsim {
 namespace {
 
-// One row's text, built in a buffer that keeps room for the next number (WriteShortest writes
-// its std::to_chars text with a few stores; the buffer grows only in the first rows). A number
-// whose bits equal that column's in the previous row (a constant bias, say) reuses its text, and
-// so does one whose bits equal a number's earlier in the same row (b_hat North and East of the
-// shared-bias model, the vehicles' equal bias rates): the row remembers where it wrote its last
-// numbers, in a small table indexed by a hash of the bits.
-class RowText {
+// A block's rows as text, written straight into the block's text buffer, which has room for the
+// longest text the block can have (WriteShortest's text, and the fixed-size copies below, may
+// scribble a few bytes past a number's end: the buffer keeps that slack too). A number whose bits
+// equal that column's in the previous row (a constant bias, say) reuses its text, and so does one
+// whose bits equal a number's earlier in the same row (b_hat North and East of the shared-bias
+// model, the vehicles' equal bias rates): the row remembers where it wrote its last numbers, in a
+// small table indexed by a hash of the bits.
+class BlockText {
  public:
-  RowText(std::string& buffer, std::vector<TimeseriesRecorder::ColumnText>& columns,
-          TimeseriesRecorder::RowSeen& seen)
-      : buffer_(buffer), cursor_(buffer.data()), columns_(columns), seen_(seen) {
+  BlockText(char* out, std::vector<TimeseriesRecorder::ColumnText>& columns,
+            TimeseriesRecorder::RowSeen& seen)
+      : start_(out), cursor_(out), columns_(columns), seen_(seen) {}
+  void StartRow() {
     ++seen_.row;
+    column_ = 0;
   }
   void Number(double value) {
-    Reserve();
-    if (column_ == columns_.size()) columns_.emplace_back();
     TimeseriesRecorder::ColumnText& c = columns_[column_++];
     std::uint64_t bits;
     std::memcpy(&bits, &value, sizeof(bits));
     if (c.size != 0 && c.bits == bits) {
-      std::memcpy(cursor_, c.text, sizeof(c.text));
+      std::memcpy(cursor_, c.text, kCopy);
       cursor_ += c.size;
       return;
     }
@@ -39,40 +41,34 @@ class RowText {
         seen_.entries[(bits * 0x9e3779b97f4a7c15ull) >> (64 - TimeseriesRecorder::RowSeen::kBits)];
     char* end;
     if (e.row == seen_.row && e.bits == bits) {
-      // Earlier in this row, so it ends at or before the cursor: the ranges do not overlap.
-      std::memcpy(cursor_, buffer_.data() + e.offset, e.size);
+      // Earlier in this row: it ends at or before the cursor, and the fixed-size copy may reach
+      // into what it copies, so memmove (which, for a constant size, loads before it stores).
+      std::memmove(cursor_, start_ + e.offset, kCopy);
       end = cursor_ + e.size;
     } else {
       end = WriteShortest(cursor_, value);
       *end++ = ',';
-      e = {bits, seen_.row, static_cast<std::uint32_t>(cursor_ - buffer_.data()),
+      e = {bits, seen_.row, static_cast<std::uint32_t>(cursor_ - start_),
            static_cast<std::uint32_t>(end - cursor_)};
     }
     c.bits = bits;
     c.size = static_cast<unsigned char>(end - cursor_);
-    std::memcpy(c.text, cursor_, c.size);
+    std::memcpy(c.text, cursor_, kCopy);
     cursor_ = end;
   }
   void Text(const char* text, size_t size) {
-    Reserve();
     std::memcpy(cursor_, text, size);
     cursor_ += size;
   }
-  /// Replaces the last ',' by '\n'; returns the row's length.
-  size_t End() {
-    cursor_[-1] = '\n';
-    return static_cast<size_t>(cursor_ - buffer_.data());
-  }
+  /// Replaces the row's last ',' by '\n'.
+  void EndRow() { cursor_[-1] = '\n'; }
+  size_t size() const { return static_cast<size_t>(cursor_ - start_); }
+
+  /// A number's text with its ',' (at most 24 + 1 characters), copied with a fixed size.
+  static constexpr size_t kCopy = 32;
 
  private:
-  void Reserve() {
-    const size_t used = static_cast<size_t>(cursor_ - buffer_.data());
-    if (buffer_.size() - used < kShortestMaxChars + 2) {
-      buffer_.resize(2 * buffer_.size() + 2 * kShortestMaxChars);
-      cursor_ = buffer_.data() + used;
-    }
-  }
-  std::string& buffer_;
+  char* start_;
   char* cursor_;
   std::vector<TimeseriesRecorder::ColumnText>& columns_;
   TimeseriesRecorder::RowSeen& seen_;
@@ -194,14 +190,14 @@ TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& 
   // The formatters' buffers at their final size now, so that nothing allocates while the run
   // goes: a row's text is at most its numbers' longest texts, and a block is handed over at the
   // row that takes it to block_fill_ doubles (a row holds slots_.size() + 1 at least).
-  const std::size_t numbers = row_doubles + 8;
-  for (Formatter* f : {&writer_formatter_, &stepper_formatter_}) {
-    f->columns.reserve(numbers);
-    f->line.resize(numbers * (kShortestMaxChars + 2));
-  }
-  const std::size_t block_rows = block_fill_ / (slots_.size() + 1) + 2;
+  // A row has at most row_doubles numbers (its column caches), and a block's text at most 26
+  // characters per double it holds (a number's 24 and its ',', or a flag's 2 from one double; an
+  // optional or a tail cell takes two), plus the slack its fixed-size writes need. The buffers are
+  // not initialised, so only the pages a run writes are touched.
+  for (Formatter* f : {&writer_formatter_, &stepper_formatter_}) f->columns.resize(row_doubles);
+  text_capacity_ = (block_fill_ + 4 * row_doubles) * 26 + 2 * kShortestMaxChars;
   texts_.resize(slots);
-  for (std::string& t : texts_) t.reserve(block_rows * writer_formatter_.line.size());
+  for (Text& t : texts_) t.data.reset(new char[text_capacity_]);
   states_.assign(slots, BlockState::kFilling);
   if (writer_thread) {
     writer_ = std::thread([this] { WriterLoop(); });
@@ -272,13 +268,13 @@ void TimeseriesRecorder::WriterLoop() {
              oldest_filled() < produced_ || (closing_ && consumed_ == produced_);
     });
     if (consumed_ < produced_ && states_[consumed_ % kBlocks] == BlockState::kFormatted) {
-      const std::string& text = texts_[consumed_ % kBlocks];
+      const Text& text = texts_[consumed_ % kBlocks];
       const bool failed = error_ != nullptr;
       lock.unlock();
       std::exception_ptr error;
       if (!failed) {
         try {
-          file_.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
+          file_.stream().write(text.data.get(), static_cast<std::streamsize>(text.size));
         } catch (...) {
           error = std::current_exception();
         }
@@ -299,7 +295,7 @@ void TimeseriesRecorder::WriterLoop() {
 void TimeseriesRecorder::HandOver() {
   if (!writer_.joinable()) {
     Format(*current_, writer_formatter_, texts_[0]);
-    file_.stream().write(texts_[0].data(), static_cast<std::streamsize>(texts_[0].size()));
+    file_.stream().write(texts_[0].data.get(), static_cast<std::streamsize>(texts_[0].size));
     current_->clear();
     return;
   }
@@ -317,25 +313,25 @@ void TimeseriesRecorder::HandOver() {
   current_->clear();
 }
 
-void TimeseriesRecorder::Format(const Block& b, Formatter& f, std::string& text) const {
-  text.clear();
+void TimeseriesRecorder::Format(const Block& b, Formatter& f, Text& text) const {
+  BlockText out(text.data.get(), f.columns, f.seen);
   std::size_t k = 0;
   const std::size_t size = b.size();
   while (k < size) {
-    RowText row(f.line, f.columns, f.seen);
+    out.StartRow();
     for (const Slot slot : slots_) {
       switch (slot) {
         case Slot::kNumber:
-          row.Number(b[k++]);
+          out.Number(b[k++]);
           break;
         case Slot::kFlag:
-          row.Text(b[k++] != 0.0 ? "1," : "0,", 2);
+          out.Text(b[k++] != 0.0 ? "1," : "0,", 2);
           break;
         case Slot::kOptional:
           if (b[k] != 0.0) {
-            row.Number(b[k + 1]);
+            out.Number(b[k + 1]);
           } else {
-            row.Text(",", 1);
+            out.Text(",", 1);
           }
           k += 2;
           break;
@@ -345,17 +341,21 @@ void TimeseriesRecorder::Format(const Block& b, Formatter& f, std::string& text)
     for (std::size_t j = 0; j < cells; ++j, k += 2) {
       switch (static_cast<TailKind>(static_cast<int>(b[k]))) {
         case TailKind::kNumber:
-          row.Number(b[k + 1]);
+          out.Number(b[k + 1]);
           break;
         case TailKind::kFlag:
-          row.Text(b[k + 1] != 0.0 ? "1," : "0,", 2);
+          out.Text(b[k + 1] != 0.0 ? "1," : "0,", 2);
           break;
         case TailKind::kEmpty:
-          row.Text(",", 1);
+          out.Text(",", 1);
           break;
       }
     }
-    text.append(f.line.data(), row.End());
+    out.EndRow();
+  }
+  text.size = out.size();
+  if (text.size + 2 * kShortestMaxChars > text_capacity_) {  // cannot happen (see the constructor)
+    std::abort();
   }
 }
 

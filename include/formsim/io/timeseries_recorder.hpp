@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -61,7 +62,7 @@ class TimeseriesRecorder final : public StepObserver {
     unsigned char size = 0;  ///< 0: none yet
     char text[kShortestMaxChars] = {};
   };
-  /// Where the row being written has its last numbers' texts (offsets in the row), to reuse one
+  /// Where the row being written has its last numbers' texts (offsets in the block's text), to reuse one
   /// when a number comes again in the same row.
   struct RowSeen {
     static constexpr int kBits = 4;  ///< 16 entries
@@ -83,16 +84,20 @@ class TimeseriesRecorder final : public StepObserver {
   /// A ring slot's state: being filled by the stepping thread (or free), handed over, being
   /// formatted (by either thread), formatted and waiting to be written in order.
   enum class BlockState : unsigned char { kFilling, kFilled, kFormatting, kFormatted };
-  /// One formatting thread's memory: the row being built and the texts it may reuse.
+  /// One formatting thread's memory: the texts it may reuse.
   struct Formatter {
-    std::string line;
     std::vector<ColumnText> columns;
     RowSeen seen;
+  };
+  /// A block's text: text_capacity_ characters, not initialised; size of them written.
+  struct Text {
+    std::unique_ptr<char[]> data;
+    std::size_t size = 0;
   };
 
   void WriteRow(const StepView& view);
   void HandOver();  // the current block to the writer (or formats and writes it, unthreaded)
-  void Format(const Block& block, Formatter& formatter, std::string& text) const;
+  void Format(const Block& block, Formatter& formatter, Text& text) const;
   /// Formats block number @p seq (kFilled) with @p formatter; @p lock is held on entry and exit,
   /// released while formatting.
   void FormatBlock(std::size_t seq, Formatter& formatter, std::unique_lock<std::mutex>& lock);
@@ -120,7 +125,8 @@ class TimeseriesRecorder final : public StepObserver {
   // in order, consumed_ being the number written.
   static constexpr std::size_t kBlocks = 4;
   std::vector<Block> blocks_;
-  std::vector<std::string> texts_;  // reserved for a full block's rows: never reallocated
+  std::vector<Text> texts_;
+  std::size_t text_capacity_ = 0;  // a full block's longest text, with slack
   Block* current_ = nullptr;  // stepping thread
   std::mutex mutex_;          // guards the members below, to error_
   std::condition_variable wake_writer_;
