@@ -5,9 +5,13 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <system_error>
+#include <thread>
+#include <utility>
 
 #include "formsim/app/data_dir.hpp"
 #include "formsim/app/plant_factory.hpp"
@@ -110,6 +114,35 @@ std::string PrepareRunFolder(const std::optional<std::string>& requested, const 
   return dir;
 }
 
+// A job on its own thread: Wait() joins it and rethrows what it threw; the destructor joins it
+// too (a session that throws before Finish), so the thread never outlives what it reads.
+class BackgroundJob {
+ public:
+  BackgroundJob() = default;
+  BackgroundJob(const BackgroundJob&) = delete;
+  BackgroundJob& operator=(const BackgroundJob&) = delete;
+  ~BackgroundJob() {
+    if (thread_.joinable()) thread_.join();
+  }
+  void Start(std::function<void()> job) {
+    thread_ = std::thread([this, job = std::move(job)] {
+      try {
+        job();
+      } catch (...) {
+        error_ = std::current_exception();
+      }
+    });
+  }
+  void Wait() {
+    if (thread_.joinable()) thread_.join();
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+
+ private:
+  std::thread thread_;
+  std::exception_ptr error_;
+};
+
 struct RunSession::Parts {
   Parts(const Scenario& s, const RunRequest& r)
       : request(r), models(DataDir() + "/models", s.dynamic.airframe) {}
@@ -121,6 +154,8 @@ struct RunSession::Parts {
   std::unique_ptr<TimeseriesRecorder> timeseries;
   std::unique_ptr<ProgressLine> progress;
   bool finished = false;
+  /// Writes scenario.resolved.yaml while the run goes (last: joined before the rest goes).
+  BackgroundJob resolved_yaml;
 };
 
 RunSession::RunSession(const Scenario& given, const RunRequest& request)
@@ -154,7 +189,12 @@ RunSession::RunSession(const Scenario& given, const RunRequest& request)
   out_dir_ = PrepareRunFolder(request.out_dir, scenario, request.plant, request.force);
   const fs::path dir(out_dir_);
 
-  WriteFileAtomically((dir / "scenario.resolved.yaml").string(), ScenarioToYaml(scenario));
+  // Emitting the resolved scenario (yaml-cpp) costs about as much as the rest of the start-up,
+  // and nothing in the run reads it: it is written on another thread, which Finish() waits for
+  // before timeseries.csv and summary.json are committed (its error, if any, ends the run there).
+  p.resolved_yaml.Start([path = (dir / "scenario.resolved.yaml").string(), &scenario] {
+    WriteFileAtomically(path, ScenarioToYaml(scenario));
+  });
 
   simulation_ = std::make_unique<Simulation>(scenario, std::move(plant));
   if (request.formation_law) simulation_->SetFormationLaw(request.formation_law);
@@ -183,6 +223,7 @@ RunResult RunSession::Finish(const std::atomic<bool>* stop) {
   RunResult result;
   result.out_dir = out_dir_;
   result.outcome = simulation_->Finish();
+  p.resolved_yaml.Wait();
   if (p.timeseries) p.timeseries->Commit();
   result.summary = MakeSummary(*simulation_, result.outcome, *p.statistics);
   if (const auto contacts = AirframeContactWarning(p.statistics->airframe_contacts())) {
