@@ -10,10 +10,17 @@
 namespace formsim {
 namespace {
 
-bool FiniteNonzero(double x) {
-  std::uint64_t bits;
-  std::memcpy(&bits, &x, sizeof(bits));
-  return ((bits & 0x7fffffffffffffffull) - 1) < 0x7fefffffffffffffull;  // 0 < |x| < inf
+// Whether n doubles hold the same bits (not operator==: +0 and -0, NaN), as 64-bit words: a
+// loop the compiler unrolls, where memcmp was a library call on every step of every filter.
+bool SameWords(const double* a, const double* b, int n) {
+  bool same = true;
+  for (int i = 0; i < n; ++i) {
+    std::uint64_t x, y;
+    std::memcpy(&x, a + i, sizeof(x));
+    std::memcpy(&y, b + i, sizeof(y));
+    same = same && x == y;
+  }
+  return same;
 }
 
 bool AllPositiveFinite(const Eigen::VectorXd& v) {
@@ -122,67 +129,47 @@ void BiasKalmanFilter<NB>::PredictState(const Vector2d& u_ne_mps, double dt_s) {
   }
 }
 
+// Eq. 5. G Q G^T depends on dt alone: it is formed once per dt (the products, as Eigen forms them),
+// and added coefficient by coefficient, as in the expression F P F^T + G Q G^T. For the shared
+// model, F P F^T is written out term by term in the order in which Eigen sums the products
+// (F P first, then (F P) F^T, each coefficient over l = 0, 1, 2), with the multiplications by the
+// exact zeros of F kept (0 x is -0 for a negative x and NaN for an infinite one) and those by its
+// ones dropped (1 x is x): the same bits as the general products for every P, without 3x3
+// products (BiasFilterTest.SharedCovariancePredictionEqualsTheMatrixProducts compares them).
 template <int NB>
 void BiasKalmanFilter<NB>::PredictCovariance(double dt_s) {
-  const Covariance F = Transition(dt_s);
-  const InputMatrix G = Input(dt_s);
-  if (!PredictSharedCovariance(dt_s)) {
-    P_ = F * P_ * F.transpose() + G * Q_ * G.transpose();     // eq. 5
+  if (!SameWords(&dt_s, &gqg_dt_s_, 1)) {
+    const InputMatrix G = Input(dt_s);
+    gqg_ = G * Q_ * G.transpose();
+    gqg_dt_s_ = dt_s;
+  }
+  if constexpr (NB == 1) {
+    const double dt = dt_s;
+    const double* P = P_.data();  // column-major: P[i + 3 j] = P(i, j)
+    double A[9];                  // F P, same layout
+    for (int j = 0; j < 3; ++j) {
+      const double p0 = P[3 * j], p1 = P[3 * j + 1], p2 = P[3 * j + 2];
+      A[3 * j] = (p0 + 0.0 * p1) + dt * p2;
+      A[3 * j + 1] = (0.0 * p0 + p1) + dt * p2;
+      A[3 * j + 2] = (0.0 * p0 + 0.0 * p1) + p2;
+    }
+    const double* C = gqg_.data();
+    double* out = P_.data();
+    for (int i = 0; i < 3; ++i) {  // (F P) F^T + G Q G^T, row i
+      const double a0 = A[i], a1 = A[i + 3], a2 = A[i + 6];
+      out[i] = ((a0 + a1 * 0.0) + a2 * dt) + C[i];
+      out[i + 3] = ((a0 * 0.0 + a1) + a2 * dt) + C[i + 3];
+      out[i + 6] = ((a0 * 0.0 + a1 * 0.0) + a2) + C[i + 6];
+    }
+  } else {
+    const Covariance F = Transition(dt_s);
+    P_ = F * P_ * F.transpose() + gqg_;
   }
   if (bias_psd_ > 0.0) {
     P_.template bottomRightCorner<NB, NB>().diagonal().array() += bias_psd_ * dt_s;
   }
 }
 
-// Eq. 5 for the shared model without the 3x3 products, in the same floating-point operations:
-// with F = [1 0 dt; 0 1 dt; 0 0 1] every entry of F P is p + dt p' or p, and of (F P) F^T a + dt a'
-// or a; the products' other terms are exact zeros (0 x, 1 x). Adding a zero does not change a
-// nonzero finite sum, in any order, so the result equals Eigen's to the bit as long as every entry
-// of P and F P is finite and nonzero (no signed-zero or 0 * inf cases); otherwise the caller
-// takes the general products. G Q G^T = dt^2 diag(Q) in the position block, with Q diagonal.
-template <int NB>
-bool BiasKalmanFilter<NB>::PredictSharedCovariance(double dt_s) {
-  if constexpr (NB != 1) {
-    return false;
-  } else {
-    if (!(dt_s > 0.0) || !std::isfinite(dt_s) || Q_(0, 1) != 0.0 || Q_(1, 0) != 0.0) return false;
-    const double* P = P_.data();  // column-major: P[i + 3 j] = P(i, j)
-    double A[9];                  // F P, same layout
-    for (int j = 0; j < 3; ++j) {
-      A[3 * j] = P[3 * j] + dt_s * P[3 * j + 2];
-      A[3 * j + 1] = P[3 * j + 1] + dt_s * P[3 * j + 2];
-      A[3 * j + 2] = P[3 * j + 2];
-    }
-    // Every entry finite and nonzero: 0 < |x| < inf, on the bits.
-    bool usable = true;
-    for (int i = 0; i < 9; ++i) usable = usable && FiniteNonzero(P[i]) && FiniteNonzero(A[i]);
-    if (!usable) return false;
-    const double gqg_n = dt_s * Q_(0, 0) * dt_s;  // (G Q)(0, 0) G(0, 0), as Eigen forms it
-    const double gqg_e = dt_s * Q_(1, 1) * dt_s;
-    double* out = P_.data();
-    for (int i = 0; i < 3; ++i) {
-      out[i] = (A[i] + dt_s * A[i + 6]) + (i == 0 ? gqg_n : 0.0);
-      out[i + 3] = (A[i + 3] + dt_s * A[i + 6]) + (i == 1 ? gqg_e : 0.0);
-      out[i + 6] = A[i + 6] + 0.0;
-    }
-    return true;
-  }
-}
-
-namespace {
-// Whether n doubles hold the same bits (not operator==: +0 and -0, NaN), as 64-bit words: a
-// loop the compiler unrolls, where memcmp was a library call on every step of every filter.
-bool SameWords(const double* a, const double* b, int n) {
-  bool same = true;
-  for (int i = 0; i < n; ++i) {
-    std::uint64_t x, y;
-    std::memcpy(&x, a + i, sizeof(x));
-    std::memcpy(&y, b + i, sizeof(y));
-    same = same && x == y;
-  }
-  return same;
-}
-}  // namespace
 
 template <int NB>
 bool BiasKalmanFilter<NB>::SameModel(const BiasKalmanFilter& o) const {

@@ -85,16 +85,48 @@ char* Fallback(char* out, double value) {
 }
 
 // q = floor(a b / 2^shift) (known to fit in 64 bits) and *frac = a b mod 2^shift, for a < 2^56,
-// b < 2^128, 1 <= shift <= 127.
-std::uint64_t MulShift(std::uint64_t a, u128 b, int shift, u128* frac) {
+// b < 2^128, 1 <= shift <= 127, mask = 2^shift - 1.
+std::uint64_t MulShift(std::uint64_t a, u128 b, int shift, u128 mask, u128* frac) {
   const u128 p0 = static_cast<u128>(a) * static_cast<std::uint64_t>(b);
   const u128 p1 = static_cast<u128>(a) * static_cast<std::uint64_t>(b >> 64);
   const u128 low = p0 + (p1 << 64);
   const std::uint64_t top =
       static_cast<std::uint64_t>(p1 >> 64) + (low < p0 ? 1 : 0);  // bits 128 .. 191
-  *frac = low & ((static_cast<u128>(1) << shift) - 1);
+  *frac = low & mask;
   return static_cast<std::uint64_t>((low >> shift) | (static_cast<u128>(top) << (128 - shift)));
 }
+
+// What the conversion below needs of a binary exponent E in -73 .. 52, which depends on E alone:
+// the decimal scale k = 16 - floor(E log10(2)) (78913 / 2^18 ~ log10(2), exact for |E| < 1650),
+// so that 10^16 <= x 10^k < 2 10^17 (k in 1 .. 38); s = 53 - E (x 10^k = 2m 10^k / 2^s); and the
+// integer and fraction parts of 10^k / 2^s, half the gap to the neighbouring doubles there.
+struct ExponentScale {
+  u128 scale = 0;       // 10^k
+  u128 mask = 0;        // 2^s - 1
+  u128 scale_frac = 0;  // 10^k mod 2^s
+  u128 half = 0;        // 2^(s - 1)
+  std::uint64_t scale_int = 0;  // floor(10^k / 2^s)
+  int k = 0;
+  int s = 0;
+};
+constexpr int kMinExponent = -73;
+constexpr int kMaxExponent = 52;
+struct ExponentScales {
+  ExponentScale at[kMaxExponent - kMinExponent + 1];
+  constexpr ExponentScales() : at() {
+    for (int E = kMinExponent; E <= kMaxExponent; ++E) {
+      ExponentScale& x = at[E - kMinExponent];
+      x.s = 53 - E;
+      x.k = 16 - ((E * 78913) >> 18);
+      x.scale = kWide.p[x.k];
+      x.mask = (static_cast<u128>(1) << x.s) - 1;
+      x.scale_frac = x.scale & x.mask;
+      x.half = static_cast<u128>(1) << (x.s - 1);
+      x.scale_int = static_cast<std::uint64_t>(x.scale >> x.s);
+    }
+  }
+};
+constexpr ExponentScales kScales;
 
 // Removes c digits from the candidates if a multiple of 10^c remains in (below_lo, hi].
 template <std::uint64_t kDiv>
@@ -133,23 +165,21 @@ char* WriteShortest(char* out, double value) {
   }
   // Binary exponent E of x in [2^E, 2^(E+1)); 2^-73 ~ 1.06e-22, 2^53 ~ 9.0e15.
   const int E = biased_exponent - 1023;
-  if (biased_exponent == 0x7ff || biased_exponent == 0 || E < -73 || E > 52) {
+  if (biased_exponent == 0x7ff || biased_exponent == 0 || E < kMinExponent || E > kMaxExponent) {
     return Fallback(out, value);
   }
   const std::uint64_t m = fraction | (1ull << 52);  // x = m 2^(E - 52)
-  const int s = 53 - E;                             // 1 - e, in 1 .. 126
-  // k = 16 - floor(E log10(2)) (78913 / 2^18 ~ log10(2), exact for |E| < 1650), so that
-  // 10^16 <= x 10^k < 2 10^17; k is in 1 .. 38.
-  const int k = 16 - ((E * 78913) >> 18);
-  const u128 scale = kWide.p[k];
+  const ExponentScale& es = kScales.at[E - kMinExponent];
+  const int s = es.s;
+  const int k = es.k;
+  const u128 scale = es.scale;
   const bool inclusive = (m & 1) == 0;
   u128 exact_frac;
-  std::uint64_t exact_int = MulShift(2 * m, scale, s, &exact_frac);
+  std::uint64_t exact_int = MulShift(2 * m, scale, s, es.mask, &exact_frac);
   // The bounds are exact -/+ scale / 2^s: add the integer and fraction parts with carry/borrow.
-  const u128 one = 1;
-  const u128 mask = (one << s) - 1;
-  const std::uint64_t scale_int = static_cast<std::uint64_t>(scale >> s);
-  const u128 scale_frac = scale & mask;
+  const u128 mask = es.mask;
+  const std::uint64_t scale_int = es.scale_int;
+  const u128 scale_frac = es.scale_frac;
   const u128 high_sum = exact_frac + scale_frac;  // < 2^(s+1)
   // Integers D with low < D 2^s < high (<= when inclusive) form (below_lo, hi].
   std::uint64_t hi = exact_int + scale_int + static_cast<std::uint64_t>(high_sum >> s);
@@ -157,13 +187,13 @@ char* WriteShortest(char* out, double value) {
   std::uint64_t below_lo;
   if (fraction == 0 && E > -1022) {  // m = 2^52: the lower neighbour is half as far
     u128 low_frac;
-    below_lo = MulShift(4 * m - 1, scale, s + 1, &low_frac);
+    below_lo = MulShift(4 * m - 1, scale, s + 1, (mask << 1) | 1, &low_frac);
     if (low_frac == 0) --below_lo;  // m is even: inclusive
   } else {
     below_lo = exact_int - scale_int - (exact_frac < scale_frac ? 1 : 0);
     if (exact_frac == scale_frac && inclusive) --below_lo;
   }
-  const u128 half = one << (s - 1);
+  const u128 half = es.half;
   // 10^16 <= exact_int < 2 10^17.
   int n = exact_int >= 100000000000000000ull ? 18 : 17;
 

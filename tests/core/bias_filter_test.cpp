@@ -238,6 +238,48 @@ TEST(BiasFilterTest, BankStopsSharingWhenAFusionGoesAnotherWay) {
   EXPECT_EQ(bank.sharing_count(), 3);
 }
 
+// The shared model's covariance prediction (eq. 5) is written out term by term too; it must give
+// the bits of F P F^T + G Q G^T for any P, with zeros of either sign, infinities and NaN in it.
+TEST(BiasFilterTest, SharedCovariancePredictionEqualsTheMatrixProducts) {
+  BiasFilterParams params;
+  params.input_covariance_diag = Vector2d(2e-4, 3e-4);
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto same = [](double a, double b) {
+    return (std::isnan(a) && std::isnan(b)) || (a == b && std::signbit(a) == std::signbit(b));
+  };
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  std::uniform_int_distribution<int> pick(0, 9);
+  const double special[] = {0.0, -0.0, inf, -inf, nan, 1e-300};
+  for (const double dt : {0.01, 0.5}) {
+    Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+    F(0, 2) = dt;
+    F(1, 2) = dt;
+    Eigen::Matrix<double, 3, 2> G = Eigen::Matrix<double, 3, 2>::Zero();
+    G(0, 0) = dt;
+    G(1, 1) = dt;
+    const Eigen::Matrix2d Q = params.input_covariance_diag.asDiagonal();
+    for (int trial = 0; trial < 3000; ++trial) {
+      Eigen::Matrix3d P;
+      for (int i = 0; i < 9; ++i) {
+        const int c = pick(rng);  // 4 in 10 entries special (zeros twice as often)
+        P.data()[i] = c < 6 ? u(rng) : special[c == 9 ? pick(rng) % 6 : (c - 6) % 2];
+      }
+      if (trial % 3 == 0) P = 0.5 * (P + P.transpose()).eval();  // symmetric ones too
+      BiasKalmanFilter<1> f(params);
+      f.set_covariance(P);
+      f.PredictCovariance(dt);
+      const Eigen::Matrix3d expected = F * P * F.transpose() + G * Q * G.transpose();
+      for (int i = 0; i < 9; ++i) {
+        ASSERT_TRUE(same(f.covariance().data()[i], expected.data()[i]))
+            << "entry " << i << ": " << f.covariance().data()[i] << " against "
+            << expected.data()[i] << ", dt " << dt << ", trial " << trial << "\nP =\n" << P;
+      }
+    }
+  }
+}
+
 // The shared model's state prediction is written out term by term; it must give the bits of the
 // matrix products F q + G u of eq. 2, also with signed zeros, for any state and command.
 TEST(BiasFilterTest, SharedStatePredictionEqualsTheMatrixProducts) {

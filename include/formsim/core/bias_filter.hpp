@@ -2,6 +2,7 @@
 /// @file
 /// The report's Kalman filter for a vehicle's velocity-command bias (section II.A, eqs. 2-13).
 
+#include <limits>
 #include <variant>
 #include <vector>
 
@@ -113,14 +114,14 @@ class BiasKalmanFilter {
   using InputMatrix = Eigen::Matrix<double, kStateDim, 2>;
   static Covariance Transition(double dt_s);  ///< F of eq. 3
   static InputMatrix Input(double dt_s);      ///< G of eq. 2: the command's effect over dt
-  /// Eq. 5 for NB = 1 with scalar operations; false (P untouched) where it would not be
-  /// bit-identical to the general products.
-  bool PredictSharedCovariance(double dt_s);
 
   Covariance P0_;
   Eigen::Matrix2d Q_;
   Eigen::Matrix2d R_;
   double bias_psd_;
+  /// G Q G^T for the dt it was formed with (NaN: none yet); see PredictCovariance().
+  Covariance gqg_ = Covariance::Zero();
+  double gqg_dt_s_ = std::numeric_limits<double>::quiet_NaN();
   State q_ = State::Zero();
   Covariance P_ = Covariance::Identity();
   int fusions_rejected_ = 0;
