@@ -35,7 +35,7 @@ TeamMatrix ConsensusController::EdgeErrors(const TeamMatrix& positions_ne_m) con
 void ConsensusController::EdgeErrors(const TeamMatrix& positions_ne_m, TeamMatrix& e) const {
   const Eigen::Index m = graph_.edge_count();
   const Eigen::Index n = positions_ne_m.rows();
-  e.resize(m, 2);
+  if (e.rows() != m) e.resize(m, 2);
   const double* p = positions_ne_m.data();
   const double* delta = formation_.displacements_ne_m().data();
   double* out = e.data();
@@ -58,10 +58,11 @@ void ConsensusController::CommandFromErrors(const TeamMatrix& edge_errors_ne_m,
   // (B e)_i = sum over edges of +e_j at the head, -e_j at the tail; u = -k B e.
   const Eigen::Index n = graph_.vehicle_count();
   const Eigen::Index m = graph_.edge_count();
-  u.setZero(n, 2);
+  if (u.rows() != n) u.resize(n, 2);
   const double k = params_.gain_per_s;
   const double* e = edge_errors_ne_m.data();
   double* out = u.data();
+  for (Eigen::Index c = 0; c < 2 * n; ++c) out[c] = 0.0;
   const std::vector<Edge>& edges = graph_.edges();
   for (Eigen::Index j = 0; j < m; ++j) {
     const Edge& edge = edges[static_cast<size_t>(j)];

@@ -79,13 +79,22 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
                                   ": the command must be N x 2");
     }
   }
+  double* uf = u_formation_.data();  // N x 2, column-major
   for (int i = 0; i < n; ++i) {
-    if (!supervisors_[static_cast<size_t>(i)].engaged()) u_formation_.row(i).setZero();
+    if (!supervisors_[static_cast<size_t>(i)].engaged()) uf[i] = uf[i + n] = 0.0;
   }
   // Safety stage (issue 14): v_nom = u_formation -> v_safe.
   if (safety_) ApplySafety(measured_positions_ne_m);
-  u_sent_ = safety_ ? v_safe_ : u_formation_;
-  if (params_.compensate) u_sent_ -= bias_estimates_;
+  // u_sent = v - b_hat (compensating) or v, coefficient by coefficient.
+  const double* v = safety_ ? v_safe_.data() : uf;
+  const double* b = bias_estimates_.data();
+  if (u_sent_.rows() != n) u_sent_.resize(n, 2);
+  double* out = u_sent_.data();
+  if (params_.compensate) {
+    for (int c = 0; c < 2 * n; ++c) out[c] = v[c] - b[c];
+  } else {
+    for (int c = 0; c < 2 * n; ++c) out[c] = v[c];
+  }
   return u_sent_;
 }
 

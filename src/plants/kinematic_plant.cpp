@@ -13,16 +13,20 @@ KinematicPlant::KinematicPlant(const TeamMatrix& initial_positions_ne_m)
       v_ne_mps_(TeamMatrix::Zero(initial_positions_ne_m.rows(), 2)) {}
 
 std::optional<PlantFault> KinematicPlant::Step(const TeamMatrix& v_ref_ne_mps, double dt_s) {
-  v_ne_mps_ = v_ref_ne_mps;
-  // p += dt v, coefficient by coefficient as Eigen forms it, with the finiteness check in the
-  // same pass (x - x is 0 for a finite x, NaN for inf and NaN, and NaN != 0): one loop over 2N
-  // numbers instead of Eigen's dynamic-size expression and a second pass, which cost a small
-  // team's step more than the arithmetic.
+  // v = v_ref and p += dt v, coefficient by coefficient as Eigen forms it, with the finiteness
+  // check in the same pass (x - x is 0 for a finite x, NaN for inf and NaN, and NaN != 0): one
+  // loop over 2N numbers instead of Eigen's dynamic-size expressions and a second pass, which
+  // cost a small team's step more than the arithmetic.
+  if (v_ref_ne_mps.rows() != p_ne_m_.rows()) {
+    throw std::invalid_argument("KinematicPlant::Step: the command must be N x 2");
+  }
   const Eigen::Index size = p_ne_m_.size();
   double* p = p_ne_m_.data();
+  double* v_now = v_ne_mps_.data();
   const double* v = v_ref_ne_mps.data();
   double finite = 0.0;
   for (Eigen::Index k = 0; k < size; ++k) {
+    v_now[k] = v[k];
     p[k] += dt_s * v[k];
     finite += p[k] - p[k];
   }

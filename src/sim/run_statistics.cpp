@@ -56,15 +56,20 @@ void RunStatistics::OnFinish(const StepView& last, const RunOutcome&) {
 
 void RunStatistics::OnStep(const StepView& view) {
   const int n = view.team.vehicle_count();
-  engage_bias_errors_ne_mps_.resize(static_cast<size_t>(n));
-  engage_bias_error_ratios_.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) {
+  if (engage_bias_errors_ne_mps_.size() != static_cast<size_t>(n)) {
+    engage_bias_errors_ne_mps_.assign(static_cast<size_t>(n), std::nullopt);
+    engage_bias_error_ratios_.assign(static_cast<size_t>(n), std::nullopt);
+    engagements_seen_ = 0;
+  }
+  // Engagement is latched: once every vehicle's has been seen, there is nothing left to look at.
+  for (int i = 0; i < n && engagements_seen_ < n; ++i) {
     std::optional<Vector2d>& at_engage = engage_bias_errors_ne_mps_[static_cast<size_t>(i)];
     if (!at_engage && view.team.engage_time_s(i)) {
       at_engage = (view.team.bias_estimates_ne_mps().row(i) - view.true_biases_ne_mps.row(i))
                       .transpose();
       const double b = view.true_biases_ne_mps.row(i).norm();
       if (b > 0.0) engage_bias_error_ratios_[static_cast<size_t>(i)] = at_engage->norm() / b;
+      ++engagements_seen_;
     }
   }
   if (view.step % sample_every_ == 0) Sample(view);

@@ -99,6 +99,7 @@ class RunStatistics final : public StepObserver {
   long last_sampled_step_ = -1;
   std::vector<std::optional<Vector2d>> engage_bias_errors_ne_mps_;
   std::vector<std::optional<double>> engage_bias_error_ratios_;
+  int engagements_seen_ = 0;  ///< vehicles whose bias error at engagement is kept
   std::vector<std::optional<double>> peak_bias_errors_mps_;
   std::optional<double> formed_time_s_;
   SafetyTotals safety_;
