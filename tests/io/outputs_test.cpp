@@ -100,7 +100,7 @@ TEST(TimeseriesRecorderTest, HeaderFollowsTheContractAndRowsAreComplete) {
 
 // Property: the writer thread's file equals the one made on the calling thread, byte for byte, and
 // it is only "<path>.partial" until Commit(). 400 s of the report scenario hand over more blocks
-// (about 200,000 doubles, 16,384 a block) than the ring holds (4), so the ring wraps.
+// (about 200,000 doubles, 4,096 a block) than the ring holds (4), so the ring wraps.
 TEST(TimeseriesRecorderTest, WriterThreadWritesTheSameBytes) {
   const fs::path d = TempDir("threaded");
   Scenario s = ReportScenario();
