@@ -1,6 +1,7 @@
 // The formsim program as a user runs it.
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -169,6 +170,25 @@ TEST(CliTest, ValidatePrintsTheResolvedScenario) {
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_NE(r.out.find("name: report-triangle"), std::string::npos);
   EXPECT_NE(r.out.find("gain: 0.015"), std::string::npos);
+}
+
+// libmujoco is opened at its first call (src/mujoco/mujoco_runtime.cpp), not at every start: a
+// kinematic run never loads it, a dynamic one does. The dynamic loader reports each library it
+// loads when LD_DEBUG=files; the children inherit it, this test program does not read it.
+TEST(CliTest, OnlyTheDynamicPlantLoadsMujoco) {
+  const fs::path kinematic_out = FreshDir("no_mujoco");
+  const fs::path dynamic_out = FreshDir("mujoco");
+  ASSERT_EQ(setenv("LD_DEBUG", "files", 1), 0);
+  const auto kinematic = RunProcess({FORMSIM_BINARY, "run", "--out", kinematic_out.string(),
+                                     "--no-plots", "--set", "duration_s=1"});
+  const auto dynamic = RunProcess({FORMSIM_BINARY, "run", "--plant", "dynamic", "--out",
+                                   dynamic_out.string(), "--no-plots", "--set", "duration_s=0.1"});
+  ASSERT_EQ(unsetenv("LD_DEBUG"), 0);
+  ASSERT_EQ(kinematic.exit_status, 0) << kinematic.err.substr(kinematic.err.size() > 2000 ? kinematic.err.size() - 2000 : 0);
+  ASSERT_EQ(dynamic.exit_status, 0) << dynamic.err.substr(dynamic.err.size() > 2000 ? dynamic.err.size() - 2000 : 0);
+  EXPECT_NE(kinematic.err.find("libyaml-cpp"), std::string::npos);  // the report lists libraries
+  EXPECT_EQ(kinematic.err.find("libmujoco"), std::string::npos);
+  EXPECT_NE(dynamic.err.find("libmujoco"), std::string::npos);
 }
 
 TEST(CliTest, HelpAndVersion) {
