@@ -170,7 +170,6 @@ void BiasKalmanFilter<NB>::PredictCovariance(double dt_s) {
   }
 }
 
-
 template <int NB>
 bool BiasKalmanFilter<NB>::SameModel(const BiasKalmanFilter& o) const {
   return SameWords(Q_.data(), o.Q_.data(), 4) && SameWords(R_.data(), o.R_.data(), 4) &&

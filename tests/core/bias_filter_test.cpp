@@ -238,6 +238,24 @@ TEST(BiasFilterTest, BankStopsSharingWhenAFusionGoesAnotherWay) {
   EXPECT_EQ(bank.sharing_count(), 3);
 }
 
+// F and G of eqs. 2-3 for the shared model, and a comparison of doubles that tells signed zeros
+// apart and lets any NaN match any NaN: what the term-by-term predictions are checked against.
+Eigen::Matrix3d SharedTransition(double dt) {
+  Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+  F(0, 2) = dt;
+  F(1, 2) = dt;
+  return F;
+}
+Eigen::Matrix<double, 3, 2> SharedInput(double dt) {
+  Eigen::Matrix<double, 3, 2> G = Eigen::Matrix<double, 3, 2>::Zero();
+  G(0, 0) = dt;
+  G(1, 1) = dt;
+  return G;
+}
+bool SameNumber(double a, double b) {
+  return (std::isnan(a) && std::isnan(b)) || (a == b && std::signbit(a) == std::signbit(b));
+}
+
 // The shared model's covariance prediction (eq. 5) is written out term by term too; it must give
 // the bits of F P F^T + G Q G^T for any P, with zeros of either sign, infinities and NaN in it.
 TEST(BiasFilterTest, SharedCovariancePredictionEqualsTheMatrixProducts) {
@@ -245,20 +263,13 @@ TEST(BiasFilterTest, SharedCovariancePredictionEqualsTheMatrixProducts) {
   params.input_covariance_diag = Vector2d(2e-4, 3e-4);
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const auto same = [](double a, double b) {
-    return (std::isnan(a) && std::isnan(b)) || (a == b && std::signbit(a) == std::signbit(b));
-  };
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-2.0, 2.0);
   std::uniform_int_distribution<int> pick(0, 9);
   const double special[] = {0.0, -0.0, inf, -inf, nan, 1e-300};
   for (const double dt : {0.01, 0.5}) {
-    Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
-    F(0, 2) = dt;
-    F(1, 2) = dt;
-    Eigen::Matrix<double, 3, 2> G = Eigen::Matrix<double, 3, 2>::Zero();
-    G(0, 0) = dt;
-    G(1, 1) = dt;
+    const Eigen::Matrix3d F = SharedTransition(dt);
+    const Eigen::Matrix<double, 3, 2> G = SharedInput(dt);
     const Eigen::Matrix2d Q = params.input_covariance_diag.asDiagonal();
     for (int trial = 0; trial < 3000; ++trial) {
       Eigen::Matrix3d P;
@@ -272,7 +283,7 @@ TEST(BiasFilterTest, SharedCovariancePredictionEqualsTheMatrixProducts) {
       f.PredictCovariance(dt);
       const Eigen::Matrix3d expected = F * P * F.transpose() + G * Q * G.transpose();
       for (int i = 0; i < 9; ++i) {
-        ASSERT_TRUE(same(f.covariance().data()[i], expected.data()[i]))
+        ASSERT_TRUE(SameNumber(f.covariance().data()[i], expected.data()[i]))
             << "entry " << i << ": " << f.covariance().data()[i] << " against "
             << expected.data()[i] << ", dt " << dt << ", trial " << trial << "\nP =\n" << P;
       }
@@ -285,18 +296,10 @@ TEST(BiasFilterTest, SharedCovariancePredictionEqualsTheMatrixProducts) {
 TEST(BiasFilterTest, SharedStatePredictionEqualsTheMatrixProducts) {
   BiasFilterParams params;
   const double dt = 0.01;
-  Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
-  F(0, 2) = dt;
-  F(1, 2) = dt;
-  Eigen::Matrix<double, 3, 2> G = Eigen::Matrix<double, 3, 2>::Zero();
-  G(0, 0) = dt;
-  G(1, 1) = dt;
+  const Eigen::Matrix3d F = SharedTransition(dt);
+  const Eigen::Matrix<double, 3, 2> G = SharedInput(dt);
   const double inf = std::numeric_limits<double>::infinity();
   const double values[] = {0.0, -0.0, 1.0, -2.5, 0.1, 1e-300, -3e7, inf};
-  // The same number, signed zeros told apart; any NaN matches any NaN.
-  const auto same = [](double a, double b) {
-    return (std::isnan(a) && std::isnan(b)) || (a == b && std::signbit(a) == std::signbit(b));
-  };
   int cases = 0;
   for (double pn : values) {
     for (double pe : values) {
@@ -316,7 +319,7 @@ TEST(BiasFilterTest, SharedStatePredictionEqualsTheMatrixProducts) {
           f.PredictState(u, dt);
           const Eigen::Vector3d expected = F * q + G * u;
           for (int r = 0; r < 3; ++r) {
-            ASSERT_TRUE(same(f.state()(r), expected(r)))
+            ASSERT_TRUE(SameNumber(f.state()(r), expected(r)))
                 << "row " << r << ": " << f.state()(r) << " against " << expected(r) << " for p "
                 << pn << ", " << pe << ", u " << un << ", " << ue << ", bias " << with_bias;
           }
@@ -324,7 +327,7 @@ TEST(BiasFilterTest, SharedStatePredictionEqualsTheMatrixProducts) {
           const Eigen::Vector3d q2 = f.state();
           f.PredictState(-u, dt);
           const Eigen::Vector3d expected2 = F * q2 + G * (-u);
-          for (int r = 0; r < 3; ++r) ASSERT_TRUE(same(f.state()(r), expected2(r)));
+          for (int r = 0; r < 3; ++r) ASSERT_TRUE(SameNumber(f.state()(r), expected2(r)));
           ++cases;
           }
         }
