@@ -35,6 +35,44 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(PNG REQUIRED)
+
+# Start-up of the formsim process (issue 15: the report's kinematic run in 15 ms or less as a
+# whole process). With libstdc++, yaml-cpp, libpng and zlib as shared objects, the dynamic loader
+# resolves about 2 M instructions of symbols before main: `formsim --help` took 2.2 ms against
+# 1.2 ms with them static (hyperfine -N -r 60, one invocation). With FORMSIM_STATIC_DEPS, a target
+# whose FORMSIM_STATIC_DEPS property is true (the formsim program) links Debian's static archives
+# of yaml-cpp, libpng and zlib and links libstdc++ and libgcc statically; only glibc stays shared,
+# and libmujoco, opened at its first call, brings its own shared libstdc++ (no C++ object crosses
+# MuJoCo's C interface). Everything else (tests, the Python module: yaml-cpp's archive cannot go
+# into a shared object) links the shared libraries. The sanitizer builds keep them all shared.
+if(FORMSIM_SANITIZE OR FORMSIM_BUILD_FUZZ)
+  set(FORMSIM_STATIC_DEPS_DEFAULT OFF)
+else()
+  set(FORMSIM_STATIC_DEPS_DEFAULT ON)
+endif()
+option(FORMSIM_STATIC_DEPS "Link the formsim program's libraries statically (all but glibc)"
+       ${FORMSIM_STATIC_DEPS_DEFAULT})
+set(formsim_static "$<BOOL:$<TARGET_PROPERTY:FORMSIM_STATIC_DEPS>>")
+# formsim_yaml_cpp and formsim_png are what the project links, each chosen by the linked target.
+add_library(formsim_yaml_cpp INTERFACE)
+add_library(formsim_png INTERFACE)
+if(FORMSIM_STATIC_DEPS)
+  find_library(FORMSIM_YAML_CPP_ARCHIVE NAMES libyaml-cpp.a REQUIRED)
+  find_library(FORMSIM_PNG_ARCHIVE NAMES libpng16.a libpng.a REQUIRED)
+  find_library(FORMSIM_ZLIB_ARCHIVE NAMES libz.a REQUIRED)
+  target_link_libraries(formsim_yaml_cpp INTERFACE
+    "$<IF:${formsim_static},${FORMSIM_YAML_CPP_ARCHIVE},yaml-cpp>")
+  target_link_libraries(formsim_png INTERFACE
+    "$<IF:${formsim_static},${FORMSIM_PNG_ARCHIVE},PNG::PNG>"
+    "$<${formsim_static}:${FORMSIM_ZLIB_ARCHIVE}>" "$<${formsim_static}:m>")
+else()
+  target_link_libraries(formsim_yaml_cpp INTERFACE yaml-cpp)
+  target_link_libraries(formsim_png INTERFACE PNG::PNG)
+endif()
+target_include_directories(formsim_yaml_cpp INTERFACE
+  "$<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>")
+target_include_directories(formsim_png INTERFACE ${PNG_INCLUDE_DIRS})
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(mujoco 2.2 REQUIRED)

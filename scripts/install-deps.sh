@@ -10,7 +10,7 @@ packages=(
   libmujoco-samples                 # mujoco-testxml (a test checks the exported scene), mujoco-simulate
   libeigen3-dev
   libosmesa6-dev                    # off-screen OpenGL for rendering
-  libpng-dev                        # PNG frames and stills
+  libpng-dev                        # PNG frames and stills (its archive and zlib1g-dev's: the formsim program links them statically)
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   ffmpeg                            # video encoding (ffmpeg, ffprobe)

@@ -65,6 +65,8 @@ formsim_add_test(cli_test
   SOURCES cli/cli_test.cpp cli/sweep_test.cpp
   LIBS formsim_io)
 add_dependencies(cli_test formsim)
+# Whether the formsim program links its libraries statically (the top-level CMakeLists.txt).
+target_compile_definitions(cli_test PRIVATE FORMSIM_STATIC_DEPS=$<BOOL:${FORMSIM_STATIC_DEPS}>)
 
 formsim_add_test(plot_test SOURCES app/plot_test.cpp LIBS formsim_app)
 add_dependencies(plot_test formsim)  # one test plots real runs of the binary

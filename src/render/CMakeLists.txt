@@ -1,7 +1,6 @@
 # Off-screen rendering and video (issue 4): OSMesa + MuJoCo's renderer, overlays, PNG frames and
 # MP4 through the ffmpeg program. libOSMesa is opened at run time (offscreen.hpp explains why);
 # only its header is needed here.
-find_package(PNG REQUIRED)
 add_library(formsim_render
   offscreen.cpp
   bitmap_font.cpp
@@ -16,5 +15,5 @@ add_library(formsim_render
   video_recorder.cpp
 )
 target_include_directories(formsim_render PRIVATE ${OSMESA_INCLUDE_DIR})
-target_link_libraries(formsim_render PUBLIC formsim_mujoco formsim_io PRIVATE PNG::PNG Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(formsim_render PUBLIC formsim_mujoco formsim_io PRIVATE formsim_png Threads::Threads ${CMAKE_DL_LIBS})
 formsim_precompile(formsim_render ${FORMSIM_PCH_IO})

@@ -186,9 +186,17 @@ TEST(CliTest, OnlyTheDynamicPlantLoadsMujoco) {
   ASSERT_EQ(unsetenv("LD_DEBUG"), 0);
   ASSERT_EQ(kinematic.exit_status, 0) << kinematic.err.substr(kinematic.err.size() > 2000 ? kinematic.err.size() - 2000 : 0);
   ASSERT_EQ(dynamic.exit_status, 0) << dynamic.err.substr(dynamic.err.size() > 2000 ? dynamic.err.size() - 2000 : 0);
-  EXPECT_NE(kinematic.err.find("libyaml-cpp"), std::string::npos);  // the report lists libraries
+  EXPECT_NE(kinematic.err.find("libc.so"), std::string::npos);  // the report lists libraries
   EXPECT_EQ(kinematic.err.find("libmujoco"), std::string::npos);
   EXPECT_NE(dynamic.err.find("libmujoco"), std::string::npos);
+#if FORMSIM_STATIC_DEPS
+  // Linked statically, for the start-up's sake (CMakeLists.txt): only glibc is shared, until the
+  // dynamic plant opens libmujoco, which brings its own libstdc++.
+  for (const char* library : {"libstdc++", "libgcc_s", "libyaml-cpp", "libpng", "libz."}) {
+    EXPECT_EQ(kinematic.err.find(library), std::string::npos) << library;
+  }
+  EXPECT_NE(dynamic.err.find("libstdc++"), std::string::npos);
+#endif
 }
 
 TEST(CliTest, HelpAndVersion) {
