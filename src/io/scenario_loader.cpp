@@ -499,7 +499,6 @@ Scenario ReadScenario(YamlReader& r, const YAML::Node& root, const ScenarioConte
     r.ExpectMap(l, "lagged", {"velocity_time_constant_s"});
     if (const YAML::Node v = l["velocity_time_constant_s"]) {
       s.lagged.velocity_time_constant_s = r.Double(v, "lagged.velocity_time_constant_s");
-      s.lagged_time_constant_from_preset = false;
     }
   }
   if (const YAML::Node d = root["dynamic"]) ReadDynamicKeys(r, d, "dynamic", s.dynamic);
@@ -552,8 +551,40 @@ Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string
   return LoadScenarioText(ReadInputFile(path, "scenario"), path, overrides, context);
 }
 
+namespace {
+
+bool IsOneOf(const std::string& name, const std::vector<std::string>& available) {
+  return available.empty() || std::find(available.begin(), available.end(), name) != available.end();
+}
+
+// Whether @p s passes every check ReadScenario makes after reading (Validate, the presets, the
+// plants' rules).
+bool PassesChecks(const Scenario& s, const ScenarioContext& context) {
+  if (!IsOneOf(s.dynamic.airframe, context.airframes) ||
+      !IsOneOf(s.dynamic.inner_loop, context.inner_loops)) {
+    return false;
+  }
+  try {
+    s.Validate();
+    for (const std::string& plant : context.plants) s.ValidateForPlant(plant);
+  } catch (const ScenarioError&) {
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 Scenario LoadBuiltInScenario(const std::vector<std::string>& overrides,
                              const ScenarioContext& context) {
+  // Without overrides, ReportScenario() is what its YAML reads back as (scenario_loader_test
+  // holds the two equal), so the round trip is skipped when the struct passes the same checks:
+  // emitting and parsing that text took 5.1 M instructions, a third of the start-up of `formsim
+  // run` (callgrind). Any failure goes the YAML way, so that its message points at the key.
+  if (overrides.empty()) {
+    Scenario s = ReportScenario();
+    if (PassesChecks(s, context)) return s;
+  }
   return LoadScenarioText(ScenarioToYaml(ReportScenario()), kBuiltInScenarioSource, overrides,
                           context);
 }

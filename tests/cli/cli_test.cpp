@@ -74,6 +74,28 @@ std::string FileText(const fs::path& p) {
   return std::string((std::istreambuf_iterator<char>(in)), {});
 }
 
+// `formsim run` without a scenario or --set takes the built-in scenario as built, without the
+// round trip through its YAML (scenario_loader.cpp); the same run with an override that changes
+// nothing goes through the YAML. Both must write the same bytes, on both plants without physics.
+TEST(CliTest, BuiltInScenarioFliesAsItsYaml) {
+  for (const std::string plant : {"kinematic", "lagged"}) {
+    const fs::path direct = FreshDir("built_in_" + plant), via_yaml = FreshDir("via_yaml_" + plant);
+    ASSERT_EQ(RunProcess({FORMSIM_BINARY, "run", "--plant", plant, "--out", direct.string(),
+                          "--no-plots"})
+                  .exit_status,
+              0);
+    ASSERT_EQ(RunProcess({FORMSIM_BINARY, "run", "--plant", plant, "--out", via_yaml.string(),
+                          "--no-plots", "--set", "name=report-triangle"})
+                  .exit_status,
+              0);
+    for (const char* f : {"timeseries.csv", "scenario.resolved.yaml"}) {
+      const std::string a = FileText(direct / f);
+      EXPECT_FALSE(a.empty()) << plant << " " << f;
+      EXPECT_EQ(a, FileText(via_yaml / f)) << plant << " " << f;
+    }
+  }
+}
+
 // Safety off (issue 14): a safety block that is not enabled changes no byte of the run's
 // timeseries or resolved scenario, and the summary only by its wall time; on, the timeseries gains
 // one safety_active_i column per vehicle, last, and the summary its safety numbers. The resolved

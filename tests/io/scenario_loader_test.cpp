@@ -67,6 +67,44 @@ TEST(ScenarioLoaderTest, TheIssuesExampleIsTheBuiltInScenario) {
   EXPECT_EQ(from_file.step_count(), 40000);
 }
 
+// Without overrides, LoadBuiltInScenario takes ReportScenario() as built instead of reading its
+// YAML back: the two must agree in every key the resolved YAML writes (all of them) and in the
+// fields that decide which keys it writes, whatever the context.
+TEST(ScenarioLoaderTest, BuiltInScenarioWithoutOverridesIsItsYamlReadBack) {
+  const Scenario read_back =
+      LoadScenarioText(ScenarioToYaml(ReportScenario()), kBuiltInScenarioSource);
+  ScenarioContext known;
+  known.airframes = {"crazyflie2", read_back.dynamic.airframe};
+  known.inner_loops = {read_back.dynamic.inner_loop};
+  known.plants = {"kinematic", "lagged", "dynamic"};
+  for (const ScenarioContext& context : {ScenarioContext{}, OnPlant("dynamic"), known}) {
+    const Scenario direct = LoadBuiltInScenario({}, context);
+    EXPECT_EQ(ScenarioToYaml(direct), ScenarioToYaml(read_back));
+    EXPECT_EQ(direct.lagged_time_constant_from_preset, read_back.lagged_time_constant_from_preset);
+    EXPECT_EQ(direct.safety.enabled, read_back.safety.enabled);
+    EXPECT_EQ(direct.network.has_value(), read_back.network.has_value());
+    EXPECT_EQ(direct.description, read_back.description);
+  }
+}
+
+// When the built-in scenario fails a check of its context, the error is the located one of the
+// YAML path, as for a file.
+TEST(ScenarioLoaderTest, BuiltInScenarioFailingItsContextIsLocated) {
+  ScenarioContext context;
+  context.airframes = {"crazyflie2"};
+  try {
+    LoadBuiltInScenario({}, context);
+    ADD_FAILURE() << "the built-in scenario's airframe passed for an unknown one";
+  } catch (const ScenarioLoadError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind(std::string(kBuiltInScenarioSource) + ":", 0), 0u) << message;
+    EXPECT_NE(message.find("dynamic.airframe: unknown airframe '" + ReportScenario().dynamic.airframe +
+                           "' (available in models/airframes: crazyflie2)"),
+              std::string::npos)
+        << message;
+  }
+}
+
 TEST(ScenarioLoaderTest, ResolvedYamlReadsBackToTheSameScenario) {
   Scenario s = LoadScenarioText(kReportYaml, "report.yaml",
                                 {"controller.gain=0.03", "vehicles[1].bias_ne_mps=[0.2, -0.1]",

@@ -2,8 +2,9 @@
 /// @file
 /// Scenario files (YAML) to Scenario structs, and back.
 ///
-/// One data path: the built-in report scenario is itself turned into YAML and read back, so a
-/// file, the default and `--set` overrides all go through the same reader and validation.
+/// A file, the built-in report scenario with `--set` overrides (turned into YAML and read back)
+/// and the overrides all go through the same reader and validation. The built-in scenario
+/// without overrides is taken as built, after the same checks: it equals its YAML read back.
 
 #include <optional>
 #include <string>
