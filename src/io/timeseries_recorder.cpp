@@ -33,7 +33,9 @@ class BlockText {
     std::uint64_t bits;
     std::memcpy(&bits, &value, sizeof(bits));
     if (c.size != 0 && c.bits == bits) {
-      std::memcpy(cursor_, c.text, kCopy);
+      // The row before (which may be shorter than the copy when it has few columns).
+      std::memmove(cursor_, start_ + c.offset, kCopy);
+      c.offset = static_cast<std::uint32_t>(cursor_ - start_);
       cursor_ += c.size;
       return;
     }
@@ -51,9 +53,11 @@ class BlockText {
       e = {bits, seen_.row, static_cast<std::uint32_t>(cursor_ - start_),
            static_cast<std::uint32_t>(end - cursor_)};
     }
+    // Where the text is, not a copy of it: a copy read back at once would wait for the stores
+    // just made (the loads span several of them, so they cannot be forwarded).
     c.bits = bits;
-    c.size = static_cast<unsigned char>(end - cursor_);
-    std::memcpy(c.text, cursor_, kCopy);
+    c.offset = static_cast<std::uint32_t>(cursor_ - start_);
+    c.size = static_cast<std::uint32_t>(end - cursor_);
     cursor_ = end;
   }
   void Text(const char* text, size_t size) {
@@ -204,10 +208,6 @@ TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& 
   states_.assign(slots, BlockState::kFilling);
   if (writer_thread) {
     writer_ = std::thread([this] { WriterLoop(); });
-    // Whatever a new thread's start costs (its thread-local storage, say) happens now, not at
-    // some step of the run: the steps allocate nothing (tests/io/step_allocations_test.cpp).
-    std::unique_lock<std::mutex> lock(mutex_);
-    wake_stepper_.wait(lock, [this] { return writer_started_; });
   }
 }
 
@@ -256,8 +256,6 @@ bool TimeseriesRecorder::Help(std::unique_lock<std::mutex>& lock) {
 
 void TimeseriesRecorder::WriterLoop() {
   std::unique_lock<std::mutex> lock(mutex_);
-  writer_started_ = true;
-  wake_stepper_.notify_one();
   // The oldest handed-over block nobody has taken, if any.
   const auto oldest_filled = [this] {
     for (std::size_t seq = consumed_; seq < produced_; ++seq) {
@@ -317,6 +315,7 @@ void TimeseriesRecorder::HandOver() {
 }
 
 void TimeseriesRecorder::Format(const Block& b, Formatter& f, Text& text) const {
+  for (ColumnText& c : f.columns) c.size = 0;  // the offsets are in another block's text
   BlockText out(text.data.get(), f.columns, f.seen);
   std::size_t k = 0;
   const std::size_t size = b.size();

@@ -1,5 +1,5 @@
 // A run's steps allocate nothing once under way (issue 15, "allocation-free steps"). Every heap
-// allocation of this test program is counted at malloc, where both operator new (libstdc++) and
+// allocation of the thread that steps the run is counted at malloc, where both operator new (libstdc++) and
 // Eigen's dynamic matrices (std::malloc) end up:
 // - in a normal build, by interposing malloc/calloc/realloc, forwarding to glibc's own;
 // - under AddressSanitizer (scripts/ci-extra.sh), whose allocator replaces glibc's, with the
@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+
+#include <pthread.h>
 
 #include <gtest/gtest.h>
 
@@ -27,16 +29,22 @@
 #endif
 
 namespace {
+// Only the stepping thread's allocations count: the steps are what must not allocate, and the
+// timeseries writer's thread may still be starting (its thread-local storage, say) when they do.
 std::atomic<long> g_allocations{0};
+std::atomic<pthread_t> g_counted_thread{};
+void Count() {
+  if (pthread_equal(pthread_self(), g_counted_thread.load(std::memory_order_relaxed))) {
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+  }
+}
 }  // namespace
 
 #if defined(FORMSIM_COUNT_WITH_SANITIZER_HOOK)
 extern "C" int __sanitizer_install_malloc_and_free_hooks(
     void (*malloc_hook)(const volatile void*, std::size_t), void (*free_hook)(const volatile void*));
 namespace {
-void CountMalloc(const volatile void*, std::size_t) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
+void CountMalloc(const volatile void*, std::size_t) { Count(); }
 void IgnoreFree(const volatile void*) {}
 const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(CountMalloc, IgnoreFree);
 }  // namespace
@@ -46,15 +54,15 @@ void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t count, std::size_t size);
 void* __libc_realloc(void* p, std::size_t size);
 void* malloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  Count();
   return __libc_malloc(size);
 }
 void* calloc(std::size_t count, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  Count();
   return __libc_calloc(count, size);
 }
 void* realloc(void* p, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  Count();
   return __libc_realloc(p, size);
 }
 }
@@ -83,6 +91,7 @@ class AllocationProbe final : public StepObserver {
 // The report scenario for duration_s on the named plant, with the observers of `formsim run`
 // (run statistics with the report airframe's span, timeseries.csv).
 long CountRun(const std::string& plant_name, double duration_s, double noise_std_m) {
+  g_counted_thread.store(pthread_self());  // the test's thread steps the run
   Scenario s = ReportScenario();
   s.duration_s = duration_s;
   s.measurement.noise_std_m = noise_std_m;

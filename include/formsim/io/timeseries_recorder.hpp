@@ -55,12 +55,12 @@ class TimeseriesRecorder final : public StepObserver {
   /// Whether the text is made on a writer thread.
   bool threaded() const { return writer_.joinable(); }
 
-  /// A column's last number and its text with the ',' (kept to reuse it when the next row
-  /// repeats the number).
+  /// A column's last number and where its text with the ',' is in the block's text (to reuse it
+  /// when the next row repeats the number; a block's first row has none).
   struct ColumnText {
     std::uint64_t bits = 0;
-    unsigned char size = 0;  ///< 0: none yet
-    char text[kShortestMaxChars] = {};
+    std::uint32_t offset = 0;
+    std::uint32_t size = 0;  ///< 0: none yet
   };
   /// Where the row being written has its last numbers' texts (offsets in the block's text), to reuse one
   /// when a number comes again in the same row.
@@ -135,7 +135,6 @@ class TimeseriesRecorder final : public StepObserver {
   std::size_t produced_ = 0;
   std::size_t consumed_ = 0;
   bool closing_ = false;
-  bool writer_started_ = false;  // the constructor waits for it (see WriterLoop)
   std::exception_ptr error_;  // a formatter's or the file's, rethrown by Commit()
   Formatter writer_formatter_;   // the writer thread's (and the unthreaded recorder's)
   Formatter stepper_formatter_;  // the stepping thread's, when it helps
