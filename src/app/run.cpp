@@ -46,11 +46,16 @@ class ProgressLine final : public StepObserver {
   std::chrono::steady_clock::time_point last_{};
 };
 
-/// Removes what an earlier run wrote into @p dir (for --force): summary.json first, so that the
-/// folder stops looking complete before anything else changes, then the files that summary
-/// listed, the fixed output names and any leftover "*.partial". Other files are the user's and
-/// stay.
-void RemoveOldRun(const fs::path& dir) {
+void RemoveFiles(const std::vector<std::string>& paths) {
+  std::error_code ec;
+  for (const std::string& path : paths) fs::remove(path, ec);
+}
+
+/// What an earlier run wrote into @p dir (for --force), in the order to remove it: summary.json
+/// first, so that the folder stops looking complete before anything else changes, then the files
+/// that summary listed and the fixed output names (PrepareRunFolder removes any leftover
+/// "*.partial" after the summary). Other files are the user's and stay.
+std::vector<std::string> OldRunOutputs(const fs::path& dir) {
   std::vector<std::string> names = {"scenario.resolved.yaml", "timeseries.csv",
                                     "summary.draft.json"};
   {
@@ -58,22 +63,20 @@ void RemoveOldRun(const fs::path& dir) {
     const nlohmann::json old = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
     if (old.is_object() && old.contains("files") && old["files"].is_array()) {
       for (const nlohmann::json& f : old["files"]) {
-        // Only plain names: a summary must not make --force delete anything outside the folder.
+        // Only plain names: a summary must not make --force delete anything outside the folder
+        // (nor a *.partial: the new run's are being written while these go).
         if (f.is_string() && fs::path(f.get<std::string>()).filename() == f.get<std::string>() &&
-            f.get<std::string>() != "." && f.get<std::string>() != "..") {
+            f.get<std::string>() != "." && f.get<std::string>() != ".." &&
+            fs::path(f.get<std::string>()).extension() != ".partial") {
           names.push_back(f.get<std::string>());
         }
       }
     }
   }
-  std::error_code ec;
-  fs::remove(dir / "summary.json", ec);
-  for (const std::string& name : names) fs::remove(dir / name, ec);
-  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
-    if (e.path().extension() == ".partial") fs::remove(e.path(), ec);
-  }
+  std::vector<std::string> paths = {(dir / "summary.json").string()};
+  for (const std::string& name : names) paths.push_back((dir / name).string());
+  return paths;
 }
-
 
 }  // namespace
 
@@ -93,7 +96,8 @@ std::string UnusedFolderName(const std::string& base) {
 }
 
 std::string PrepareRunFolder(const std::optional<std::string>& requested, const Scenario& scenario,
-                             const std::string& plant, bool force) {
+                             const std::string& plant, bool force,
+                             std::vector<std::string>* old_outputs) {
   const std::string dir =
       requested ? *requested
                 : UnusedFolderName("runs/" + scenario.name + "-" + plant + "-" + LocalTimestamp());
@@ -105,8 +109,22 @@ std::string PrepareRunFolder(const std::optional<std::string>& requested, const 
                        ": the folder exists and is not empty (use --force to overwrite its run)");
     }
     // An old summary.json would make the folder look complete while the new run writes, and an
-    // old figure would look like this run's.
-    if (force) RemoveOldRun(dir);
+    // old figure would look like this run's: all go before the new run writes an output (its
+    // *.partial files never pass for results; old ones go now, before the new run makes any).
+    if (force) {
+      std::vector<std::string> old = OldRunOutputs(dir);
+      RemoveFiles({old.front()});  // summary.json
+      std::error_code remove_ec;
+      for (const fs::directory_entry& e : fs::directory_iterator(dir, remove_ec)) {
+        if (e.path().extension() == ".partial") fs::remove(e.path(), remove_ec);
+      }
+      old.erase(old.begin());
+      if (old_outputs != nullptr) {
+        *old_outputs = std::move(old);
+      } else {
+        RemoveFiles(old);
+      }
+    }
   }
   fs::create_directories(dir, ec);
   if (ec) throw UsageError("--out " + dir + ": cannot create the folder (" + ec.message() + ")");
@@ -186,13 +204,18 @@ RunSession::RunSession(const Scenario& given, const RunRequest& request)
   }
   // The video's checks (ffmpeg on PATH, camera, paths, OSMesa) come before anything is written.
   if (request.video.enabled()) p.video = PrepareVideo(scenario, request.plant, request.video, p.models);
-  out_dir_ = PrepareRunFolder(request.out_dir, scenario, request.plant, request.force);
+  std::vector<std::string> old_outputs;  // an earlier run's, with --force
+  out_dir_ = PrepareRunFolder(request.out_dir, scenario, request.plant, request.force, &old_outputs);
   const fs::path dir(out_dir_);
 
   // Emitting the resolved scenario (yaml-cpp) costs about as much as the rest of the start-up,
   // and nothing in the run reads it: it is written on another thread, which Finish() waits for
-  // before timeseries.csv and summary.json are committed (its error, if any, ends the run there).
-  p.resolved_yaml.Start([path = (dir / "scenario.resolved.yaml").string(), &scenario] {
+  // before any output of the run is committed (its error, if any, ends the run there). The same
+  // thread first removes an earlier run's outputs (--force): freeing the pages of an old
+  // timeseries.csv took about 0.5 ms of the start-up.
+  p.resolved_yaml.Start([path = (dir / "scenario.resolved.yaml").string(), &scenario,
+                         old = std::move(old_outputs)] {
+    RemoveFiles(old);
     WriteFileAtomically(path, ScenarioToYaml(scenario));
   });
 
@@ -222,8 +245,17 @@ RunResult RunSession::Finish(const std::atomic<bool>* stop) {
   const fs::path dir(out_dir_);
   RunResult result;
   result.out_dir = out_dir_;
+  // The earlier run's outputs are gone and the resolved scenario is written before any output
+  // is committed (the video's, in the observers' OnFinish, is the first); its error, if any,
+  // ends the run once the observers have finished.
+  std::exception_ptr resolved_error;
+  try {
+    p.resolved_yaml.Wait();
+  } catch (...) {
+    resolved_error = std::current_exception();
+  }
   result.outcome = simulation_->Finish();
-  p.resolved_yaml.Wait();
+  if (resolved_error) std::rethrow_exception(resolved_error);
   if (p.timeseries) p.timeseries->Commit();
   result.summary = MakeSummary(*simulation_, result.outcome, *p.statistics);
   if (const auto contacts = AirframeContactWarning(p.statistics->airframe_contacts())) {
@@ -266,7 +298,8 @@ RunResult RunScenario(const Scenario& scenario, const RunRequest& request,
   Simulation& simulation = session.simulation();
   simulation.Start();
   simulation.Advance(scenario.step_count(), stop);
-  return session.Finish(stop);
+  auto r = session.Finish(stop);
+  return r;
 }
 
 int ExitStatus(const RunOutcome& outcome, int signal_number) {

@@ -75,10 +75,13 @@ std::string LocalTimestamp();
 std::string UnusedFolderName(const std::string& base);
 
 /// The folder a run writes to: @p requested, or a new one under runs/ named after the scenario,
-/// plant and local time. @throws UsageError if it exists and is not empty (unless @p force), or
-/// cannot be created.
+/// plant and local time. With @p force, an earlier run's outputs there are removed: its
+/// summary.json and *.partial files at once, the others too unless @p old_outputs is given (they
+/// are then listed in it, for the caller to remove before it commits an output of its own).
+/// @throws UsageError if it exists and is not empty (unless @p force), or cannot be created.
 std::string PrepareRunFolder(const std::optional<std::string>& requested, const Scenario& scenario,
-                             const std::string& plant, bool force);
+                             const std::string& plant, bool force,
+                             std::vector<std::string>* old_outputs = nullptr);
 
 /// One run in progress, in the pieces RunScenario() is made of, for callers that step the
 /// simulation themselves (the Python API): the constructor does everything before the loop
