@@ -199,20 +199,19 @@ char* WriteShortest(char* out, double value) {
 
   // Remove as many digits as the interval allows, keeping the removed digits of the exact value
   // (removed_value < removed_scale = 10^removed) for the rounding. Most logged numbers lose 0 to
-  // 2 digits, so those are tried one at a time; then a binary search (at most 17 in all).
+  // 2 digits (16 or 17 are left), so those and a third are tried one at a time; then a binary
+  // search (3 + 8 + 4 + 2 + 1 >= 17, the most there can be).
   std::uint64_t removed_value = 0;
   std::uint64_t removed_scale = 1;
   int removed = 0;
-  if (TryRemove<10ull>(hi, below_lo, exact_int, removed_value, removed_scale) != 0) {
-    removed = 1;
-    if (TryRemove<10ull>(hi, below_lo, exact_int, removed_value, removed_scale) != 0) {
-      removed = 2;
-      removed += 8 * TryRemove<100000000ull>(hi, below_lo, exact_int, removed_value, removed_scale);
-      removed += 4 * TryRemove<10000ull>(hi, below_lo, exact_int, removed_value, removed_scale);
-      removed += 4 * TryRemove<10000ull>(hi, below_lo, exact_int, removed_value, removed_scale);
-      removed += 2 * TryRemove<100ull>(hi, below_lo, exact_int, removed_value, removed_scale);
-      removed += TryRemove<10ull>(hi, below_lo, exact_int, removed_value, removed_scale);
-    }
+  while (removed < 3 && TryRemove<10ull>(hi, below_lo, exact_int, removed_value, removed_scale) != 0) {
+    ++removed;
+  }
+  if (removed == 3) {
+    removed += 8 * TryRemove<100000000ull>(hi, below_lo, exact_int, removed_value, removed_scale);
+    removed += 4 * TryRemove<10000ull>(hi, below_lo, exact_int, removed_value, removed_scale);
+    removed += 2 * TryRemove<100ull>(hi, below_lo, exact_int, removed_value, removed_scale);
+    removed += TryRemove<10ull>(hi, below_lo, exact_int, removed_value, removed_scale);
   }
   n -= removed;
   std::uint64_t digits = exact_int;
