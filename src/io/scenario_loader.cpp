@@ -499,6 +499,7 @@ Scenario ReadScenario(YamlReader& r, const YAML::Node& root, const ScenarioConte
     r.ExpectMap(l, "lagged", {"velocity_time_constant_s"});
     if (const YAML::Node v = l["velocity_time_constant_s"]) {
       s.lagged.velocity_time_constant_s = r.Double(v, "lagged.velocity_time_constant_s");
+      s.lagged_time_constant_from_preset = false;
     }
   }
   if (const YAML::Node d = root["dynamic"]) ReadDynamicKeys(r, d, "dynamic", s.dynamic);

@@ -117,6 +117,22 @@ TEST(ScenarioLoaderTest, ResolvedYamlReadsBackToTheSameScenario) {
   EXPECT_EQ(again.team.estimator.axes, BiasAxes::kPerAxis);
 }
 
+// A lagged time constant given in the text is the one flown (it no longer follows the inner-loop
+// preset), and the resolved YAML keeps it.
+TEST(ScenarioLoaderTest, GivenLaggedTimeConstantReplacesThePresetOne) {
+  EXPECT_TRUE(LoadScenarioText(kReportYaml, "report.yaml").lagged_time_constant_from_preset);
+  for (const Scenario& s :
+       {LoadScenarioText(std::string(kReportYaml) + "lagged: {velocity_time_constant_s: 3}\n",
+                         "report.yaml"),
+        LoadBuiltInScenario({"lagged.velocity_time_constant_s=3"})}) {
+    EXPECT_FALSE(s.lagged_time_constant_from_preset);
+    EXPECT_EQ(s.lagged.velocity_time_constant_s, 3.0);
+    const Scenario again = LoadScenarioText(ScenarioToYaml(s), "resolved.yaml");
+    EXPECT_FALSE(again.lagged_time_constant_from_preset);
+    EXPECT_EQ(again.lagged.velocity_time_constant_s, 3.0);
+  }
+}
+
 TEST(ScenarioLoaderTest, OverridesAcceptDottedIndices) {
   const Scenario s = LoadBuiltInScenario({"vehicles.2.initial_position_ne_m=[5, 6]"});
   EXPECT_TRUE(MatricesNear(Vector2d(5, 6), s.vehicles[2].initial_position_ne_m, 0.0));
