@@ -298,8 +298,7 @@ RunResult RunScenario(const Scenario& scenario, const RunRequest& request,
   Simulation& simulation = session.simulation();
   simulation.Start();
   simulation.Advance(scenario.step_count(), stop);
-  auto r = session.Finish(stop);
-  return r;
+  return session.Finish(stop);
 }
 
 int ExitStatus(const RunOutcome& outcome, int signal_number) {
