@@ -51,10 +51,9 @@ void RemoveFiles(const std::vector<std::string>& paths) {
   for (const std::string& path : paths) fs::remove(path, ec);
 }
 
-/// What an earlier run wrote into @p dir (for --force), in the order to remove it: summary.json
-/// first, so that the folder stops looking complete before anything else changes, then the files
-/// that summary listed and the fixed output names (PrepareRunFolder removes any leftover
-/// "*.partial" after the summary). Other files are the user's and stay.
+/// What an earlier run wrote into @p dir (for --force), besides its summary.json and any leftover
+/// "*.partial" (PrepareRunFolder removes those itself, the summary first): the files that summary
+/// lists and the fixed output names. Other files are the user's and stay.
 std::vector<std::string> OldRunOutputs(const fs::path& dir) {
   std::vector<std::string> names = {"scenario.resolved.yaml", "timeseries.csv",
                                     "summary.draft.json"};
@@ -73,7 +72,7 @@ std::vector<std::string> OldRunOutputs(const fs::path& dir) {
       }
     }
   }
-  std::vector<std::string> paths = {(dir / "summary.json").string()};
+  std::vector<std::string> paths;
   for (const std::string& name : names) paths.push_back((dir / name).string());
   return paths;
 }
@@ -109,16 +108,16 @@ std::string PrepareRunFolder(const std::optional<std::string>& requested, const 
                        ": the folder exists and is not empty (use --force to overwrite its run)");
     }
     // An old summary.json would make the folder look complete while the new run writes, and an
-    // old figure would look like this run's: all go before the new run writes an output (its
-    // *.partial files never pass for results; old ones go now, before the new run makes any).
+    // old figure would look like this run's: all go before the new run writes an output. The
+    // summary goes first, then old *.partial files (before the new run makes any; its own never
+    // pass for results), then the rest, here or by the caller.
     if (force) {
-      std::vector<std::string> old = OldRunOutputs(dir);
-      RemoveFiles({old.front()});  // summary.json
+      std::vector<std::string> old = OldRunOutputs(dir);  // from the summary: read it first
       std::error_code remove_ec;
+      fs::remove(fs::path(dir) / "summary.json", remove_ec);
       for (const fs::directory_entry& e : fs::directory_iterator(dir, remove_ec)) {
         if (e.path().extension() == ".partial") fs::remove(e.path(), remove_ec);
       }
-      old.erase(old.begin());
       if (old_outputs != nullptr) {
         *old_outputs = std::move(old);
       } else {
