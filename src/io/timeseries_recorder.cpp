@@ -94,6 +94,25 @@ void TailEmpty(std::vector<double>& row) {
   row.push_back(0.0);
 }
 
+// Runs @p work with @p lock released and keeps its exception in @p first_error (held under the
+// lock) unless one is there already. After an error, work is skipped: the blocks only go through,
+// so that no thread waits for ever, and Commit() rethrows the first error.
+template <typename Work>
+void Unlocked(std::unique_lock<std::mutex>& lock, std::exception_ptr& first_error, Work&& work) {
+  const bool failed = first_error != nullptr;
+  lock.unlock();
+  std::exception_ptr error;
+  if (!failed) {
+    try {
+      work();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  }
+  lock.lock();
+  if (error && !first_error) first_error = error;
+}
+
 // Whether this process may run on 2 CPUs or more (its affinity mask, not the machine's count).
 bool TwoCpusOrMore() {
   cpu_set_t set;
@@ -227,18 +246,7 @@ void TimeseriesRecorder::FormatBlock(std::size_t seq, Formatter& formatter,
                                      std::unique_lock<std::mutex>& lock) {
   const std::size_t slot = seq % kBlocks;
   states_[slot] = BlockState::kFormatting;
-  const bool failed = error_ != nullptr;
-  lock.unlock();
-  std::exception_ptr error;
-  if (!failed) {  // after an error, blocks only go through so that no thread waits for ever
-    try {
-      Format(blocks_[slot], formatter, texts_[slot]);
-    } catch (...) {
-      error = std::current_exception();
-    }
-  }
-  lock.lock();
-  if (error && !error_) error_ = error;
+  Unlocked(lock, error_, [&] { Format(blocks_[slot], formatter, texts_[slot]); });
   states_[slot] = BlockState::kFormatted;
   wake_writer_.notify_one();
   wake_stepper_.notify_one();
@@ -270,18 +278,9 @@ void TimeseriesRecorder::WriterLoop() {
     });
     if (consumed_ < produced_ && states_[consumed_ % kBlocks] == BlockState::kFormatted) {
       const Text& text = texts_[consumed_ % kBlocks];
-      const bool failed = error_ != nullptr;
-      lock.unlock();
-      std::exception_ptr error;
-      if (!failed) {
-        try {
-          file_.stream().write(text.data.get(), static_cast<std::streamsize>(text.size));
-        } catch (...) {
-          error = std::current_exception();
-        }
-      }
-      lock.lock();
-      if (error && !error_) error_ = error;
+      Unlocked(lock, error_, [&] {
+        file_.stream().write(text.data.get(), static_cast<std::streamsize>(text.size));
+      });
       states_[consumed_ % kBlocks] = BlockState::kFilling;
       ++consumed_;
       wake_stepper_.notify_one();
