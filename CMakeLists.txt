@@ -57,19 +57,16 @@ set(formsim_static "$<BOOL:$<TARGET_PROPERTY:FORMSIM_STATIC_DEPS>>")
 # formsim_yaml_cpp and formsim_png are what the project links, each chosen by the linked target.
 add_library(formsim_yaml_cpp INTERFACE)
 add_library(formsim_png INTERFACE)
-if(FORMSIM_STATIC_DEPS)
+if(FORMSIM_STATIC_DEPS)  # else no target has the property, and the archives are not needed
   find_library(FORMSIM_YAML_CPP_ARCHIVE NAMES libyaml-cpp.a REQUIRED)
   find_library(FORMSIM_PNG_ARCHIVE NAMES libpng16.a libpng.a REQUIRED)
   find_library(FORMSIM_ZLIB_ARCHIVE NAMES libz.a REQUIRED)
-  target_link_libraries(formsim_yaml_cpp INTERFACE
-    "$<IF:${formsim_static},${FORMSIM_YAML_CPP_ARCHIVE},yaml-cpp>")
-  target_link_libraries(formsim_png INTERFACE
-    "$<IF:${formsim_static},${FORMSIM_PNG_ARCHIVE},PNG::PNG>"
-    "$<${formsim_static}:${FORMSIM_ZLIB_ARCHIVE}>" "$<${formsim_static}:m>")
-else()
-  target_link_libraries(formsim_yaml_cpp INTERFACE yaml-cpp)
-  target_link_libraries(formsim_png INTERFACE PNG::PNG)
 endif()
+target_link_libraries(formsim_yaml_cpp INTERFACE
+  "$<IF:${formsim_static},${FORMSIM_YAML_CPP_ARCHIVE},yaml-cpp>")
+target_link_libraries(formsim_png INTERFACE
+  "$<IF:${formsim_static},${FORMSIM_PNG_ARCHIVE},PNG::PNG>"
+  "$<${formsim_static}:${FORMSIM_ZLIB_ARCHIVE}>" "$<${formsim_static}:m>")
 target_include_directories(formsim_yaml_cpp INTERFACE
   "$<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>")
 target_include_directories(formsim_png INTERFACE ${PNG_INCLUDE_DIRS})
