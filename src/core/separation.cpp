@@ -25,7 +25,7 @@ ClosestPair SeparationTracker::Sweep(const TeamMatrix& p, double within_m,
   int a = 0, b = 1;
   const double* north = p.data();
   const double* east = north + n;
-  if (n <= kAllPairsBelow) {
+  if (n <= kAllPairsUpTo) {
     // Every pair, in (first, second) order: the first of the closest pairs found is the smallest,
     // and the close pairs come out sorted.
     for (int i = 0; i < n; ++i) {

@@ -42,7 +42,7 @@ TEST(SeparationTest, MatchesAllPairsOnMovingRandomTeams) {
 // team, the sweep for a large one) must name the smallest (first, second) of them, and report
 // every pair below the threshold, sorted, as all pairs do.
 TEST(SeparationTest, TiesGoToTheSmallestPairOnBothPaths) {
-  for (int n : {3, SeparationTracker::kAllPairsBelow, SeparationTracker::kAllPairsBelow + 1, 30}) {
+  for (int n : {3, SeparationTracker::kAllPairsUpTo, SeparationTracker::kAllPairsUpTo + 1, 30}) {
     TeamMatrix p(n, 2);
     // Vehicles on a 1 m lattice, numbered against the North order so that the sweep sees them in
     // another order than (first, second).

@@ -18,13 +18,13 @@ struct ClosestPair {
 
 /// Finds the closest pair by sort-and-sweep along North. The order of the previous call is kept and
 /// repaired by insertion sort, which is linear when vehicles move little between calls, so a step
-/// costs O(N) for a team that keeps its shape instead of O(N^2) for all pairs. Teams of fewer than
-/// kAllPairsBelow + 1 vehicles take every pair instead, which is cheaper there. Of pairs at the
-/// same smallest distance, the one with the smallest (first, second) is the closest pair.
+/// costs O(N) for a team that keeps its shape instead of O(N^2) for all pairs. Teams of at most
+/// kAllPairsUpTo vehicles take every pair instead, which is cheaper there. Of pairs at the same
+/// smallest distance, the one with the smallest (first, second) is the closest pair.
 class SeparationTracker {
  public:
   /// Team sizes up to this one look at every pair.
-  static constexpr int kAllPairsBelow = 8;
+  static constexpr int kAllPairsUpTo = 8;
 
   /// @pre positions has at least 2 rows.
   ClosestPair Closest(const TeamMatrix& positions_ne_m);
