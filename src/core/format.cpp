@@ -50,108 +50,128 @@ struct WidePowers {
 };
 constexpr WidePowers kWide;
 
-// "00" .. "99".
-struct DigitPairs {
-  char c[200];
-  constexpr DigitPairs() : c() {
-    for (int i = 0; i < 100; ++i) {
-      c[2 * i] = static_cast<char>('0' + i / 10);
-      c[2 * i + 1] = static_cast<char>('0' + i % 10);
-    }
-  }
-};
-constexpr DigitPairs kPairs;
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+              "the characters of a text are packed into words first character lowest");
 
-// Writes the 8 decimal digits of v < 10^8 (with leading zeros).
-void Write8(char* out, std::uint32_t v) {
-  const std::uint32_t high = v / 10000;
-  const std::uint32_t low = v % 10000;
-  std::memcpy(out, kPairs.c + 2 * (high / 100), 2);
-  std::memcpy(out + 2, kPairs.c + 2 * (high % 100), 2);
-  std::memcpy(out + 4, kPairs.c + 2 * (low / 100), 2);
-  std::memcpy(out + 6, kPairs.c + 2 * (low % 100), 2);
+// The 8 characters of v < 10^8 (with leading zeros), first character in the lowest byte, by
+// splitting the number in lanes of one word: 4 + 4 digits in 32-bit lanes, then 2 + 2 in 16-bit
+// and 1 + 1 in 8-bit lanes. x / 100 for x < 10^4 is (x 10486) >> 20 and x / 10 for x < 100 is
+// (x 103) >> 10, exact in those ranges, and no lane's product reaches the next lane.
+std::uint64_t Chars8(std::uint32_t v) {
+  const std::uint64_t x4 = (v / 10000) | (static_cast<std::uint64_t>(v % 10000) << 32);
+  const std::uint64_t h2 = ((x4 * 10486) >> 20) & 0x0000007F0000007Full;
+  const std::uint64_t x2 = h2 | ((x4 - h2 * 100) << 16);
+  const std::uint64_t h1 = ((x2 * 103) >> 10) & 0x000F000F000F000Full;
+  const std::uint64_t x1 = h1 | ((x2 - h1 * 10) << 8);
+  return x1 | 0x3030303030303030ull;
 }
 
-// Writes the 18 decimal digits of v < 10^18 (with leading zeros).
-void Write18(char* out, std::uint64_t v) {
-  const std::uint64_t top = v / 100000000;
-  Write8(out + 10, static_cast<std::uint32_t>(v % 100000000));
-  Write8(out + 2, static_cast<std::uint32_t>(top % 100000000));
-  std::memcpy(out, kPairs.c + 2 * (top / 100000000), 2);
+void Store8(char* out, std::uint64_t w) { std::memcpy(out, &w, sizeof(w)); }
+
+// Stores c[0..16] (the words of WriteShortest) with a '.' after c[p - 1], 1 <= p <= 16: 18
+// characters, and scratch after them within kShortestMaxChars.
+void InsertPoint(char* out, int p, std::uint64_t w0, std::uint64_t w1, std::uint64_t w2) {
+  if (p < 8) {
+    const int b = 8 * p;
+    Store8(out, w0);
+    out[p] = '.';
+    Store8(out + p + 1, (w0 >> b) | (w1 << (64 - b)));
+    Store8(out + p + 9, (w1 >> b) | (w2 << (64 - b)));
+  } else if (p == 8) {
+    Store8(out, w0);
+    out[8] = '.';
+    Store8(out + 9, w1);
+    Store8(out + 17, w2);
+  } else if (p < 16) {
+    const int b = 8 * (p - 8);
+    Store8(out, w0);
+    Store8(out + 8, w1);
+    out[p] = '.';
+    Store8(out + p + 1, (w1 >> b) | (w2 << (64 - b)));
+  } else {
+    Store8(out, w0);
+    Store8(out + 8, w1);
+    out[16] = '.';
+    Store8(out + 17, w2);
+  }
 }
 
 char* Fallback(char* out, double value) {
   return std::to_chars(out, out + kShortestMaxChars, value).ptr;
 }
 
-// q = floor(a b / 2^shift) (known to fit in 64 bits) and *frac = a b mod 2^shift, for a < 2^56,
-// b < 2^128, 1 <= shift <= 127, mask = 2^shift - 1.
-std::uint64_t MulShift(std::uint64_t a, u128 b, int shift, u128 mask, u128* frac) {
-  const u128 p0 = static_cast<u128>(a) * static_cast<std::uint64_t>(b);
-  const u128 p1 = static_cast<u128>(a) * static_cast<std::uint64_t>(b >> 64);
-  const u128 low = p0 + (p1 << 64);
-  const std::uint64_t top =
-      static_cast<std::uint64_t>(p1 >> 64) + (low < p0 ? 1 : 0);  // bits 128 .. 191
-  *frac = low & mask;
-  return static_cast<std::uint64_t>((low >> shift) | (static_cast<u128>(top) << (128 - shift)));
-}
+// Products and fractions below are fixed-point numbers with kPoint fraction bits.
+constexpr int kPoint = 125;
+constexpr u128 kFractionMask = (static_cast<u128>(1) << kPoint) - 1;
 
-// What the conversion below needs of a binary exponent E in -73 .. 52, which depends on E alone:
-// the decimal scale k = 16 - floor(E log10(2)) (78913 / 2^18 ~ log10(2), exact for |E| < 1650),
-// so that 10^16 <= x 10^k < 2 10^17 (k in 1 .. 38); s = 53 - E (x 10^k = 2m 10^k / 2^s); and the
-// integer and fraction parts of 10^k / 2^s, half the gap to the neighbouring doubles there.
+// What the conversion below needs of a binary exponent E in -73 .. 52 (x = m 2^q, q = E - 52,
+// 2^52 <= m < 2^53), which depends on E alone: a decimal scale k at which the gap between the
+// doubles around x, 2^q 10^k, is at least 1 and below 10, so that the round-trip interval holds
+// an integer and at most one multiple of 10; and half that gap, h = 2^(q-1) 10^k, as the exact
+// fixed-point integer 10^k 2^(q - 1 + kPoint) = 5^k 2^(k + q - 1 + kPoint), below 7 2^kPoint <
+// 2^128. Then x 10^k = 2m h exactly. When m = 2^52 the interval is 3/4 as wide (the lower
+// neighbour is half as far): its own k keeps the width in [1, 10).
 struct ExponentScale {
-  u128 scale = 0;       // 10^k
-  u128 mask = 0;        // 2^s - 1
-  u128 scale_frac = 0;  // 10^k mod 2^s
-  u128 half = 0;        // 2^(s - 1)
-  std::uint64_t scale_int = 0;  // floor(10^k / 2^s)
+  u128 half_gap = 0;  // h in fixed point
   int k = 0;
-  int s = 0;
 };
 constexpr int kMinExponent = -73;
 constexpr int kMaxExponent = 52;
+// The least k >= 0 with num 10^k >= 2^shift (2^shift < 2^127, num <= 3).
+constexpr int LeastScale(u128 num, int shift) {
+  const u128 target = static_cast<u128>(1) << shift;
+  int k = 0;
+  while (num * kWide.p[k] < target) ++k;
+  return k;
+}
+constexpr ExponentScale MakeScale(int E, int k) {
+  const int q = E - 52;
+  ExponentScale x;
+  x.k = k;
+  // 10^k 2^(q - 1 + kPoint): 10^k shifted left, or right by its exact factors of 2.
+  const int shift = q - 1 + kPoint;
+  x.half_gap = shift >= 0 ? kWide.p[k] << shift : kWide.p[k] >> -shift;
+  return x;
+}
 struct ExponentScales {
-  ExponentScale at[kMaxExponent - kMinExponent + 1];
-  constexpr ExponentScales() : at() {
+  ExponentScale regular[kMaxExponent - kMinExponent + 1];  // width 2^q 10^k
+  ExponentScale lowest[kMaxExponent - kMinExponent + 1];   // m = 2^52: width 3/4 2^q 10^k
+  constexpr ExponentScales() : regular(), lowest() {
     for (int E = kMinExponent; E <= kMaxExponent; ++E) {
-      ExponentScale& x = at[E - kMinExponent];
-      x.s = 53 - E;
-      x.k = 16 - ((E * 78913) >> 18);
-      x.scale = kWide.p[x.k];
-      x.mask = (static_cast<u128>(1) << x.s) - 1;
-      x.scale_frac = x.scale & x.mask;
-      x.half = static_cast<u128>(1) << (x.s - 1);
-      x.scale_int = static_cast<std::uint64_t>(x.scale >> x.s);
+      const int q = E - 52;
+      regular[E - kMinExponent] = MakeScale(E, LeastScale(1, -q));    // 10^k >= 2^-q
+      lowest[E - kMinExponent] = MakeScale(E, LeastScale(3, 2 - q));  // 3 10^k >= 2^(2-q)
     }
   }
 };
 constexpr ExponentScales kScales;
+static_assert(kScales.regular[0].k <= kMaxScale && kScales.lowest[0].k <= kMaxScale);
+// The fixed-point shift by -(q - 1 + kPoint) loses no bits: 10^k has k factors of 2.
+static_assert(kScales.regular[0].k + (kMinExponent - 52) - 1 + kPoint >= 0);
 
-// Removes c digits from the candidates if a multiple of 10^c remains in (below_lo, hi].
-template <std::uint64_t kDiv>
-int TryRemove(std::uint64_t& hi, std::uint64_t& below_lo, std::uint64_t& exact_int,
-              std::uint64_t& removed_value, std::uint64_t& removed_scale) {
-  if (hi / kDiv <= below_lo / kDiv) return 0;
-  hi /= kDiv;
-  below_lo /= kDiv;
-  removed_value += (exact_int % kDiv) * removed_scale;
-  removed_scale *= kDiv;
-  exact_int /= kDiv;
-  return 1;
+// a h for a < 2^56 and h < 2^128, split at the point: *frac = the low kPoint bits, returned the
+// rest (below 2^(56 + 128 - kPoint) = 2^59).
+std::uint64_t MulFixed(std::uint64_t a, u128 h, u128* frac) {
+  const u128 low = static_cast<u128>(a) * static_cast<std::uint64_t>(h);
+  const u128 high = static_cast<u128>(a) * static_cast<std::uint64_t>(h >> 64);
+  const u128 mid = (low >> 64) + static_cast<std::uint64_t>(high);  // bits 64 .. 191, < 2^65
+  const std::uint64_t w1 = static_cast<std::uint64_t>(mid);
+  const std::uint64_t w2 = static_cast<std::uint64_t>(high >> 64) + static_cast<std::uint64_t>(mid >> 64);
+  *frac = (static_cast<u128>(w1 & ((1ull << (kPoint - 64)) - 1)) << 64) | static_cast<std::uint64_t>(low);
+  return (w2 << (128 - kPoint)) | (w1 >> (kPoint - 64));
 }
 
 }  // namespace
 
-// The shortest decimal that reads back as x = m 2^e is found as in Steele & White / Ryu, but with
-// exact integers instead of tables of rounded powers: at the scale 10^k chosen so that x 10^k has
-// 17 or 18 digits, the exact value and its round-trip interval (the half-way points to the
-// neighbouring doubles, included when m is even because reading rounds ties to even) are
-//   x 10^k = 2m 10^k / 2^s,  bounds (2m -/+ 1) 10^k / 2^s,  s = 1 - e
-// (the lower one (4m - 1) 10^k / 2^(s+1) when m = 2^52, whose lower neighbour is closer). Digits
-// are then removed while the interval still holds a number with that many digits fewer (a binary
-// search over the count), and the last digit is rounded to nearest (ties to even) and kept inside
-// the interval: the shortest text, closest to x, which is what std::to_chars must produce.
+// The shortest decimal that reads back as x = m 2^q is found as in Steele & White, Ryu and
+// Schubfach, but with exact integers instead of tables of rounded powers. At the scale 10^k at
+// which the gap between x and its neighbouring doubles is at least 1 and below 10, x 10^k has 16
+// or 17 digits, and its round-trip interval (the half-way points to the neighbours, included
+// when m is even because reading rounds ties to even) holds at least one integer and at most one
+// multiple of 10. A multiple of 10 in it is the one text with fewer digits than the integers
+// there (its trailing zeros then go); otherwise the integer closest to x is the answer: x 10^k
+// rounded to nearest, ties to even, kept inside the interval. That is the shortest text, closest
+// to x, which is what std::to_chars must produce.
 char* WriteShortest(char* out, double value) {
   std::uint64_t bits;
   std::memcpy(&bits, &value, sizeof(bits));
@@ -169,74 +189,60 @@ char* WriteShortest(char* out, double value) {
     return Fallback(out, value);
   }
   const std::uint64_t m = fraction | (1ull << 52);  // x = m 2^(E - 52)
-  const ExponentScale& es = kScales.at[E - kMinExponent];
-  const int s = es.s;
+  const bool lowest = fraction == 0;  // m = 2^52 (E > -1022 here): the lower neighbour is closer
+  const ExponentScale& es =
+      lowest ? kScales.lowest[E - kMinExponent] : kScales.regular[E - kMinExponent];
   const int k = es.k;
-  const u128 scale = es.scale;
+  const u128 h = es.half_gap;
   const bool inclusive = (m & 1) == 0;
+  // x 10^k = exact_int + exact_frac / 2^kPoint; the interval is x 10^k -/+ h (the lower end
+  // x 10^k - h / 2 when m = 2^52), its ends included when m is even (reading rounds ties to even).
   u128 exact_frac;
-  std::uint64_t exact_int = MulShift(2 * m, scale, s, es.mask, &exact_frac);
-  // The bounds are exact -/+ scale / 2^s: add the integer and fraction parts with carry/borrow.
-  const u128 mask = es.mask;
-  const std::uint64_t scale_int = es.scale_int;
-  const u128 scale_frac = es.scale_frac;
-  const u128 high_sum = exact_frac + scale_frac;  // < 2^(s+1)
-  // Integers D with low < D 2^s < high (<= when inclusive) form (below_lo, hi].
-  std::uint64_t hi = exact_int + scale_int + static_cast<std::uint64_t>(high_sum >> s);
-  if ((high_sum & mask) == 0 && !inclusive) --hi;
-  std::uint64_t below_lo;
-  if (fraction == 0 && E > -1022) {  // m = 2^52: the lower neighbour is half as far
-    u128 low_frac;
-    below_lo = MulShift(4 * m - 1, scale, s + 1, (mask << 1) | 1, &low_frac);
-    if (low_frac == 0) --below_lo;  // m is even: inclusive
-  } else {
-    below_lo = exact_int - scale_int - (exact_frac < scale_frac ? 1 : 0);
-    if (exact_frac == scale_frac && inclusive) --below_lo;
-  }
-  const u128 half = es.half;
-  // 10^16 <= exact_int < 2 10^17.
-  int n = exact_int >= 100000000000000000ull ? 18 : 17;
-
-  // Remove as many digits as the interval allows, keeping the removed digits of the exact value
-  // (removed_value < removed_scale = 10^removed) for the rounding. Most logged numbers lose 0 to
-  // 2 digits (16 or 17 are left), so those and a third are tried one at a time; then a binary
-  // search (3 + 8 + 4 + 2 + 1 >= 17, the most there can be).
-  std::uint64_t removed_value = 0;
-  std::uint64_t removed_scale = 1;
+  const std::uint64_t exact_int = MulFixed(2 * m, h, &exact_frac);
+  const std::uint64_t h_int = static_cast<std::uint64_t>(h >> kPoint);
+  const u128 h_frac = h & kFractionMask;
+  // Integers D in the interval form (below_lo, hi]. The carries, borrows and ties are computed
+  // as numbers, not branched on: they follow the data, which no predictor can learn.
+  const u128 high_sum = exact_frac + h_frac;  // < 2^(kPoint + 1)
+  const std::uint64_t exclusive = inclusive ? 0 : 1;
+  const std::uint64_t hi = exact_int + h_int + static_cast<std::uint64_t>(high_sum >> kPoint) -
+                           (((high_sum & kFractionMask) == 0) & exclusive);
+  const std::uint64_t l_int = lowest ? static_cast<std::uint64_t>(h >> (kPoint + 1)) : h_int;
+  const u128 l_frac = lowest ? (h >> 1) & kFractionMask : h_frac;
+  const u128 low_diff = exact_frac - l_frac;  // wraps (bit 127 set) when exact_frac < l_frac
+  const std::uint64_t below_lo = exact_int - l_int - static_cast<std::uint64_t>(low_diff >> 127) -
+                                 ((low_diff == 0) & (1 - exclusive));
+  // The interval is at least 1 and less than 10 wide: it holds at most one multiple of 10. If it
+  // holds one, that is the shortest text (with its trailing zeros removed), whatever is closer;
+  // if not, the shortest are the integers in it, and the one closest to x is the exact value
+  // rounded to nearest (ties to even), kept inside the interval.
+  std::uint64_t digits;
   int removed = 0;
-  while (removed < 3 && TryRemove<10ull>(hi, below_lo, exact_int, removed_value, removed_scale) != 0) {
-    ++removed;
-  }
-  if (removed == 3) {
-    removed += 8 * TryRemove<100000000ull>(hi, below_lo, exact_int, removed_value, removed_scale);
-    removed += 4 * TryRemove<10000ull>(hi, below_lo, exact_int, removed_value, removed_scale);
-    removed += 2 * TryRemove<100ull>(hi, below_lo, exact_int, removed_value, removed_scale);
-    removed += TryRemove<10ull>(hi, below_lo, exact_int, removed_value, removed_scale);
-  }
-  n -= removed;
-  std::uint64_t digits = exact_int;
-  bool round_up;
-  if (removed == 0) {
-    round_up = exact_frac > half || (exact_frac == half && (digits & 1) != 0);
+  int n;
+  if (hi / 10 > below_lo / 10) {
+    digits = hi / 10;
+    removed = 1;
+    n = digits >= kPow10[15] ? 16 : 15;
+    if (digits % 100000000 == 0) { digits /= 100000000; removed += 8; n -= 8; }
+    if (digits % 10000 == 0) { digits /= 10000; removed += 4; n -= 4; }
+    if (digits % 100 == 0) { digits /= 100; removed += 2; n -= 2; }
+    if (digits % 10 == 0) { digits /= 10; removed += 1; n -= 1; }
   } else {
-    const std::uint64_t half_removed = removed_scale / 2;
-    round_up = removed_value > half_removed ||
-               (removed_value == half_removed && (exact_frac != 0 || (digits & 1) != 0));
+    // Up when exact_frac > 1/2, or = 1/2 and exact_int is odd: when exact_frac + odd > 1/2.
+    constexpr u128 kHalf = static_cast<u128>(1) << (kPoint - 1);
+    digits = exact_int + static_cast<std::uint64_t>((kHalf - (exact_frac + (exact_int & 1))) >> 127);
+    digits = digits > hi ? hi : digits;
+    digits = digits <= below_lo ? below_lo + 1 : digits;
+    n = 16 + (digits >= kPow10[16] ? 1 : 0);
   }
-  if (round_up) ++digits;
-  if (digits > hi) digits = hi;
-  if (digits <= below_lo) digits = below_lo + 1;
-  if (digits == kPow10[n]) ++n;
-  while (digits % 10 == 0) {  // cannot happen (the search would have gone on), but keep it safe
-    digits /= 10;
-    ++removed;
-    --n;
-  }
-  // The digits with 18 spare bytes after them, so that every copy below has a fixed size (and
-  // compiles to a few moves): bytes past the text are scratch, within kShortestMaxChars.
-  char text[18 + 18];
-  Write18(text, digits);
-  const char* d = text + 18 - n;  // the n significant digits
+  // The n significant digits as 17 characters c[0..16] (zeros after the n-th), held in three
+  // words, c[0..7], c[8..15] and c[16]. The text is stored from those words, in ascending order:
+  // reading back characters just stored in pieces would stall the loads.
+  const std::uint64_t padded = digits * kPow10[17 - n];
+  const std::uint64_t first16 = padded / 10;
+  const std::uint64_t w0 = Chars8(static_cast<std::uint32_t>(first16 / 100000000));
+  const std::uint64_t w1 = Chars8(static_cast<std::uint32_t>(first16 % 100000000));
+  const std::uint64_t w2 = '0' + padded % 10;
 
   const int X = n - 1 + removed - k;  // scientific exponent: value = d.ddd * 10^X
   const int abs_x = X < 0 ? -X : X;
@@ -247,29 +253,28 @@ char* WriteShortest(char* out, double value) {
   } else {
     fixed_len = n + 1 - X;  // "0." and -X - 1 zeros (at most 4, else scientific is shorter)
   }
-  if (negative) *out++ = '-';
+  *out = '-';
+  out += negative ? 1 : 0;
   if (fixed_len <= sci_len) {
-    if (X >= 0) {
-      if (n <= X + 1) {  // an integer: digits, then zeros (at most 16 characters in all here)
-        std::memcpy(out, d, 18);
-        for (int i = n; i < X + 1; ++i) out[i] = '0';
-        out += X + 1;
-      } else {  // X + 1 < n <= 18 digits before and after the point
-        std::memcpy(out, d, 18);
-        out[X + 1] = '.';
-        std::memcpy(out + X + 2, d + X + 1, 16);
-        out += n + 1;
-      }
-    } else {
-      std::memcpy(out, "0.0000", 6);
-      std::memcpy(out + 1 - X, d, 18);
-      out += fixed_len;
+    if (X < 0) {  // "0.", -X - 1 zeros, the digits
+      Store8(out, 0x3030303030302e30ull);  // "0.000000"
+      Store8(out + 1 - X, w0);
+      Store8(out + 9 - X, w1);
+      Store8(out + 17 - X, w2);
+    } else if (n <= X + 1) {  // an integer: the digits, then zeros (X + 1 <= 16 here)
+      Store8(out, w0);
+      Store8(out + 8, w1);
+    } else {  // the point after c[X]
+      InsertPoint(out, X + 1, w0, w1, w2);
     }
+    out += fixed_len;
   } else {
-    out[0] = d[0];
-    out[1] = '.';
-    std::memcpy(out + 2, d + 1, 16);
-    out += n > 1 ? n + 1 : 1;
+    if (n > 1) {
+      InsertPoint(out, 1, w0, w1, w2);
+      out += n + 1;
+    } else {
+      *out++ = static_cast<char>(w0);
+    }
     *out++ = 'e';
     *out++ = X < 0 ? '-' : '+';
     if (abs_x >= 100) *out++ = static_cast<char>('0' + abs_x / 100);

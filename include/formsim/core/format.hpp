@@ -16,10 +16,10 @@ inline constexpr int kShortestMaxChars = 48;
 
 /// Writes exactly the characters of std::to_chars(out, out + 32, value) (the
 /// shortest round-trip text, fixed or scientific, whichever is shorter; fixed on a tie) and
-/// returns the end. About five times faster than the standard library's for the numbers a run
-/// logs: zero and 2^-73 <= |value| < 2^53 (1.06e-22 .. 9.0e15) are converted here with exact
-/// integer arithmetic; all others go to std::to_chars. @p out must have room for
-/// kShortestMaxChars.
+/// returns the end. Zero and 2^-73 <= |value| < 2^53 (1.06e-22 .. 9.0e15) are converted here
+/// with exact integer arithmetic, about 1.7 times as fast as the standard library's for the
+/// numbers a run logs (README, "Performance"); all others go to std::to_chars. @p out must have
+/// room for kShortestMaxChars.
 char* WriteShortest(char* out, double value);
 
 }  // namespace formsim
