@@ -70,6 +70,21 @@ target_link_libraries(formsim_png INTERFACE
 target_include_directories(formsim_yaml_cpp INTERFACE
   "$<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>")
 target_include_directories(formsim_png INTERFACE ${PNG_INCLUDE_DIRS})
+# Link-time optimisation of the formsim program (issue 15). The libraries the run's loop lives
+# in (formsim_core, formsim_sim, formsim_io) are compiled with GCC's -flto and -ffat-lto-objects:
+# the formsim program is linked with -flto, which inlines across them (the team's calls into the
+# filters and supervisors, say), while tests, benchmarks and the Python module link their usual
+# machine code. Same output bytes on the 15 comparison cases; the report's kinematic run: 3.6%
+# fewer instructions (callgrind) and 5% less time (40 interleaved runs), README "Performance".
+if(FORMSIM_SANITIZE OR FORMSIM_BUILD_FUZZ OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(FORMSIM_LTO_DEFAULT OFF)
+else()
+  set(FORMSIM_LTO_DEFAULT ON)
+endif()
+option(FORMSIM_LTO "Link the formsim program with link-time optimisation (GCC)" ${FORMSIM_LTO_DEFAULT})
+if(FORMSIM_LTO)
+  set(FORMSIM_LTO_OBJECTS -flto=auto -ffat-lto-objects)
+endif()
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(mujoco 2.2 REQUIRED)

@@ -20,6 +20,7 @@ add_library(formsim_core
 target_include_directories(formsim_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(formsim_core PUBLIC Eigen3::Eigen)
 formsim_precompile(formsim_core ${FORMSIM_PCH_CORE})
+target_compile_options(formsim_core PRIVATE ${FORMSIM_LTO_OBJECTS})  # FORMSIM_LTO, top level
 
 # Plants without physics engines, the scenario and the simulation loop: still pure.
 add_library(formsim_sim
@@ -39,7 +40,7 @@ add_library(formsim_sim
 target_link_libraries(formsim_sim PUBLIC formsim_core Threads::Threads)
 formsim_precompile(formsim_sim ${FORMSIM_PCH_CORE})
 # The scenario loader's inputs reach here (FORMSIM_BUILD_FUZZ: libFuzzer's coverage, top level).
-target_compile_options(formsim_sim PRIVATE ${FORMSIM_FUZZ_COVERAGE})
+target_compile_options(formsim_sim PRIVATE ${FORMSIM_FUZZ_COVERAGE} ${FORMSIM_LTO_OBJECTS})
 
 add_subdirectory(flight)
 add_subdirectory(model)

@@ -6,3 +6,8 @@ if(FORMSIM_STATIC_DEPS)
   set_target_properties(formsim PROPERTIES FORMSIM_STATIC_DEPS ON)
   target_link_options(formsim PRIVATE -static-libstdc++ -static-libgcc)
 endif()
+if(FORMSIM_LTO)
+  # The link-time optimisation of the loop's libraries (top-level CMakeLists.txt).
+  target_compile_options(formsim PRIVATE -flto=auto)
+  target_link_options(formsim PRIVATE -flto=auto)
+endif()

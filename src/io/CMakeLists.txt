@@ -14,4 +14,4 @@ add_library(formsim_io
 target_link_libraries(formsim_io PUBLIC formsim_sim formsim_flight formsim_model formsim_yaml_cpp nlohmann_json::nlohmann_json)
 formsim_precompile(formsim_io ${FORMSIM_PCH_IO})
 # FORMSIM_BUILD_FUZZ: libFuzzer's coverage instrumentation (top-level CMakeLists.txt).
-target_compile_options(formsim_io PRIVATE ${FORMSIM_FUZZ_COVERAGE})
+target_compile_options(formsim_io PRIVATE ${FORMSIM_FUZZ_COVERAGE} ${FORMSIM_LTO_OBJECTS})
