@@ -99,5 +99,31 @@ TEST(WriteShortestTest, MatchesStdToCharsEverywhere) {
   EXPECT_EQ(c.mismatches(), 0) << "of " << c.checked();
 }
 
+// The text is stored from three words of digits, with the point put in by shifts that differ
+// with its place (after 1 to 7, 8, 9 to 15 or 16 digits) and the zeros of "0.000ddd" stored
+// first: every place, with 1 to 17 significant digits, and their neighbours (shorter texts,
+// which lose trailing zeros).
+TEST(WriteShortestTest, PointAfterEveryDigitCountAndEveryLength) {
+  Comparison c;
+  const double digits17 = 1.2345678901234567;
+  for (int place = -5; place <= 16; ++place) {
+    const double scale = std::pow(10.0, place - 1);  // the point after `place` digits
+    for (int length = 1; length <= 17; ++length) {
+      const double x = std::round(digits17 * std::pow(10.0, length - 1)) /
+                       std::pow(10.0, length - 1) * scale;
+      c.Check(x);
+      c.Check(-x);
+      c.Check(std::nextafter(x, 0.0));
+      c.Check(std::nextafter(x, 2.0 * x));
+    }
+  }
+  EXPECT_EQ(Fast(1234567.8901234567), "1234567.8901234567");    // point after 7 digits
+  EXPECT_EQ(Fast(12345678.901234567), "12345678.901234567");    // after 8
+  EXPECT_EQ(Fast(123456789.01234567), "123456789.01234567");    // after 9
+  EXPECT_EQ(Fast(1234567890123456.8), "1234567890123456.8");    // after 16
+  EXPECT_EQ(Fast(0.00012345678901234567), "0.00012345678901234567");
+  EXPECT_EQ(c.mismatches(), 0) << "of " << c.checked();
+}
+
 }  // namespace
 }  // namespace formsim
