@@ -20,3 +20,8 @@ target_compile_definitions(render_bench PRIVATE FORMSIM_SOURCE_DIR="${PROJECT_SO
 #   build/bench/safety_bench --benchmark_min_time=1
 add_executable(safety_bench safety_bench.cpp)
 target_link_libraries(safety_bench PRIVATE formsim_core benchmark::benchmark)
+
+# WriteShortest against std::to_chars over the report run's timeseries numbers (issue 15):
+#   build/bench/format_bench --benchmark_min_time=2
+add_executable(format_bench format_bench.cpp)
+target_link_libraries(format_bench PRIVATE formsim_io benchmark::benchmark)
