@@ -412,12 +412,15 @@ void ReadEstimator(YamlReader& r, const YAML::Node& node, Scenario& s) {
 
 // A preset named by @p key (dynamic.airframe, dynamic.inner_loop) must be one of @p available
 // (no check when the caller gave no list): "unknown <what> 'x' (available<where>: a, b)".
+// Whether @p name is one of the presets @p available (any name when none are listed).
+bool IsOneOf(const std::string& name, const std::vector<std::string>& available) {
+  return available.empty() || std::find(available.begin(), available.end(), name) != available.end();
+}
+
 void CheckPreset(const YamlReader& r, const char* key, const std::string& name,
                  const std::vector<std::string>& available, const std::string& what,
                  const std::string& where) {
-  if (available.empty() || std::find(available.begin(), available.end(), name) != available.end()) {
-    return;
-  }
+  if (IsOneOf(name, available)) return;
   std::string list;
   for (const std::string& a : available) list += (list.empty() ? "" : ", ") + a;
   r.FailKey(key, "unknown " + what + " '" + name + "' (available" + where + ": " + list + ")");
@@ -553,10 +556,6 @@ Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string
 }
 
 namespace {
-
-bool IsOneOf(const std::string& name, const std::vector<std::string>& available) {
-  return available.empty() || std::find(available.begin(), available.end(), name) != available.end();
-}
 
 // Whether @p s passes every check ReadScenario makes after reading (Validate, the presets, the
 // plants' rules).
