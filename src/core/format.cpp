@@ -19,7 +19,8 @@ namespace {
 
 __extension__ typedef unsigned __int128 u128;  // GCC and Clang on 64-bit targets
 
-constexpr std::uint64_t kPow10[20] = {1ull,
+// 10^0 .. 10^16: what WriteShortest compares and scales its digits (at most 17) with.
+constexpr std::uint64_t kPow10[17] = {1ull,
                                       10ull,
                                       100ull,
                                       1000ull,
@@ -35,10 +36,7 @@ constexpr std::uint64_t kPow10[20] = {1ull,
                                       10000000000000ull,
                                       100000000000000ull,
                                       1000000000000000ull,
-                                      10000000000000000ull,
-                                      100000000000000000ull,
-                                      1000000000000000000ull,
-                                      10000000000000000000ull};
+                                      10000000000000000ull};
 
 constexpr int kMaxScale = 38;  // 10^38 < 2^128
 struct WidePowers {
