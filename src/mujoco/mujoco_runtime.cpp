@@ -4,10 +4,10 @@
 // are mapped and relocated before main(). A C program linked with it started in 4.0 ms, against
 // 2.7 ms for a C++ program with libstdc++ alone (README, Performance), and most formsim
 // processes never call it: the kinematic and lagged plants, studies of them, --help, plotting.
-// So formsim_mujoco does not link libmujoco. It defines the MuJoCo functions formsim calls (the header's declarations, so
-// the compiler checks every signature) and each forwards to the real one, looked up in the
-// library that the first call opens with dlopen. It is the real MuJoCo all the same, the one
-// CMake found (FORMSIM_MUJOCO_LIBRARY), only opened later.
+// So formsim_mujoco does not link libmujoco. It defines the MuJoCo functions formsim calls (the
+// header's declarations, so the compiler checks every signature) and each forwards to the real
+// one, looked up in the library that the first call opens with dlopen. It is the real MuJoCo all
+// the same, the one CMake found (FORMSIM_MUJOCO_LIBRARY), only opened later.
 //
 // MuJoCo's two handler variables are the exception: formsim sets and reads them (mj_model.cpp,
 // offscreen.cpp, tests), so they are defined here as formsim's own, and every call copies them
