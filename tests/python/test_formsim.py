@@ -167,7 +167,7 @@ def test_an_exception_in_the_law_propagates(report_scenario):
 
 # --- scenarios, overrides, errors ----------------------------------------------------------------
 
-def test_scenario_attributes(report_scenario):
+def test_scenario_attributes(report_scenario, tmp_path):
     s = report_scenario
     assert s.vehicle_count == 3
     assert s.edges == [(1, 3), (3, 2)]
@@ -176,13 +176,11 @@ def test_scenario_attributes(report_scenario):
     assert (s.duration_s, s.dt_s) == (400.0, 0.01)
     assert "controller:" in s.to_yaml()
     # The resolved YAML reads back as the same scenario.
-    assert s.to_yaml() == formsim.load_scenario(_write(s.to_yaml())).to_yaml()
+    assert s.to_yaml() == formsim.load_scenario(_write(tmp_path, s.to_yaml())).to_yaml()
 
 
-def _write(text, name="s.yaml"):
-    import tempfile
-    d = tempfile.mkdtemp(prefix="formsim-test-")
-    path = os.path.join(d, name)
+def _write(folder, text, name="s.yaml"):
+    path = os.path.join(folder, name)
     with open(path, "w") as f:
         f.write(text)
     return path
@@ -202,13 +200,13 @@ def test_overrides_as_python_values(report_scenario):
     assert t.with_overrides({"dt_s": 0.02}).controller_gain == 0.03
 
 
-def test_bad_file_raises_scenario_error_with_its_line(formsim_binary):
+def test_bad_file_raises_scenario_error_with_its_line(formsim_binary, tmp_path):
     text = formsim.load_scenario().to_yaml()
     lines = text.splitlines()
     row = next(i for i, line in enumerate(lines) if line.strip().startswith("gain:"))
     col = lines[row].index("gain:") + len("gain: ") + 1
     lines[row] = lines[row][: col - 1] + "-1"
-    path = _write("\n".join(lines) + "\n")
+    path = _write(tmp_path, "\n".join(lines) + "\n")
     with pytest.raises(formsim.ScenarioError) as info:
         formsim.load_scenario(path)
     e = info.value

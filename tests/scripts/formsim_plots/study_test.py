@@ -5,6 +5,7 @@ and the false-trigger rate, from a synthetic study folder whose values are chose
 import json
 import math
 import os
+import shutil
 import sys
 import tempfile
 import unittest
@@ -30,6 +31,7 @@ class WilsonTest(unittest.TestCase):
 class StudyFolderTest(unittest.TestCase):
     def setUp(self):
         self.dir = tempfile.mkdtemp(prefix="study-test-")
+        self.addCleanup(shutil.rmtree, self.dir, ignore_errors=True)
         with open(os.path.join(self.dir, "study.json"), "w") as f:
             json.dump({"name": "t", "plants": ["lagged"], "counts": {"samples": 3},
                        "grid": [{"key": "k", "values": ["1", "2"]}]}, f)
