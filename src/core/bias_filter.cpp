@@ -240,13 +240,49 @@ double BiasKalmanFilter<NB>::bias_error_sigma_mps() const {
 }
 
 template <int NB>
-double BiasKalmanFilter<NB>::Nees(const Vector2d& true_position_ne_m,
-                                  const Vector2d& true_bias_ne_mps) const {
-  return NeesWith(P_.ldlt(), true_position_ne_m, true_bias_ne_mps);
+BiasKalmanFilter<NB>::NeesFactor::NeesFactor(const Covariance& P) {
+  // Column by column: L_jj = sqrt(P_jj - sum_k<j L_jk^2), L_ij = (P_ij - sum_k<j L_ik L_jk) / L_jj.
+  constexpr int n = kStateDim;
+  for (int j = 0; j < n; ++j) {
+    double d = P(j, j);
+    for (int k = 0; k < j; ++k) d -= L_(j, k) * L_(j, k);
+    if (!(d > 0.0) || !std::isfinite(d)) {
+      ldlt_.emplace(P);
+      return;
+    }
+    const double inv = 1.0 / std::sqrt(d);
+    L_(j, j) = inv;
+    for (int i = j + 1; i < n; ++i) {
+      double s = P(i, j);
+      for (int k = 0; k < j; ++k) s -= L_(i, k) * L_(j, k);
+      L_(i, j) = s * inv;
+    }
+  }
 }
 
 template <int NB>
-double BiasKalmanFilter<NB>::NeesWith(const Eigen::LDLT<Covariance>& P_ldlt,
+double BiasKalmanFilter<NB>::NeesFactor::Nees(const State& err) const {
+  if (ldlt_) return err.dot(ldlt_->solve(err));
+  // y = L^-1 err by forward substitution; the NEES is |y|^2.
+  double y[kStateDim];
+  double sum = 0.0;
+  for (int i = 0; i < kStateDim; ++i) {
+    double s = err(i);
+    for (int k = 0; k < i; ++k) s -= L_(i, k) * y[k];
+    y[i] = s * L_(i, i);
+    sum += y[i] * y[i];
+  }
+  return sum;
+}
+
+template <int NB>
+double BiasKalmanFilter<NB>::Nees(const Vector2d& true_position_ne_m,
+                                  const Vector2d& true_bias_ne_mps) const {
+  return NeesWith(NeesFactor(P_), true_position_ne_m, true_bias_ne_mps);
+}
+
+template <int NB>
+double BiasKalmanFilter<NB>::NeesWith(const NeesFactor& P_factor,
                                       const Vector2d& true_position_ne_m,
                                       const Vector2d& true_bias_ne_mps) const {
   State truth;
@@ -256,8 +292,7 @@ double BiasKalmanFilter<NB>::NeesWith(const Eigen::LDLT<Covariance>& P_ldlt,
   } else {
     truth.template tail<2>() = true_bias_ne_mps;
   }
-  const State err = q_ - truth;
-  return err.dot(P_ldlt.solve(err));
+  return P_factor.Nees(q_ - truth);
 }
 
 template class BiasKalmanFilter<1>;
@@ -391,12 +426,12 @@ void BiasFilterBank::Nees(const TeamMatrix& true_positions_ne_m,
   std::visit(
       [&](const auto& lead) {
         using Filter = std::decay_t<decltype(lead)>;
-        const Eigen::LDLT<typename Filter::Covariance> ldlt(lead.covariance());
+        const typename Filter::NeesFactor factor(lead.covariance());
         for (size_t i = 0; i < filters_.size(); ++i) {
           const Vector2d p = row(true_positions_ne_m, i);
           const Vector2d b = row(true_biases_ne_mps, i);
           if (i == 0 || shares_lead_[i] != 0) {
-            nees_out[i] = std::get_if<Filter>(&filters_[i].filter_)->NeesWith(ldlt, p, b);
+            nees_out[i] = std::get_if<Filter>(&filters_[i].filter_)->NeesWith(factor, p, b);
           } else {
             nees_out[i] = filters_[i].Nees(p, b);
           }

@@ -148,6 +148,61 @@ TEST(BiasFilterTest, VariantDispatchesToTheChosenModel) {
   EXPECT_EQ(BiasFilter(params).state_dim(), 4);
 }
 
+// The NEES is e^T P^-1 e: against the closed form for a diagonal P (sum of e_i^2 / P_ii), and
+// against Eigen's explicit inverse for full positive-definite P of 3 and 4 states (an error of a
+// few ulp from the Cholesky factor's rounding, far below 1e-12). A P that is not positive
+// definite has no Cholesky factor: it takes the LDLT, whose e^T x for P x = e it must equal
+// exactly (P singular along a direction e has none of; a negative pivot is still solved).
+template <typename Filter>
+void CheckNeesAgainstInverse(std::mt19937_64& rng) {
+  using Covariance = typename Filter::Covariance;
+  using State = typename Filter::State;
+  constexpr int n = Filter::kStateDim;
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    Covariance A;
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) A(i, j) = u(rng);
+    }
+    // Scales from 1e-8 to 1: the report's P ranges over about that.
+    const double scale = std::pow(10.0, -8.0 * (trial % 5) / 4.0);
+    const Covariance P = scale * (A * A.transpose() + 0.1 * Covariance::Identity());
+    State e;
+    for (int i = 0; i < n; ++i) e(i) = u(rng) * std::sqrt(scale);
+    const typename Filter::NeesFactor f(P);
+    ASSERT_TRUE(f.cholesky()) << "trial " << trial;
+    const double expected = e.dot(P.inverse() * e);
+    EXPECT_NEAR(f.Nees(e), expected, 1e-12 * expected) << "trial " << trial;
+  }
+}
+
+TEST(BiasFilterTest, NeesIsTheErrorsMahalanobisSquare) {
+  using Shared = BiasKalmanFilter<1>;
+  using PerAxis = BiasKalmanFilter<2>;
+  const Eigen::Vector3d diag(4e-4, 1e-4, 2.5e-7);
+  const Shared::NeesFactor d(Shared::Covariance(diag.asDiagonal()));
+  const Eigen::Vector3d e(0.02, -0.01, 1e-3);
+  EXPECT_NEAR(d.Nees(e), 0.02 * 0.02 / 4e-4 + 0.01 * 0.01 / 1e-4 + 1e-6 / 2.5e-7, 1e-13);
+  std::mt19937_64 rng(11);
+  CheckNeesAgainstInverse<Shared>(rng);
+  CheckNeesAgainstInverse<PerAxis>(rng);
+
+  // Not positive definite: singular (third state unobserved), and indefinite.
+  Shared::Covariance singular = Shared::Covariance::Zero();
+  singular(0, 0) = 1e-4;
+  singular(1, 1) = 2e-4;
+  const Eigen::Vector3d in_range(0.01, 0.02, 0.0);
+  const Shared::NeesFactor s(singular);
+  EXPECT_FALSE(s.cholesky());
+  EXPECT_EQ(s.Nees(in_range), in_range.dot(singular.ldlt().solve(in_range)));
+  EXPECT_NEAR(s.Nees(in_range), 1.0 + 2.0, 1e-12);
+  Shared::Covariance indefinite = Shared::Covariance::Identity();
+  indefinite(2, 2) = -1.0;
+  const Shared::NeesFactor i(indefinite);
+  EXPECT_FALSE(i.cholesky());
+  EXPECT_EQ(i.Nees(e), e.dot(indefinite.ldlt().solve(e)));
+}
+
 // Property: a BiasFilterBank, which computes P, the gain and P's factorisation once for the
 // filters that share them, leaves every filter exactly (to the bit: tolerance 0) as its own
 // Predict / Fuse / Nees would, in both models, with a filter of another model in the team (whose

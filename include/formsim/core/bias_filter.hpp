@@ -3,6 +3,7 @@
 /// The report's Kalman filter for a vehicle's velocity-command bias (section II.A, eqs. 2-13).
 
 #include <limits>
+#include <optional>
 #include <variant>
 #include <vector>
 
@@ -103,11 +104,28 @@ class BiasKalmanFilter {
   /// same way in both).
   bool SameModel(const BiasKalmanFilter& other) const;
 
+  /// What the NEES needs of P, factorised once for every filter that has that P: e^T P^-1 e is
+  /// |L^-1 e|^2 with P = L L^T (Cholesky, written out for the 3 or 4 states). A P that is not
+  /// positive definite (a fusion that was rejected can leave one at the edge) takes Eigen's
+  /// pivoting LDLT instead, which every P took before (at several times the cost).
+  class NeesFactor {
+   public:
+    explicit NeesFactor(const Covariance& P);
+    /// err^T P^-1 err.
+    double Nees(const State& err) const;
+    /// Whether the Cholesky factor is used (P positive definite), not the LDLT.
+    bool cholesky() const { return !ldlt_.has_value(); }
+
+   private:
+    Covariance L_ = Covariance::Zero();  ///< lower triangle of L, with 1 / L_ii on the diagonal
+    std::optional<Eigen::LDLT<Covariance>> ldlt_;  ///< only for a P not positive definite
+  };
+
   /// Normalised estimation error squared against the true state (NEES); for the shared model the
   /// true bias is the mean of its two components.
   double Nees(const Vector2d& true_position_ne_m, const Vector2d& true_bias_ne_mps) const;
   /// Nees() with the factorisation of this filter's P (or of a filter with the same P).
-  double NeesWith(const Eigen::LDLT<Covariance>& P_ldlt, const Vector2d& true_position_ne_m,
+  double NeesWith(const NeesFactor& P_factor, const Vector2d& true_position_ne_m,
                   const Vector2d& true_bias_ne_mps) const;
 
  private:
