@@ -8,6 +8,34 @@
 #include <utility>
 
 namespace formsim {
+namespace {
+
+// Every pair, in (first, second) order: the first of the closest pairs found is the smallest, and
+// the close pairs come out sorted. N > 0 fixes the team's size at compile time, so that the loops
+// unroll and the positions stay in registers; N = 0 takes it from @p count.
+template <int N>
+ClosestPair AllPairs(int count, const double* north, const double* east, double within2,
+                     std::vector<ClosestPair>& close_pairs) {
+  const int n = N > 0 ? N : count;
+  double best2 = std::numeric_limits<double>::infinity();
+  int a = 0, b = 1;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const double dn = north[j] - north[i];
+      const double de = east[j] - east[i];
+      const double d2 = dn * dn + de * de;
+      if (d2 < best2) {
+        best2 = d2;
+        a = i;
+        b = j;
+      }
+      if (d2 < within2) close_pairs.push_back({std::sqrt(d2), i, j});
+    }
+  }
+  return {std::sqrt(best2), a, b};
+}
+
+}  // namespace
 
 ClosestPair SeparationTracker::Closest(const TeamMatrix& p) {
   std::vector<ClosestPair> none;
@@ -21,28 +49,17 @@ ClosestPair SeparationTracker::Sweep(const TeamMatrix& p, double within_m,
   if (!(within_m >= 0.0)) throw std::invalid_argument("within_m must be >= 0");
   close_pairs.clear();
   const double within2 = within_m * within_m;
-  double best2 = std::numeric_limits<double>::infinity();
-  int a = 0, b = 1;
   const double* north = p.data();
   const double* east = north + n;
-  if (n <= kAllPairsUpTo) {
-    // Every pair, in (first, second) order: the first of the closest pairs found is the smallest,
-    // and the close pairs come out sorted.
-    for (int i = 0; i < n; ++i) {
-      for (int j = i + 1; j < n; ++j) {
-        const double dn = north[j] - north[i];
-        const double de = east[j] - east[i];
-        const double d2 = dn * dn + de * de;
-        if (d2 < best2) {
-          best2 = d2;
-          a = i;
-          b = j;
-        }
-        if (d2 < within2) close_pairs.push_back({std::sqrt(d2), i, j});
-      }
-    }
-    return {std::sqrt(best2), a, b};
+  switch (n) {  // the smallest teams' sizes, unrolled
+    case 2: return AllPairs<2>(n, north, east, within2, close_pairs);
+    case 3: return AllPairs<3>(n, north, east, within2, close_pairs);
+    case 4: return AllPairs<4>(n, north, east, within2, close_pairs);
+    default: break;
   }
+  if (n <= kAllPairsUpTo) return AllPairs<0>(n, north, east, within2, close_pairs);
+  double best2 = std::numeric_limits<double>::infinity();
+  int a = 0, b = 1;
   if (static_cast<int>(order_.size()) != n) {
     order_.resize(static_cast<size_t>(n));
     std::iota(order_.begin(), order_.end(), 0);

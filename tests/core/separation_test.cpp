@@ -23,7 +23,7 @@ TEST(SeparationTest, MatchesAllPairsOnMovingRandomTeams) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-50.0, 50.0);
   std::normal_distribution<double> step(0.0, 0.5);
-  for (int n : {2, 3, 10, 200}) {
+  for (int n : {2, 3, 4, 5, 10, 200}) {  // unrolled 2 to 4, all pairs to 8, the sweep
     SeparationTracker tracker;
     TeamMatrix p(n, 2);
     for (int i = 0; i < n; ++i) p.row(i) << u(rng), u(rng);
@@ -38,11 +38,12 @@ TEST(SeparationTest, MatchesAllPairsOnMovingRandomTeams) {
   }
 }
 
-// On a lattice many pairs are exactly as close as the closest: both paths (all pairs for a small
+// On a lattice many pairs are exactly as close as the closest: every path (all pairs for a small
 // team, the sweep for a large one) must name the smallest (first, second) of them, and report
 // every pair below the threshold, sorted, as all pairs do.
 TEST(SeparationTest, TiesGoToTheSmallestPairOnBothPaths) {
-  for (int n : {3, SeparationTracker::kAllPairsUpTo, SeparationTracker::kAllPairsUpTo + 1, 30}) {
+  constexpr int kAll = SeparationTracker::kAllPairsUpTo;
+  for (int n : {2, 3, 4, 5, kAll, kAll + 1, 30}) {
     TeamMatrix p(n, 2);
     // Vehicles on a 1 m lattice, numbered against the North order so that the sweep sees them in
     // another order than (first, second).
