@@ -21,6 +21,14 @@ target_include_directories(formsim_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(formsim_core PUBLIC Eigen3::Eigen)
 formsim_precompile(formsim_core ${FORMSIM_PCH_CORE})
 target_compile_options(formsim_core PRIVATE ${FORMSIM_LTO_OBJECTS})  # FORMSIM_LTO, top level
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC's vectorizer packed the covariance prediction's products into pairs through the stack and
+  # read them back across two stores, which stalls the loads (perf annotate: a third of
+  # PredictCovariance's samples on one). Eigen's own SSE code in the file does not depend on it.
+  # The option does not hold in a file that takes the precompiled header (GCC keeps the header's).
+  set_source_files_properties(core/bias_filter.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-vectorize
+                              SKIP_PRECOMPILE_HEADERS ON)
+endif()
 
 # Plants without physics engines, the scenario and the simulation loop: still pure.
 add_library(formsim_sim
