@@ -106,8 +106,8 @@ class BiasKalmanFilter {
 
   /// What the NEES needs of P, factorised once for every filter that has that P: e^T P^-1 e is
   /// |L^-1 e|^2 with P = L L^T (Cholesky, written out for the 3 or 4 states). A P that is not
-  /// positive definite (a fusion that was rejected can leave one at the edge) takes Eigen's
-  /// pivoting LDLT instead, which every P took before (at several times the cost).
+  /// positive definite (one set by hand, say, or not finite) takes Eigen's pivoting LDLT instead,
+  /// which every P took before (at several times the cost).
   class NeesFactor {
    public:
     explicit NeesFactor(const Covariance& P);
