@@ -410,13 +410,13 @@ void ReadEstimator(YamlReader& r, const YAML::Node& node, Scenario& s) {
   if (const YAML::Node n = node["compensate"]) s.team.compensate = r.Bool(n, "estimator.compensate");
 }
 
-// A preset named by @p key (dynamic.airframe, dynamic.inner_loop) must be one of @p available
-// (no check when the caller gave no list): "unknown <what> 'x' (available<where>: a, b)".
 // Whether @p name is one of the presets @p available (any name when none are listed).
 bool IsOneOf(const std::string& name, const std::vector<std::string>& available) {
   return available.empty() || std::find(available.begin(), available.end(), name) != available.end();
 }
 
+// A preset named by @p key (dynamic.airframe, dynamic.inner_loop) must be one of @p available
+// (no check when the caller gave no list): "unknown <what> 'x' (available<where>: a, b)".
 void CheckPreset(const YamlReader& r, const char* key, const std::string& name,
                  const std::vector<std::string>& available, const std::string& what,
                  const std::string& where) {
