@@ -124,13 +124,42 @@ function(formsim_precompile target)
   endif()
 endfunction()
 
-# Where the binary finds models/ and scripts/ at run time (overridable with FORMSIM_DATA_DIR).
+# Where the binary finds models/ and scripts/ at run time (overridable with FORMSIM_DATA_DIR):
+# the source tree for a build tree's program and Python module; for installed ones, the data
+# installed beside them (install rules below), found relative to the program (bin/) or to the
+# Python package, so that `cmake --install build --prefix DIR` works for any DIR.
 set(FORMSIM_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+include(GNUInstallDirs)
+set(FORMSIM_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/formsim")
+# Debian's python3 reads /usr/lib/python3/dist-packages (prefix /usr) and
+# /usr/local/lib/python3.X/dist-packages (prefix /usr/local, CMake's default).
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(_formsim_site "lib/python3/dist-packages")
+else()
+  set(_formsim_site "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages")
+endif()
+set(FORMSIM_PYTHON_INSTALL_DIR "${_formsim_site}" CACHE STRING
+    "Where cmake --install puts the formsim Python package (relative to the prefix)")
+file(RELATIVE_PATH FORMSIM_DATA_FROM_BINDIR "${CMAKE_INSTALL_FULL_BINDIR}"
+     "${CMAKE_INSTALL_PREFIX}/${FORMSIM_INSTALL_DATADIR}")
+file(RELATIVE_PATH FORMSIM_DATA_FROM_PYTHONDIR
+     "${CMAKE_INSTALL_PREFIX}/${FORMSIM_PYTHON_INSTALL_DIR}/formsim"
+     "${CMAKE_INSTALL_PREFIX}/${FORMSIM_INSTALL_DATADIR}")
 
 add_subdirectory(src)
 if(FORMSIM_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+
+# `cmake --install build [--prefix DIR]`: the program, its data and (python/) the Python package.
+install(TARGETS formsim RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+install(DIRECTORY models scenarios studies DESTINATION "${FORMSIM_INSTALL_DATADIR}")
+install(FILES scripts/plot_run.py scripts/plot_compare.py scripts/plot_study.py
+              scripts/plot_delay_margin.py scripts/summarize_compare.py
+        DESTINATION "${FORMSIM_INSTALL_DATADIR}/scripts")
+install(DIRECTORY scripts/formsim_plots DESTINATION "${FORMSIM_INSTALL_DATADIR}/scripts"
+        PATTERN "__pycache__" EXCLUDE)
+install(PROGRAMS scripts/slurm/sweep.sbatch DESTINATION "${FORMSIM_INSTALL_DATADIR}/slurm")
 
 if(FORMSIM_BUILD_TESTS)
   find_package(GTest REQUIRED)

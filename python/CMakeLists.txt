@@ -23,15 +23,7 @@ foreach(f IN LISTS FORMSIM_PYTHON_FILES)
   configure_file(formsim/${f} "${FORMSIM_PYTHON_PACKAGE_DIR}/${f}" COPYONLY)
 endforeach()
 
-# Debian's python3 reads /usr/lib/python3/dist-packages (prefix /usr) and
-# /usr/local/lib/python3.X/dist-packages (prefix /usr/local, CMake's default).
-if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
-  set(_formsim_site "lib/python3/dist-packages")
-else()
-  set(_formsim_site "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages")
-endif()
-set(FORMSIM_PYTHON_INSTALL_DIR "${_formsim_site}" CACHE STRING
-    "Where cmake --install puts the formsim Python package (relative to the prefix)")
+# FORMSIM_PYTHON_INSTALL_DIR (top-level CMakeLists.txt): where Debian's python3 finds it.
 install(TARGETS _formsim LIBRARY DESTINATION "${FORMSIM_PYTHON_INSTALL_DIR}/formsim")
 foreach(f IN LISTS FORMSIM_PYTHON_FILES)
   install(FILES "${FORMSIM_PYTHON_PACKAGE_DIR}/${f}" DESTINATION "${FORMSIM_PYTHON_INSTALL_DIR}/formsim")

@@ -389,6 +389,9 @@ PYBIND11_MODULE(_formsim, m) {
   m.def("_load", &Load, py::arg("path"), py::arg("overrides"), py::arg("plants"));
   m.def("_read_timeseries", &ReadTimeseries, py::arg("path"));
   m.def("_plant_names", &PlantNames);
+  m.def("data_dir", &DataDir,
+        "Where formsim reads its models/ and plot scripts: $FORMSIM_DATA_DIR, else the data "
+        "installed with this package, else the source tree it was built from.");
 
   py::class_<Session>(m, "_Session")
       .def(py::init<const Scenario&, const std::string&, const std::string&, bool, bool,

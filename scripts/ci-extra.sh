@@ -7,7 +7,7 @@
 #      formsim program and what only it needs (app, MuJoCo, render, CLI), so the CLI,
 #      reliability, MuJoCo, render, library, plot and compare programs, the Python module (an
 #      extension under ASan needs libasan preloaded into python3), the plotting scripts' tests,
-#      the cluster tests, and the flight and filter-health programs (the inner loop's
+#      the cluster and install tests, and the flight and filter-health programs (the inner loop's
 #      arithmetic, and 10^6 filter steps that took 80 s under ASan);
 #   2. the libFuzzer target on the scenario loader, from the same build, for a bounded time, on
 #      a seed corpus made from scenarios/*.yaml and tests/fuzz/regressions/.
@@ -59,7 +59,7 @@ asan_stage() {
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   # The programs not built above register <program>_NOT_BUILT placeholders (gtest_discover_tests)
   # or whole-suite tests named <program>.<Suite>; the script tests need the release tree.
-  local skipped='_NOT_BUILT$|^(mujoco_test|render_test|scenario_library_test|plot_test|compare_test)[.]|^formsim_plots[.]|^cluster_sweep[.]'
+  local skipped='_NOT_BUILT$|^(mujoco_test|render_test|scenario_library_test|plot_test|compare_test)[.]|^formsim_plots[.]|^cluster_sweep[.]|^install[.]'
   timed "sanitizer ctest" ctest --test-dir "$asan_dir" --output-on-failure -j "$jobs" -E "$skipped"
 }
 

@@ -163,3 +163,15 @@ foreach(mode slurm parallel)
                    ${CMAKE_CURRENT_BINARY_DIR}/cluster_sweep.${mode})
   set_tests_properties(cluster_sweep.${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
+
+# `cmake --install` into a prefix that is then moved: the installed program and Python package
+# read the installed models/ and plot scripts, not this source tree, and fly both plants.
+if(FORMSIM_BUILD_PYTHON)
+  set(_formsim_python_dir "${FORMSIM_PYTHON_INSTALL_DIR}")
+else()
+  set(_formsim_python_dir "-")
+endif()
+add_test(NAME install.relocated
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/install_test.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${_formsim_python_dir})
+set_tests_properties(install.relocated PROPERTIES TIMEOUT 300)

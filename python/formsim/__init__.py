@@ -33,10 +33,15 @@ import numpy as np
 from . import _formsim
 from ._formsim import ScenarioError
 
-__all__ = ["load_scenario", "Scenario", "run", "Run", "Simulation", "ScenarioError", "PLANTS"]
+__all__ = ["load_scenario", "Scenario", "run", "Run", "Simulation", "ScenarioError", "PLANTS",
+           "data_dir"]
 
 #: The plants a scenario can fly on (``formsim run --plant``).
 PLANTS = tuple(_formsim._plant_names())
+
+#: Where formsim reads its models/ and plot scripts (``formsim --version`` prints the same):
+#: ``$FORMSIM_DATA_DIR``, else the data installed with this package, else the source tree.
+data_dir = _formsim.data_dir
 
 
 def _yaml_value(value, key):

@@ -15,6 +15,11 @@ FormationLaw = Callable[[float, FloatArray, BoolArray], Any]
 
 PLANTS: Tuple[str, ...]
 
+def data_dir() -> str:
+    """Where formsim reads models/ and its plot scripts: $FORMSIM_DATA_DIR, else the data
+    installed with this package (<prefix>/share/formsim), else the source tree."""
+    ...
+
 class ScenarioError(ValueError):
     """A bad scenario: the CLI's message, and where it is."""
     file: Optional[str]

@@ -10,4 +10,8 @@ add_library(formsim_app
 )
 target_link_libraries(formsim_app PUBLIC formsim_io formsim_mujoco formsim_render)
 formsim_precompile(formsim_app ${FORMSIM_PCH_IO})
-target_compile_definitions(formsim_app PRIVATE FORMSIM_SOURCE_DATA_DIR="${FORMSIM_SOURCE_DATA_DIR}")
+target_compile_definitions(formsim_app PRIVATE
+  FORMSIM_SOURCE_DATA_DIR="${FORMSIM_SOURCE_DATA_DIR}"
+  FORMSIM_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  FORMSIM_DATA_FROM_BINDIR="${FORMSIM_DATA_FROM_BINDIR}"
+  FORMSIM_DATA_FROM_PYTHONDIR="${FORMSIM_DATA_FROM_PYTHONDIR}")

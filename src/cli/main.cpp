@@ -6,6 +6,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -15,6 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include "formsim/app/compare.hpp"
+#include "formsim/app/data_dir.hpp"
 #include "formsim/app/export_model.hpp"
 #include "formsim/app/plant_factory.hpp"
 #include "formsim/app/plot.hpp"
@@ -77,7 +79,10 @@ int main(int argc, char** argv) {
   CLI::App app{
       "formsim: formation control of rotorcraft with biased velocity commands.\n"
       "Runs the report's scenario (or any scenario file) on a kinematic, lagged or MuJoCo plant."};
-  app.set_version_flag("--version", std::string("formsim ") + FORMSIM_VERSION);
+  // The version and where the data comes from (models/, scripts/): a source tree or an install.
+  app.set_version_flag("--version", std::function<std::string()>([] {
+    return std::string("formsim ") + FORMSIM_VERSION + "\ndata: " + formsim::DataDir();
+  }));
   app.require_subcommand(1);
 
   // run
