@@ -25,6 +25,18 @@ void NetworkParams::Validate() const {
     throw std::invalid_argument("network.range_m must be a finite number > 0, got " +
                                 FormatNumber(*range_m));
   }
+  if (!std::isfinite(range_hysteresis_m) || range_hysteresis_m < 0.0) {
+    throw std::invalid_argument("network.range_hysteresis_m must be a finite number >= 0, got " +
+                                FormatNumber(range_hysteresis_m));
+  }
+  if (range_hysteresis_m > 0.0 && !range_m) {
+    throw std::invalid_argument("network.range_hysteresis_m needs network.range_m");
+  }
+  if (range_m && range_hysteresis_m >= *range_m) {
+    throw std::invalid_argument("network.range_hysteresis_m must be below network.range_m (" +
+                                FormatNumber(*range_m) + " m), got " +
+                                FormatNumber(range_hysteresis_m));
+  }
 }
 
 long NetworkParams::DelaySteps(double dt_s) const { return std::lround(delay_s / dt_s); }
@@ -100,6 +112,9 @@ void Network::Step(const TeamMatrix& measured_positions_ne_m, const TeamMatrix& 
   const double loss = params_.loss_probability;
   const bool ranged = params_.range_m.has_value();
   const double range2 = ranged ? *params_.range_m * *params_.range_m : 0.0;
+  // A link that is down comes back within range_m - hysteresis (range_m when there is none).
+  const double back = ranged ? *params_.range_m - params_.range_hysteresis_m : 0.0;
+  const double back2 = back * back;
   bool topology_changed = !topology_known_;
   for (int e = 0; e < graph_.edge_count(); ++e) {
     const Edge& edge = graph_.edges()[static_cast<size_t>(e)];
@@ -108,10 +123,10 @@ void Network::Step(const TeamMatrix& measured_positions_ne_m, const TeamMatrix& 
     const bool lost_to_tail = loss > 0.0 && Draw() < loss;
     char up = 1;
     if (ranged) {
-      up = (measured_positions_ne_m.row(edge.head) - measured_positions_ne_m.row(edge.tail))
-                   .squaredNorm() <= range2
-               ? 1
-               : 0;
+      const double d2 =
+          (measured_positions_ne_m.row(edge.head) - measured_positions_ne_m.row(edge.tail))
+              .squaredNorm();
+      up = d2 <= (link_up_[static_cast<size_t>(e)] ? range2 : back2) ? 1 : 0;
     }
     if (up != link_up_[static_cast<size_t>(e)]) {
       link_up_[static_cast<size_t>(e)] = up;

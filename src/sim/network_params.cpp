@@ -12,6 +12,7 @@ const ParamTable<NetworkParams>& NetworkParamTable() {
     {"delay_applies_to", &N::delay_applies_to, "", ParamRange::OneOf({"relative", "neighbours"}), "relative: p_i(t - tau) - p_j(t - tau); neighbours: own position now, the neighbour's delayed"},
     {"loss_probability", &N::loss_probability, "", probability, "each message on each directed link is lost with this probability; the last received is held"},
     {"range_m", &N::range_m, "m", ParamRange::Positive(), "a link exists only while the pair is within this distance (absent: always)"},
+    {"range_hysteresis_m", &N::range_hysteresis_m, "m", ParamRange::NonNegative(), "a link that is down comes back only within range_m minus this (< range_m; 0: one threshold)"},
     {"seed", &N::seed, "", ParamRange::Any(), "seed of the loss draws"},
   };
   // clang-format on

@@ -370,6 +370,38 @@ TEST(NetworkLossTest, RangeDoesNotShiftTheDrawSequence) {
   }
 }
 
+// The range gate's hysteresis: a pair that hovers at the range (4.9, 5.1, 4.9, ... m against
+// 5 m) makes its link flap at every step with one threshold; with 0.5 m of hysteresis the link
+// goes down once and comes back only within 4.5 m. Without hysteresis the link follows the
+// distance; with it, the state machine below.
+TEST(NetworkRangeTest, HysteresisStopsALinkFlappingAtTheRange) {
+  const Graph g(2, {{0, 1}});
+  const TeamMatrix delta = TeamMatrix::Zero(1, 2);
+  const std::vector<double> distances = {4.9, 5.1, 4.9, 5.1, 4.9, 4.6, 4.5, 4.9, 5.0, 5.1, 4.4};
+  for (const double h : {0.0, 0.5}) {
+    NetworkParams p;
+    p.range_m = 5.0;
+    p.range_hysteresis_m = h;
+    Network net(g, p, kDt);
+    TeamMatrix x = TeamMatrix::Zero(2, 2);
+    net.Reset(x);
+    bool expected = true;
+    int changes = 0;
+    for (size_t k = 0; k < distances.size(); ++k) {
+      x(1, 0) = distances[k];
+      net.Step(x, delta);
+      const bool next = expected ? distances[k] <= 5.0 : distances[k] <= 5.0 - h;
+      changes += next != expected ? 1 : 0;
+      expected = next;
+      ASSERT_EQ(net.link_up(0), expected) << "h " << h << ", step " << k << ", " << distances[k] << " m";
+      EXPECT_EQ(net.links_up(), expected ? 1 : 0);
+    }
+    // One threshold: down at every 5.1 (three times) and up again after each: 6 changes. With
+    // the hysteresis: down at the first 5.1, up at 4.5, down at the last 5.1, up at 4.4.
+    EXPECT_EQ(changes, h == 0.0 ? 6 : 4) << h;
+  }
+}
+
 TEST(NetworkTest, ParametersOutOfRangeAreRefusedByName) {
   const auto refuses = [](NetworkParams p, const std::string& key) {
     try {
@@ -391,6 +423,15 @@ TEST(NetworkTest, ParametersOutOfRangeAreRefusedByName) {
   p = {};
   p.range_m = 0.0;
   EXPECT_TRUE(refuses(p, "network.range_m"));
+  p = {};
+  p.range_hysteresis_m = 1.0;  // without a range
+  EXPECT_TRUE(refuses(p, "network.range_hysteresis_m"));
+  p.range_m = 1.0;  // not below the range
+  EXPECT_TRUE(refuses(p, "network.range_hysteresis_m"));
+  p.range_hysteresis_m = -0.1;
+  EXPECT_TRUE(refuses(p, "network.range_hysteresis_m"));
+  p.range_hysteresis_m = 0.9;
+  EXPECT_FALSE(refuses(p, "network"));
 }
 
 // The engagement rule uses each vehicle's own position and its own command, never a neighbour's,

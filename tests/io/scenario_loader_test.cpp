@@ -363,6 +363,19 @@ TEST(ScenarioLoaderNetworkTest, BadValuesNameFileLineColumnAndKey) {
       << ErrorOf(edited("seed: 42", "sed: 42"));
   EXPECT_NE(ErrorOf(kReportYaml, {"network.delay_s=1e9"}).find("network.delay_s"), std::string::npos)
       << ErrorOf(kReportYaml, {"network.delay_s=1e9"});
+  // The hysteresis: its own range, then against range_m, at its own line and column.
+  const std::string at6 = "s.yaml:" + std::to_string(kNetworkLine + 5);
+  const std::string hysteresis = edited("seed: 42", "range_hysteresis_m: 8\n  seed: 42");
+  EXPECT_EQ(ErrorOf(hysteresis).rfind(at6 + ":23: network.range_hysteresis_m: must be below network.range_m (8), got 8", 0), 0u)
+      << ErrorOf(hysteresis);
+  const std::string negative = edited("seed: 42", "range_hysteresis_m: -0.5\n  seed: 42");
+  EXPECT_EQ(ErrorOf(negative).rfind(at6 + ":23: network.range_hysteresis_m: must be", 0), 0u) << ErrorOf(negative);
+  const std::string unranged = edited("  range_m: 8\n", "  range_hysteresis_m: 1\n");
+  EXPECT_EQ(ErrorOf(unranged).rfind(at4 + ":23: network.range_hysteresis_m: needs network.range_m", 0), 0u)
+      << ErrorOf(unranged);
+  EXPECT_EQ(LoadScenarioText(edited("seed: 42", "range_hysteresis_m: 0.5\n  seed: 42"), "s.yaml")
+                .network->range_hysteresis_m,
+            0.5);
 }
 
 }  // namespace

@@ -55,6 +55,11 @@ struct NetworkParams {
   std::string delay_applies_to = "relative";   ///< "relative" or "neighbours" (file comment)
   double loss_probability = 0.0;               ///< per message per directed link, in [0, 1)
   std::optional<double> range_m;               ///< links exist only within this distance, m (> 0)
+  /// Hysteresis of the range gate, m (>= 0, < range_m; needs range_m): a link that is up goes
+  /// down beyond range_m, and a link that is down comes back only within range_m minus this, so
+  /// that a pair hovering at the range does not make its link flap at every step. 0: one
+  /// threshold.
+  double range_hysteresis_m = 0.0;
   std::uint64_t seed = 1;                      ///< the loss draws
 
   /// @throws std::invalid_argument naming the key when out of range.
