@@ -140,11 +140,15 @@ else()
 endif()
 set(FORMSIM_PYTHON_INSTALL_DIR "${_formsim_site}" CACHE STRING
     "Where cmake --install puts the formsim Python package (relative to the prefix)")
+if(IS_ABSOLUTE "${FORMSIM_PYTHON_INSTALL_DIR}")
+  set(_formsim_python_full "${FORMSIM_PYTHON_INSTALL_DIR}/formsim")
+else()
+  set(_formsim_python_full "${CMAKE_INSTALL_PREFIX}/${FORMSIM_PYTHON_INSTALL_DIR}/formsim")
+endif()
 file(RELATIVE_PATH FORMSIM_DATA_FROM_BINDIR "${CMAKE_INSTALL_FULL_BINDIR}"
-     "${CMAKE_INSTALL_PREFIX}/${FORMSIM_INSTALL_DATADIR}")
-file(RELATIVE_PATH FORMSIM_DATA_FROM_PYTHONDIR
-     "${CMAKE_INSTALL_PREFIX}/${FORMSIM_PYTHON_INSTALL_DIR}/formsim"
-     "${CMAKE_INSTALL_PREFIX}/${FORMSIM_INSTALL_DATADIR}")
+     "${CMAKE_INSTALL_FULL_DATADIR}/formsim")
+file(RELATIVE_PATH FORMSIM_DATA_FROM_PYTHONDIR "${_formsim_python_full}"
+     "${CMAKE_INSTALL_FULL_DATADIR}/formsim")
 
 add_subdirectory(src)
 if(FORMSIM_BUILD_PYTHON)
