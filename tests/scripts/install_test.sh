@@ -14,7 +14,8 @@
 #   on the MuJoCo plant (the airframe's MJCF from the installed models), and plots the first
 #   with the installed scripts;
 # - the installed Python package (PYTHON_INSTALL_DIR relative to the prefix; - when it is not
-#   built) is the one imported, names the same data, and flies a run.
+#   built) is the one imported, names the same data (also when imported through a relative
+#   PYTHONPATH from another folder than the one it then works in), and flies a run.
 # The temporary folder is removed at the end, unless the test failed.
 set -euo pipefail
 
@@ -78,6 +79,12 @@ result = formsim.run(formsim.load_scenario(overrides={"duration_s": 20}), out=ou
 assert result.summary["plant"] == "kinematic", result.summary.get("plant")
 print(f"install_test: the installed package ({where}) flew {result.summary['duration_s']} s")
 EOF
+  # Imported through a relative PYTHONPATH, then the working folder changes: the same data.
+  (cd "$work" && PYTHONPATH="moved/$python_dir" /usr/bin/python3 -B -c "
+import os, sys, formsim
+os.chdir('/')
+sys.exit(0 if formsim.data_dir() == '$data' else 'relative PYTHONPATH: the package reads ' + formsim.data_dir())
+") || fail "the package imported through a relative PYTHONPATH does not read $data"
 fi
 rm -rf "$work"
 echo "install_test: ok"
