@@ -29,14 +29,18 @@ void NetworkParams::Validate() const {
     throw std::invalid_argument("network.range_hysteresis_m must be a finite number >= 0, got " +
                                 FormatNumber(range_hysteresis_m));
   }
-  if (range_hysteresis_m > 0.0 && !range_m) {
-    throw std::invalid_argument("network.range_hysteresis_m needs network.range_m");
+  if (const auto problem = RangeHysteresisProblem()) {
+    throw std::invalid_argument("network.range_hysteresis_m " + *problem);
   }
+}
+
+std::optional<std::string> NetworkParams::RangeHysteresisProblem() const {
+  if (range_hysteresis_m > 0.0 && !range_m) return "needs network.range_m";
   if (range_m && range_hysteresis_m >= *range_m) {
-    throw std::invalid_argument("network.range_hysteresis_m must be below network.range_m (" +
-                                FormatNumber(*range_m) + " m), got " +
-                                FormatNumber(range_hysteresis_m));
+    return "must be below network.range_m (" + FormatNumber(*range_m) + "), got " +
+           FormatNumber(range_hysteresis_m);
   }
+  return std::nullopt;
 }
 
 long NetworkParams::DelaySteps(double dt_s) const { return std::lround(delay_s / dt_s); }

@@ -139,11 +139,8 @@ void Scenario::Validate() const {
     if (const auto bad = FirstInvalidParam(NetworkParamTable(), *network, "network")) {
       throw ScenarioError(bad->first, bad->second);
     }
-    if (network->range_hysteresis_m > 0.0) {
-      Require(network->range_m.has_value(), "network.range_hysteresis_m", "needs network.range_m");
-      Require(network->range_hysteresis_m < *network->range_m, "network.range_hysteresis_m",
-              "must be below network.range_m (" + Text(*network->range_m) + "), got " +
-                  Text(network->range_hysteresis_m));
+    if (const auto problem = network->RangeHysteresisProblem()) {
+      throw ScenarioError("network.range_hysteresis_m", *problem);
     }
     // The delay line holds (d + 1) snapshots of the team (16 bytes a vehicle each).
     const double snapshots = (std::round(network->delay_s / dt_s) + 1.0) * n;

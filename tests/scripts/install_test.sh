@@ -57,8 +57,7 @@ done
 
 formsim run --no-plots --out "$work/run" >"$work/run.log" 2>&1 ||
   { cat "$work/run.log" >&2; fail "the installed formsim's report run failed"; }
-[ -s "$work/run/kinematic/summary.json" ] || [ -s "$work/run/summary.json" ] ||
-  fail "the report run wrote no summary.json"
+[ -s "$work/run/summary.json" ] || fail "the report run wrote no summary.json"
 formsim run --plant dynamic --set duration_s=1 --no-plots --out "$work/dynamic" >"$work/dynamic.log" 2>&1 ||
   { cat "$work/dynamic.log" >&2; fail "the installed formsim's MuJoCo run failed"; }
 formsim plot "$work/run" >"$work/plot.log" 2>&1 ||

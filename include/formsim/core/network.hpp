@@ -64,6 +64,9 @@ struct NetworkParams {
 
   /// @throws std::invalid_argument naming the key when out of range.
   void Validate() const;
+  /// What is wrong with range_hysteresis_m against range_m (needs it, must stay below it), as
+  /// the text after the key; none when nothing is. Validate() and the scenario's check share it.
+  std::optional<std::string> RangeHysteresisProblem() const;
   /// The delay in whole steps of @p dt_s: round(delay_s / dt_s).
   long DelaySteps(double dt_s) const;
 };
