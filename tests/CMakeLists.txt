@@ -175,3 +175,9 @@ add_test(NAME install.relocated
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/install_test.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} ${_formsim_python_dir})
 set_tests_properties(install.relocated PROPERTIES TIMEOUT 300)
+
+# docs/cli.md embeds the program's --help texts; a help change without regenerating the page
+# (/usr/bin/python3 scripts/gen-cli-docs.py) fails here, with the diff.
+add_test(NAME docs.cli_help
+         COMMAND /usr/bin/python3 -B ${PROJECT_SOURCE_DIR}/scripts/gen-cli-docs.py --check
+                 --formsim $<TARGET_FILE:formsim> --doc ${PROJECT_SOURCE_DIR}/docs/cli.md)
