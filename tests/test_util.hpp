@@ -58,25 +58,25 @@ std::string ParamMemberText(const Row& row, const Owner& owner) {
       row.member);
 }
 
-/// Passes when README.md has a line starting with @p row_prefix (the last one counts) that names
+/// Passes when docs/scenarios.md has a line starting with @p row_prefix (the last one counts) that names
 /// every key of @p table in backquotes; @p block names the block in the messages.
 template <class Table>
 ::testing::AssertionResult ReadmeRowNamesEveryKey(const std::string& row_prefix,
                                                   const Table& table, const std::string& block) {
-  std::ifstream in(std::string(FORMSIM_SOURCE_DIR) + "/README.md");
-  if (!in) return ::testing::AssertionFailure() << "cannot read README.md";
+  std::ifstream in(std::string(FORMSIM_SOURCE_DIR) + "/docs/scenarios.md");
+  if (!in) return ::testing::AssertionFailure() << "cannot read docs/scenarios.md";
   std::string row;
   for (std::string line; std::getline(in, line);) {
     if (line.rfind(row_prefix, 0) == 0) row = line;
   }
   if (row.empty()) {
     return ::testing::AssertionFailure()
-           << "the scenario-key table of README.md has no `" << block << "` row";
+           << "the block table of docs/scenarios.md has no `" << block << "` row";
   }
   for (const auto& p : table) {
     if (row.find(std::string("`") + p.key + "`") == std::string::npos) {
       return ::testing::AssertionFailure()
-             << "README.md's `" << block << "` row does not name `" << p.key << "`";
+             << "docs/scenarios.md's `" << block << "` row does not name `" << p.key << "`";
     }
   }
   return ::testing::AssertionSuccess();

@@ -161,7 +161,7 @@ TEST(SafetyKeysTest, ResolveSafetyDerivesTheRadiusAndTheLagMargin) {
   }
 }
 
-// README.md's scenario-key table has a `safety` row naming every key of the table.
+// docs/scenarios.md's table of blocks has a `safety` row naming every key of the table.
 TEST(SafetyKeysTest, TheReadmesSafetyRowNamesEveryKey) {
   EXPECT_TRUE(formsim::testing::ReadmeRowNamesEveryKey("| `safety` |", SafetyParamTable(), "safety"));
 }
