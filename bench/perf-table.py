@@ -202,9 +202,9 @@ def row_python_law(c):
     added = {}
     for line in out.splitlines():
         m = re.match(r"(python, returns an array|python, numpy consensus) .*CPU time of run\(\) "
-                     r".* added ([+-] *[0-9.]+) us/step", line)
+                     r".* added +([+-][0-9.]+) us/step$", line)
         if m:
-            added[m.group(1)] = float(m.group(2).replace(" ", ""))
+            added[m.group(1)] = float(m.group(2))
     return (f"{added['python, returns an array']:.2f} us of CPU added by the mechanism, "
             f"{added['python, numpy consensus']:.2f} us by the numpy consensus law")
 

@@ -36,12 +36,20 @@ BEGIN = re.compile(r"^<!-- BEGIN formsim (?:(?P<verb>[a-z][a-z0-9-]*) )?--help -
 END = "<!-- END -->"
 
 
+def fail(message):
+    print(f"gen-cli-docs: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
 def help_text(formsim, verb):
     args = ["formsim"] + ([verb] if verb else []) + ["--help"]
-    p = subprocess.run(args, executable=formsim, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                       text=True)
+    try:
+        p = subprocess.run(args, executable=formsim, stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True)
+    except OSError as e:
+        fail(f"cannot run {formsim}: {e.strerror}")
     if p.returncode != 0:
-        sys.exit(f"gen-cli-docs: {' '.join(args)} ({formsim}) exited {p.returncode}: {p.stderr}")
+        fail(f"{' '.join(args)} ({formsim}) exited {p.returncode}: {p.stderr}")
     # Trailing blanks carry no meaning and editors strip them.
     return "\n".join(line.rstrip() for line in p.stdout.rstrip("\n").split("\n"))
 
@@ -58,7 +66,7 @@ def verbs_of(top_help):
             elif line.strip() and not line.startswith("    "):
                 inside = False
     if not verbs:
-        sys.exit("gen-cli-docs: `formsim --help` lists no subcommands")
+        fail("`formsim --help` lists no subcommands")
     return verbs
 
 
@@ -80,12 +88,12 @@ def regenerate(lines, texts):
         try:
             j = lines.index(END, i + 1)
         except ValueError:
-            sys.exit(f"gen-cli-docs: line {i + 1}: `{lines[i]}` has no `{END}` after it")
+            fail(f"line {i + 1}: `{lines[i]}` has no `{END}` after it")
         if any(BEGIN.match(x) for x in lines[i + 1:j]):
-            sys.exit(f"gen-cli-docs: line {i + 1}: a BEGIN marker inside this block")
+            fail(f"line {i + 1}: a BEGIN marker inside this block")
         if verb not in texts:
-            sys.exit(f"gen-cli-docs: line {i + 1}: formsim has no verb `{verb}` (its --help "
-                     f"lists {', '.join(v for v in texts if v)}); remove the block")
+            fail(f"line {i + 1}: formsim has no verb `{verb}` (its --help lists "
+                 f"{', '.join(v for v in texts if v)}); remove the block")
         out += block(verb, texts[verb])
         seen.add(verb)
         i = j + 1
