@@ -9,7 +9,7 @@ under /usr/bin/time, the Google Benchmark programs in DIR/bench, bench/python_la
 and prints what it measured beside the command that measured it. Run it on a quiet machine: the
 numbers are wall and CPU times.
 
-  (default)  every row but the slow ones: about 5 minutes on two idle cores
+  (default)  every row but the slow ones: a few minutes on two idle cores
   --quick    three cheap rows (the kinematic run, ring-3000, the sweep), well under a minute
   --all      also the slow rows (ring-3000 on MuJoCo, the video pipeline's share: 10 more minutes)
   --only     the rows named (see --list); with --quick, at the quick sizes
