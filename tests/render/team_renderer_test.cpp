@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
+#include <vector>
 
 #include "formsim/core/formation.hpp"
 #include "formsim/io/airframe_loader.hpp"
@@ -147,27 +150,94 @@ TEST(TeamRendererTest, SameStateTwiceGivesIdenticalPixels) {
   EXPECT_EQ(differ_fresh, 0u) << "bytes that differ from a second renderer's frame";
 }
 
+// Distance (px) from @p p to the segment from @p a to @p b.
+double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double s = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (p - (a + s * ab)).norm();
+}
+
+// Vehicle 1 flies 3 m East over ten frames. Against the same final state rendered by a fresh
+// renderer (no history), the frame differs only by vehicle 1's trail: every differing pixel lies
+// within a few pixels of the projected path, and the path shows the trail along its length.
+// Against the first frame ("before"), where vehicle 1 sat at the path's start, the trail keeps
+// its colour there, and far from everything that moved the pixels are the same.
 TEST(TeamRendererTest, OverlaysChangeTheFrameAndTrailsFollowTheVehicles) {
   TeamRendererConfig c = KnownConfig();
   TeamRenderer renderer(c);
-  RgbImage before, after;
+  RgbImage before, after, final_only;
   TeamFrame f = FrameAt(c, 0.0);
   renderer.Render(f, before);
-  // Vehicle 1 flies 3 m East: its trail now joins where it was and where it is.
   for (int k = 1; k <= 10; ++k) {
     f.t_s = k;
     f.poses_W[0].p_W.x() += 0.3;
     renderer.Render(f, after);
   }
-  const mjvCamera& cam = renderer.top_camera();
-  const Eigen::Vector3d mid_W = EnuFromNe(Vector2d(2.0, -3.0 + 0.45), c.nominal_altitude_m);
-  const Eigen::Vector2d px = ProjectTopView(cam, mid_W, c.width, c.height, renderer.fovy_deg());
-  int trail_pixels = 0;
-  for (int dy = -3; dy <= 3; ++dy) {
-    const Eigen::Vector3i p = after.at(static_cast<int>(px.x()), static_cast<int>(px.y()) + dy);
-    trail_pixels += ClosestPaletteColour(c.palette, 3, p) == 0;
+  {
+    TeamRenderer fresh(c);
+    fresh.Render(f, final_only);
   }
-  EXPECT_GT(trail_pixels, 0) << "no pixel of vehicle 1's colour on its path";
+  const mjvCamera& cam = renderer.top_camera();
+  auto project = [&](const Vector2d& p_ne) {
+    return ProjectTopView(cam, EnuFromNe(p_ne, c.nominal_altitude_m), c.width, c.height, renderer.fovy_deg());
+  };
+  const Eigen::Vector2d start_px = project(Vector2d(2.0, -3.0));
+  const Eigen::Vector2d end_px = project(Vector2d(2.0, 0.0));
+  // Vehicle 1's place in the desired formation, drawn in its colour (translucent) about the
+  // team's centroid, which moved 1 m East with it: at (2, -2).
+  const Eigen::Vector2d desired_px = project(Vector2d(2.0, -2.0));
+  // The trail is a line of max(2, 4 * 240 / 720) = 2 px, antialiased over about one more pixel
+  // on each side, drawn at the vehicle's altitude (where the path is projected). The farthest
+  // differing pixel was observed at 1.5 px from the path (264 pixels differ); 3 px is the bound.
+  constexpr double kTrailHalfWidthPx = 3.0;
+  int differ = 0, differ_off_path = 0;
+  double farthest_px = 0.0;
+  for (int y = 0; y < c.height; ++y) {
+    for (int x = 0; x < c.width; ++x) {
+      if (after.at(x, y) == final_only.at(x, y)) continue;
+      ++differ;
+      const double d = DistanceToSegment(Eigen::Vector2d(x + 0.5, y + 0.5), start_px, end_px);
+      farthest_px = std::max(farthest_px, d);
+      differ_off_path += d > kTrailHalfWidthPx;
+    }
+  }
+  EXPECT_EQ(differ_off_path, 0) << "pixels away from vehicle 1's path that its history changed; "
+                                << "farthest " << farthest_px << " px";
+  // Along the path, outside the final airframe's footprint and the desired position's sphere
+  // (within a span of them), each sample point has a pixel of vehicle 1's colour across the
+  // trail that the fresh frame lacks.
+  const double span_px = (project(Vector2d(2.0, c.airframe.span_m())) - project(Vector2d(2.0, 0.0))).norm();
+  int samples = 0;
+  for (int k = 1; k <= 40; ++k) {
+    const double s = k / 40.0;
+    const Eigen::Vector2d p = start_px + s * (end_px - start_px);
+    if ((p - end_px).norm() < span_px || (p - desired_px).norm() < span_px) continue;
+    ++samples;
+    int trail = 0, trail_fresh = 0;
+    for (int dy = -2; dy <= 2; ++dy) {
+      trail += ClosestPaletteColour(c.palette, 3, after.at(static_cast<int>(p.x()), static_cast<int>(p.y()) + dy)) == 0;
+      trail_fresh += ClosestPaletteColour(c.palette, 3, final_only.at(static_cast<int>(p.x()), static_cast<int>(p.y()) + dy)) == 0;
+    }
+    EXPECT_GT(trail, 0) << "no trail at " << p.transpose() << " (" << s << " of the path)";
+    EXPECT_EQ(trail_fresh, 0) << "vehicle 1's colour at " << p.transpose() << " without a history";
+  }
+  EXPECT_GE(samples, 10);
+  EXPECT_GT(differ, 0);
+  // Where vehicle 1 started: its colour before (the airframe) and after (the trail's start).
+  const Eigen::Vector3i at_start_before = before.at(static_cast<int>(start_px.x()), static_cast<int>(start_px.y()));
+  EXPECT_EQ(ClosestPaletteColour(c.palette, 3, at_start_before), 0) << at_start_before.transpose();
+  // Where it ended: not its colour before (nothing was there), its airframe after.
+  const Eigen::Vector3i at_end_before = before.at(static_cast<int>(end_px.x()), static_cast<int>(end_px.y()));
+  const Eigen::Vector3i at_end_after = after.at(static_cast<int>(end_px.x()), static_cast<int>(end_px.y()));
+  EXPECT_NE(ClosestPaletteColour(c.palette, 3, at_end_before), 0) << at_end_before.transpose();
+  EXPECT_EQ(ClosestPaletteColour(c.palette, 3, at_end_after), 0) << at_end_after.transpose();
+  // The bottom-left corner (South-West, 2 m and more from every vehicle, edge and desired
+  // position before and after) is the same ground in both frames.
+  int corner_differ = 0;
+  for (int y = c.height - 20; y < c.height; ++y) {
+    for (int x = 0; x < 20; ++x) corner_differ += before.at(x, y) != after.at(x, y);
+  }
+  EXPECT_EQ(corner_differ, 0);
 }
 
 TEST(TeamRendererTest, SceneCameraProjectionAgreesWithTheTopViewsClosedForm) {
@@ -355,18 +425,61 @@ TEST(TeamRendererTest, UnknownCameraIsAnErrorListingTheCameras) {
   }
 }
 
+// The chase camera and a camera of the MuJoCo scene (the model's own "top") each draw every
+// vehicle's colour where that camera's geometry (the GL camera it drew with) projects the
+// vehicle's hull top; the chase view looks at the team's centroid from 28 deg above the horizon
+// and is not the top view; and a chase view drawn after the model
+// camera's is the same as the first (a camera leaves nothing behind in the renderer). No graph
+// edges: seen from the model's camera, 9 m up, an airframe is a few pixels across and the
+// edges' lines (2 px, whatever the distance) would cover its hull top.
 TEST(TeamRendererTest, ChaseAndModelCamerasRender) {
+  auto config = [] {
+    TeamRendererConfig c = KnownConfig(320, 240);
+    c.edges.clear();
+    return c;
+  };
+  const TeamRendererConfig top = config();
+  RgbImage top_image;
+  TeamRenderer(top).Render(FrameAt(top, 0.0), top_image);
+  std::vector<RgbImage> images;
   for (const char* name : {"chase", "top", "chase"}) {
-    TeamRendererConfig c = KnownConfig(160, 120);
+    TeamRendererConfig c = config();
     c.camera = CameraChoice::Parse(name);
     if (std::string(name) == "top") c.camera.kind = CameraChoice::Kind::kModel;  // the model's own
     TeamRenderer renderer(c);
     RgbImage image;
-    renderer.Render(FrameAt(c, 0.0), image);
-    std::set<int> distinct;
-    for (size_t k = 0; k < image.rgb.size(); k += 3) distinct.insert(image.rgb[k] << 16 | image.rgb[k + 1] << 8 | image.rgb[k + 2]);
-    EXPECT_GT(distinct.size(), 20u) << name;
+    const TeamFrame f = FrameAt(c, 0.0);
+    renderer.Render(f, image);
+    const mjrRect vp = renderer.scene_viewport();
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d hull_top =
+          f.poses_W[static_cast<size_t>(i)].p_W + Eigen::Vector3d(0.0, 0.0, RestingHeightM(c.airframe));
+      const std::optional<Eigen::Vector2d> px = ProjectToPixel(renderer.gl_camera(), vp, c.height, hull_top);
+      ASSERT_TRUE(px.has_value()) << name << ": vehicle " << i + 1 << " behind the camera";
+      ASSERT_TRUE(px->x() >= 0 && px->x() < c.width && px->y() >= 0 && px->y() < c.height)
+          << name << ": vehicle " << i + 1 << " out of the picture at " << px->transpose();
+      const Eigen::Vector3i pixel = image.at(static_cast<int>(px->x()), static_cast<int>(px->y()));
+      EXPECT_EQ(ClosestPaletteColour(c.palette, 3, pixel), i)
+          << name << ": vehicle " << i + 1 << " at pixel " << px->transpose() << " shows RGB " << pixel.transpose();
+    }
+    if (c.camera.kind == CameraChoice::Kind::kChase) {
+      // ChaseCamera's default elevation of -28 deg: the view looks down at the team at that
+      // angle (the GL camera's forward vector, single precision), not straight down as the top
+      // view does, and its centre is the team's centroid.
+      const mjvGLCamera& gl = renderer.gl_camera();
+      EXPECT_NEAR(std::asin(gl.forward[2]) * 180.0 / M_PI, -28.0, 1e-3) << name;
+      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+      for (const VehiclePose& p : f.poses_W) centroid += p.p_W / 3.0;
+      const std::optional<Eigen::Vector2d> mid = ProjectToPixel(gl, vp, c.height, centroid);
+      ASSERT_TRUE(mid.has_value());
+      EXPECT_NEAR(mid->x(), 0.5 * vp.width, 1e-2) << name;
+      EXPECT_NEAR(mid->y(), 0.5 * vp.height, 1e-2) << name;
+    }
+    images.push_back(std::move(image));
   }
+  EXPECT_NE(images[0].rgb, top_image.rgb) << "the chase view is the top view";
+  EXPECT_NE(images[1].rgb, images[0].rgb) << "the model's camera draws the chase view";
+  EXPECT_EQ(images[2].rgb, images[0].rgb) << "the chase view changed after another camera's";
 }
 
 TEST(TeamRendererTest, ResolutionBeyondTheScenesBufferIsARenderError) {
