@@ -169,6 +169,7 @@ struct RunSession::Parts {
   std::unique_ptr<VideoRecorder> video;
   std::unique_ptr<RunStatistics> statistics;
   std::unique_ptr<TimeseriesRecorder> timeseries;
+  std::shared_ptr<TimeseriesTable> table;  ///< the in-memory run's timeseries
   std::unique_ptr<ProgressLine> progress;
   bool finished = false;
   /// Writes scenario.resolved.yaml while the run goes (last: joined before the rest goes).
@@ -203,8 +204,13 @@ RunSession::RunSession(const Scenario& given, const RunRequest& request)
   }
   // The video's checks (ffmpeg on PATH, camera, paths, OSMesa) come before anything is written.
   if (request.video.enabled()) p.video = PrepareVideo(scenario, request.plant, request.video, p.models);
+  if (request.in_memory && request.plots) {
+    throw UsageError("figures need a run folder: an in-memory run writes none");
+  }
   std::vector<std::string> old_outputs;  // an earlier run's, with --force
-  out_dir_ = PrepareRunFolder(request.out_dir, scenario, request.plant, request.force, &old_outputs);
+  if (!request.in_memory) {
+    out_dir_ = PrepareRunFolder(request.out_dir, scenario, request.plant, request.force, &old_outputs);
+  }
   const fs::path dir(out_dir_);
 
   // Emitting the resolved scenario (yaml-cpp) costs about as much as the rest of the start-up,
@@ -212,23 +218,28 @@ RunSession::RunSession(const Scenario& given, const RunRequest& request)
   // before any output of the run is committed (its error, if any, ends the run there). The same
   // thread first removes an earlier run's outputs (--force): freeing the pages of an old
   // timeseries.csv took about 0.5 ms of the start-up.
-  p.resolved_yaml.Start([path = (dir / "scenario.resolved.yaml").string(), &scenario,
-                         old = std::move(old_outputs)] {
-    RemoveFiles(old);
-    WriteFileAtomically(path, ScenarioToYaml(scenario));
-  });
+  if (!request.in_memory) {
+    p.resolved_yaml.Start([path = (dir / "scenario.resolved.yaml").string(), &scenario,
+                           old = std::move(old_outputs)] {
+      RemoveFiles(old);
+      WriteFileAtomically(path, ScenarioToYaml(scenario));
+    });
+  }
 
   simulation_ = std::make_unique<Simulation>(scenario, std::move(plant));
   if (request.formation_law) simulation_->SetFormationLaw(request.formation_law);
   // Every outer step, on every plant; the figures of merit at the timeseries' instants.
   p.statistics = std::make_unique<RunStatistics>(airframe_span_m, scenario.output.log_every);
-  if (request.timeseries) {
+  if (request.timeseries && request.in_memory) {
+    p.table = std::make_shared<TimeseriesTable>(scenario, simulation_->plant());
+  } else if (request.timeseries) {
     p.timeseries = std::make_unique<TimeseriesRecorder>((dir / "timeseries.csv").string(),
                                                         scenario, simulation_->plant());
   }
   p.progress = std::make_unique<ProgressLine>(scenario.duration_s);
   simulation_->AddObserver(p.statistics.get());
   if (p.timeseries) simulation_->AddObserver(p.timeseries.get());
+  if (p.table) simulation_->AddObserver(p.table.get());
   if (request.progress) simulation_->AddObserver(p.progress.get());
   for (StepObserver* o : request.observers) simulation_->AddObserver(o);
   if (p.video) simulation_->AddObserver(p.video.get());  // closes its video in OnFinish, also when stopped
@@ -260,7 +271,8 @@ RunResult RunSession::Finish(const std::atomic<bool>* stop) {
   if (const auto contacts = AirframeContactWarning(p.statistics->airframe_contacts())) {
     result.contact_warning = *contacts + " on the " + request.plant +
                              " plant; see airframe_contacts in " +
-                             (dir / "summary.json").string();
+                             (request.in_memory ? std::string("the summary")
+                                                : (dir / "summary.json").string());
   }
 
   // After an interruption the user wants the program to end: no figures.
@@ -281,6 +293,10 @@ RunResult RunSession::Finish(const std::atomic<bool>* stop) {
     for (const std::string& e : p.video->errors()) {
       result.warning = (result.warning ? *result.warning + "; " : std::string()) + e;
     }
+  }
+  if (request.in_memory) {
+    result.table = std::move(p.table);
+    return result;  // nothing written: no "files" to list
   }
   nlohmann::json& files = result.summary["files"];
   files = nlohmann::json::array({"scenario.resolved.yaml"});

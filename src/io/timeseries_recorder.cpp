@@ -6,6 +6,9 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
+#include <optional>
+#include <stdexcept>
 
 #include "formsim/core/format.hpp"
 
@@ -121,6 +124,115 @@ bool TwoCpusOrMore() {
   return CPU_COUNT(&set) >= 2;
 }
 
+// Which columns a row has besides the per-vehicle ones (fixed for a run).
+struct RowShape {
+  const std::vector<std::pair<int, int>>& pairs;
+  bool per_edge_columns;
+  bool network_columns;
+  bool safety_columns;
+};
+
+// A step's row of timeseries.csv, cell by cell in column order, handed to @p out: Number, Flag
+// and Optional (an empty cell when absent) for the fixed part, then BeginTail() and TailNumber,
+// TailFlag, TailEmpty for the cells after the per-vehicle block (edge norms, network, the plant's
+// extras, safety flags), then EndRow(). The file (BlockRow) and the in-memory table (TableRow)
+// both read the row from here. @p extras is scratch space for the plant's extra columns.
+template <typename Out>
+void VisitRow(const StepView& v, const RowShape& shape, std::vector<double>& extras, Out& out) {
+  const FormationTeam& team = v.team;
+  const TeamMatrix& p = v.plant.positions_ne_m();
+  const TeamMatrix& bhat = team.bias_estimates_ne_mps();
+  const TeamMatrix& u = team.u_sent_ne_mps();
+  const int n = team.vehicle_count();
+  out.Number(v.t_s);
+  for (int i = 0; i < n; ++i) {
+    out.Number(p(i, 0));
+    out.Number(p(i, 1));
+    out.Number(bhat(i, 0));
+    out.Number(bhat(i, 1));
+    out.Number(u(i, 0));
+    out.Number(u(i, 1));
+    out.Flag(team.engaged(i));
+  }
+  out.Number(team.lyapunov_m2());
+  for (const auto& [a, b] : shape.pairs) out.Number((p.row(a) - p.row(b)).norm());
+  for (int i = 0; i < n; ++i) {
+    out.Number(v.v_ref_ne_mps(i, 0));
+    out.Number(v.v_ref_ne_mps(i, 1));
+    out.Optional(team.bias_rate_mps2(i));
+    out.Number(v.true_biases_ne_mps(i, 0));
+    out.Number(v.true_biases_ne_mps(i, 1));
+  }
+  out.BeginTail();
+  if (shape.per_edge_columns) {
+    const TeamMatrix& e = team.edge_errors_ne_m();
+    for (int j = 0; j < e.rows(); ++j) out.TailNumber(e.row(j).norm());
+  }
+  if (shape.network_columns && team.network()) {
+    const Network& net = *team.network();
+    out.TailNumber(static_cast<double>(net.links_up()));
+    if (const auto l2 = net.lambda2()) {
+      out.TailNumber(*l2);
+    } else {
+      out.TailEmpty();
+    }
+    if (shape.per_edge_columns) {
+      for (int j = 0; j < net.graph().edge_count(); ++j) out.TailFlag(net.link_up(j));
+    }
+  }
+  extras.clear();
+  v.plant.AppendExtraColumns(extras);
+  for (double x : extras) out.TailNumber(x);
+  if (shape.safety_columns) {
+    // Before the first Command() of a stage-less team the filter is absent: 0 for everyone.
+    const SafetyFilter* f = team.safety_filter();
+    for (int i = 0; i < n; ++i) out.TailFlag(f != nullptr && f->active()[static_cast<size_t>(i)] != 0);
+  }
+  out.EndRow();
+}
+
+// A row into a recorder's block, in the layout Format() reads: the fixed slots (an optional as
+// a presence flag and a number), then the tail's cell count and a (kind, value) pair per cell.
+struct BlockRow {
+  std::vector<double>& row;
+  std::size_t tail_at = 0;
+  void Number(double x) { row.push_back(x); }
+  void Flag(bool on) { row.push_back(on ? 1.0 : 0.0); }
+  void Optional(const std::optional<double>& x) {
+    row.push_back(x ? 1.0 : 0.0);
+    row.push_back(x ? *x : 0.0);
+  }
+  void BeginTail() {
+    tail_at = row.size();
+    row.push_back(0.0);
+  }
+  void TailNumber(double x) { formsim::TailNumber(row, x); }
+  void TailFlag(bool on) { formsim::TailFlag(row, on); }
+  void TailEmpty() { formsim::TailEmpty(row); }
+  void EndRow() { row[tail_at] = static_cast<double>((row.size() - tail_at - 1) / 2); }
+};
+
+// A row appended to the in-memory table's columns: a flag as 0/1, an empty cell as NaN.
+struct TableRow {
+  std::vector<std::vector<double>>& columns;
+  std::size_t column = 0;
+  void Number(double x) { columns[column++].push_back(x); }
+  void Flag(bool on) { Number(on ? 1.0 : 0.0); }
+  void Optional(const std::optional<double>& x) {
+    Number(x ? *x : std::numeric_limits<double>::quiet_NaN());
+  }
+  void BeginTail() {}
+  void TailNumber(double x) { Number(x); }
+  void TailFlag(bool on) { Flag(on); }
+  void TailEmpty() { Number(std::numeric_limits<double>::quiet_NaN()); }
+  void EndRow() {
+    if (column != columns.size()) {
+      throw std::logic_error("timeseries row of " + std::to_string(column) + " cells, header of " +
+                             std::to_string(columns.size()));
+    }
+  }
+};
+
 }  // namespace
 
 std::vector<std::pair<int, int>> LoggedPairs(const Scenario& scenario) {
@@ -138,6 +250,45 @@ std::vector<std::pair<int, int>> LoggedPairs(const Scenario& scenario) {
   return pairs;
 }
 
+std::vector<std::string> TimeseriesColumnNames(const Scenario& scenario, const Plant& plant) {
+  const int n = static_cast<int>(scenario.vehicles.size());
+  const bool per_edge_columns = scenario.vehicles.size() <= 10;
+  std::vector<std::string> h = {"t_s"};
+  for (int i = 1; i <= n; ++i) {
+    const std::string s = std::to_string(i);
+    for (const char* c : {"p_north_", "p_east_", "bhat_north_", "bhat_east_", "u_north_", "u_east_",
+                          "engaged_"}) {
+      h.push_back(c + s);
+    }
+  }
+  h.push_back("V");
+  for (const auto& [a, b] : LoggedPairs(scenario)) {
+    h.push_back("d_" + std::to_string(a + 1) + "_" + std::to_string(b + 1));
+  }
+  for (int i = 1; i <= n; ++i) {
+    const std::string s = std::to_string(i);
+    for (const char* c : {"vref_north_", "vref_east_", "bias_rate_", "b_north_", "b_east_"}) {
+      h.push_back(c + s);
+    }
+  }
+  if (per_edge_columns) {
+    for (size_t j = 1; j <= scenario.edges.size(); ++j) h.push_back("enorm_" + std::to_string(j));
+  }
+  if (scenario.network.has_value()) {  // only with a network block (runs without one keep their columns)
+    h.push_back("links_up");
+    h.push_back("lambda2");
+    if (per_edge_columns) {
+      for (size_t j = 1; j <= scenario.edges.size(); ++j) h.push_back("link_up_" + std::to_string(j));
+    }
+  }
+  for (const std::string& c : plant.ExtraColumnNames()) h.push_back(c);
+  // Only with the safety stage, so that a run without it writes the same file as before.
+  if (scenario.team.safety.has_value()) {
+    for (int i = 1; i <= n; ++i) h.push_back("safety_active_" + std::to_string(i));
+  }
+  return h;
+}
+
 TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& scenario,
                                        const Plant& plant)
     : TimeseriesRecorder(path, scenario, plant, TwoCpusOrMore()) {}
@@ -151,40 +302,15 @@ TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& 
       safety_columns_(scenario.team.safety.has_value()),
       network_columns_(scenario.network.has_value()) {
   const int n = static_cast<int>(scenario.vehicles.size());
-  std::string h = "t_s";
-  for (int i = 1; i <= n; ++i) {
-    const std::string s = std::to_string(i);
-    for (const char* c : {"p_north_", "p_east_", "bhat_north_", "bhat_east_", "u_north_", "u_east_",
-                          "engaged_"}) {
-      h += ",";
-      h += c + s;
+  {
+    std::string h;
+    for (const std::string& name : TimeseriesColumnNames(scenario, plant)) {
+      if (!h.empty()) h += ',';
+      h += name;
     }
-  }
-  h += ",V";
-  for (const auto& [a, b] : pairs_) h += ",d_" + std::to_string(a + 1) + "_" + std::to_string(b + 1);
-  for (int i = 1; i <= n; ++i) {
-    const std::string s = std::to_string(i);
-    for (const char* c : {"vref_north_", "vref_east_", "bias_rate_", "b_north_", "b_east_"}) {
-      h += ",";
-      h += c + s;
-    }
-  }
-  if (per_edge_columns_) {
-    for (size_t j = 1; j <= scenario.edges.size(); ++j) h += ",enorm_" + std::to_string(j);
-  }
-  if (network_columns_) {  // only with a network block (runs without one keep their columns)
-    h += ",links_up,lambda2";
-    if (per_edge_columns_) {
-      for (size_t j = 1; j <= scenario.edges.size(); ++j) h += ",link_up_" + std::to_string(j);
-    }
+    file_.stream() << h << '\n';
   }
   const std::vector<std::string> extra_names = plant.ExtraColumnNames();
-  for (const std::string& c : extra_names) h += "," + c;
-  // Only with the safety stage, so that a run without it writes the same file as before.
-  if (safety_columns_) {
-    for (int i = 1; i <= n; ++i) h += ",safety_active_" + std::to_string(i);
-  }
-  file_.stream() << h << '\n';
 
   // The row's layout, in WriteRow's order.
   slots_.push_back(Slot::kNumber);  // t_s
@@ -373,68 +499,11 @@ void TimeseriesRecorder::Commit() {
 }
 
 void TimeseriesRecorder::WriteRow(const StepView& v) {
-  const FormationTeam& team = v.team;
-  const TeamMatrix& p = v.plant.positions_ne_m();
-  const TeamMatrix& bhat = team.bias_estimates_ne_mps();
-  const TeamMatrix& u = team.u_sent_ne_mps();
-  const int n = team.vehicle_count();
-  Block& row = *current_;
-  row.push_back(v.t_s);
-  for (int i = 0; i < n; ++i) {
-    row.push_back(p(i, 0));
-    row.push_back(p(i, 1));
-    row.push_back(bhat(i, 0));
-    row.push_back(bhat(i, 1));
-    row.push_back(u(i, 0));
-    row.push_back(u(i, 1));
-    row.push_back(team.engaged(i) ? 1.0 : 0.0);
-  }
-  row.push_back(team.lyapunov_m2());
-  for (const auto& [a, b] : pairs_) row.push_back((p.row(a) - p.row(b)).norm());
-  for (int i = 0; i < n; ++i) {
-    row.push_back(v.v_ref_ne_mps(i, 0));
-    row.push_back(v.v_ref_ne_mps(i, 1));
-    if (const auto rate = team.bias_rate_mps2(i)) {
-      row.push_back(1.0);
-      row.push_back(*rate);
-    } else {
-      row.push_back(0.0);
-      row.push_back(0.0);
-    }
-    row.push_back(v.true_biases_ne_mps(i, 0));
-    row.push_back(v.true_biases_ne_mps(i, 1));
-  }
-  // The tail: a count, then (kind, value) pairs: edge norms, network, plant extras, safety flags.
-  const std::size_t tail_at = row.size();
-  row.push_back(0.0);
-  if (per_edge_columns_) {
-    const TeamMatrix& e = team.edge_errors_ne_m();
-    for (int j = 0; j < e.rows(); ++j) TailNumber(row, e.row(j).norm());
-  }
-  if (network_columns_ && team.network()) {
-    const Network& net = *team.network();
-    TailNumber(row, static_cast<double>(net.links_up()));
-    if (const auto l2 = net.lambda2()) {
-      TailNumber(row, *l2);
-    } else {
-      TailEmpty(row);
-    }
-    if (per_edge_columns_) {
-      for (int j = 0; j < net.graph().edge_count(); ++j) TailFlag(row, net.link_up(j));
-    }
-  }
-  extras_.clear();
-  v.plant.AppendExtraColumns(extras_);
-  for (double x : extras_) TailNumber(row, x);
-  if (safety_columns_) {
-    // Before the first Command() of a stage-less team the filter is absent: 0 for everyone.
-    const SafetyFilter* f = team.safety_filter();
-    for (int i = 0; i < n; ++i) TailFlag(row, f != nullptr && f->active()[static_cast<size_t>(i)] != 0);
-  }
-  row[tail_at] = static_cast<double>((row.size() - tail_at - 1) / 2);
+  BlockRow out{*current_};
+  VisitRow(v, {pairs_, per_edge_columns_, network_columns_, safety_columns_}, extras_, out);
   ++rows_;
   last_logged_step_ = v.step;
-  if (row.size() >= block_fill_) HandOver();
+  if (current_->size() >= block_fill_) HandOver();
 }
 
 void TimeseriesRecorder::OnStep(const StepView& view) {
@@ -445,6 +514,29 @@ void TimeseriesRecorder::OnFinish(const StepView& last, const RunOutcome& /*outc
   if (last.step != last_logged_step_) WriteRow(last);
   if (!current_->empty()) HandOver();
   if (!writer_.joinable()) file_.stream().flush();
+}
+
+TimeseriesTable::TimeseriesTable(const Scenario& scenario, const Plant& plant)
+    : names_(TimeseriesColumnNames(scenario, plant)),
+      columns_(names_.size()),
+      log_every_(scenario.output.log_every),
+      pairs_(LoggedPairs(scenario)),
+      per_edge_columns_(scenario.vehicles.size() <= 10),
+      network_columns_(scenario.network.has_value()),
+      safety_columns_(scenario.team.safety.has_value()) {}
+
+void TimeseriesTable::Append(const StepView& view) {
+  TableRow out{columns_};
+  VisitRow(view, {pairs_, per_edge_columns_, network_columns_, safety_columns_}, extras_, out);
+  last_logged_step_ = view.step;
+}
+
+void TimeseriesTable::OnStep(const StepView& view) {
+  if (view.step % log_every_ == 0) Append(view);
+}
+
+void TimeseriesTable::OnFinish(const StepView& last, const RunOutcome& /*outcome*/) {
+  if (last.step != last_logged_step_) Append(last);
 }
 
 }  // namespace formsim

@@ -47,6 +47,10 @@ struct RunRequest {
   bool force = false;                  ///< --force: reuse an existing run folder
   bool plots = true;                   ///< --no-plots clears it
   bool timeseries = true;              ///< false: no timeseries.csv (a study's summary-only runs)
+  /// No folder and no file: the timeseries stays in memory (RunResult::table, unless
+  /// `timeseries` is false) and the summary in RunResult::summary. Needs `plots` false; out_dir
+  /// and force are ignored. A video, if asked for, is still written.
+  bool in_memory = false;
   bool progress = false;               ///< a progress line on stderr (when it is a terminal)
   /// Extra observers of the simulation loop (not owned), e.g. a comparison's recorder.
   std::vector<StepObserver*> observers;
@@ -55,8 +59,10 @@ struct RunRequest {
   FormationLaw formation_law;
 };
 
+class TimeseriesTable;
+
 struct RunResult {
-  std::string out_dir;
+  std::string out_dir;  ///< "" for an in-memory run
   RunOutcome outcome;
   nlohmann::json summary;
   std::vector<std::string> figures;   ///< PNGs written by the plot step
@@ -65,6 +71,8 @@ struct RunResult {
   /// DIR/summary.json" when pairs came closer than the airframe span. A finding about the run,
   /// not a failure: unlike `warning`, it leaves the exit status alone.
   std::optional<std::string> contact_warning;
+  /// The timeseries of an in-memory run (RunRequest::in_memory), else null.
+  std::shared_ptr<TimeseriesTable> table;
 };
 
 /// Local time as YYYYmmdd-HHMMSS, for default folder names.

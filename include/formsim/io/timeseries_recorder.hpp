@@ -22,6 +22,10 @@ namespace formsim {
 /// edge (smaller id first). 0-based.
 std::vector<std::pair<int, int>> LoggedPairs(const Scenario& scenario);
 
+/// The columns of timeseries.csv for @p scenario on @p plant, in order (its header's names; see
+/// TimeseriesRecorder).
+std::vector<std::string> TimeseriesColumnNames(const Scenario& scenario, const Plant& plant);
+
 /// Writes timeseries.csv. Columns (a contract; later plants append, never rename):
 /// `t_s`; per vehicle i: `p_north_i, p_east_i, bhat_north_i, bhat_east_i, u_north_i, u_east_i,
 /// engaged_i`; `V`; `d_i_j` for LoggedPairs(); per vehicle: `vref_north_i, vref_east_i,
@@ -139,6 +143,36 @@ class TimeseriesRecorder final : public StepObserver {
   Formatter writer_formatter_;   // the writer thread's (and the unthreaded recorder's)
   Formatter stepper_formatter_;  // the stepping thread's, when it helps
   std::thread writer_;
+};
+
+/// The timeseries kept in memory instead of a file: the rows of timeseries.csv (every
+/// `output.log_every` steps, and always the last instant) with its columns, one vector of doubles
+/// per column: a number as the file holds it (the file's text is its shortest round-trip
+/// decimal), a 0/1 flag as 0.0/1.0, an empty cell as NaN.
+class TimeseriesTable final : public StepObserver {
+ public:
+  TimeseriesTable(const Scenario& scenario, const Plant& plant);
+
+  void OnStep(const StepView& view) override;
+  void OnFinish(const StepView& last, const RunOutcome& outcome) override;
+
+  /// The column names, as in the file's header.
+  const std::vector<std::string>& names() const { return names_; }
+  /// columns()[j] holds column names()[j], one value per row (callers may move them out).
+  std::vector<std::vector<double>>& columns() { return columns_; }
+
+ private:
+  void Append(const StepView& view);
+
+  std::vector<std::string> names_;
+  std::vector<std::vector<double>> columns_;
+  int log_every_;
+  std::vector<std::pair<int, int>> pairs_;
+  bool per_edge_columns_;
+  bool network_columns_;
+  bool safety_columns_;
+  long last_logged_step_ = -1;
+  std::vector<double> extras_;
 };
 
 }  // namespace formsim
