@@ -1,9 +1,9 @@
-# The Python API (issue 16): the package formsim, built into <build>/python/formsim so that
+# The Python API: the package formsim, built into <build>/python/formsim so that
 # `PYTHONPATH=<build>/python /usr/bin/python3 -c "import formsim"` works after the build, and
 # installed by `cmake --install` where Debian's python3 finds it.
 #
-# python/formsim/__init__.py   the documented API (pure Python over the extension)
-# python/formsim/__init__.pyi  type stubs for editors
+# python/formsim/__init__.py   the documented API (pure Python over the extension), type hints
+#                              inline (py.typed marks the package as typed)
 # python/formsim_module.cpp    the extension formsim._formsim (pybind11 over app::RunSession)
 
 set(FORMSIM_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/formsim")
@@ -17,7 +17,7 @@ set_target_properties(_formsim PROPERTIES
   # The app layer keeps its symbols hidden from other extensions loaded into the same process.
   CXX_VISIBILITY_PRESET hidden)
 
-set(FORMSIM_PYTHON_FILES __init__.py __init__.pyi py.typed)
+set(FORMSIM_PYTHON_FILES __init__.py py.typed)
 foreach(f IN LISTS FORMSIM_PYTHON_FILES)
   # configure_file re-runs when the source changes, so the build folder always has the current copy.
   configure_file(formsim/${f} "${FORMSIM_PYTHON_PACKAGE_DIR}/${f}" COPYONLY)

@@ -1,8 +1,9 @@
-// formsim._formsim: the C++ side of the Python API (issue 16), a thin adapter over the app layer.
+// formsim._formsim: the C++ side of the Python API, a thin adapter over the app layer.
 //
 // Everything a run does goes through the same code as `formsim run`: the scenario loader (with
 // the CLI's checks), app::RunSession (plant, folder, scenario.resolved.yaml, timeseries.csv,
-// figures, summary.json) and sim::Simulation, stepped in pieces. The Python package
+// figures, summary.json; or, without a folder, the timeseries and the summary in memory) and
+// sim::Simulation, stepped in pieces. The Python package
 // (python/formsim/__init__.py) wraps these classes in the documented API; this file only converts
 // between numpy/Python objects and the C++ types, releases the GIL around the loop and watches
 // for Ctrl-C.
@@ -29,6 +30,7 @@
 #include "formsim/app/run.hpp"
 #include "formsim/app/video.hpp"
 #include "formsim/io/scenario_loader.hpp"
+#include "formsim/io/timeseries_recorder.hpp"
 #include "formsim/render/video_recorder.hpp"
 
 namespace py = pybind11;
@@ -66,6 +68,41 @@ py::array_t<double> ToNumpy(const TeamMatrix& m) {
     r(i, 1) = m(i, 1);
   }
   return a;
+}
+
+/// A column of doubles as a 1-D float64 array that owns it (no copy).
+py::array_t<double> ToNumpy(std::vector<double>&& column) {
+  auto* owned = new std::vector<double>(std::move(column));
+  py::capsule owner(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  return py::array_t<double>({static_cast<py::ssize_t>(owned->size())}, {sizeof(double)},
+                             owned->data(), owner);
+}
+
+/// A JSON value as the Python object json.loads would make of its text: objects as dicts (in
+/// the text's key order), arrays as lists, a non-finite number as None (the text's null).
+py::object ToPython(const nlohmann::json& j) {
+  using Type = nlohmann::json::value_t;
+  switch (j.type()) {
+    case Type::boolean: return py::bool_(j.get<bool>());
+    case Type::number_integer: return py::int_(j.get<std::int64_t>());
+    case Type::number_unsigned: return py::int_(j.get<std::uint64_t>());
+    case Type::number_float: {
+      const double x = j.get<double>();
+      return std::isfinite(x) ? py::object(py::float_(x)) : py::object(py::none());
+    }
+    case Type::string: return py::str(j.get_ref<const std::string&>());
+    case Type::array: {
+      py::list list;
+      for (const nlohmann::json& e : j) list.append(ToPython(e));
+      return std::move(list);
+    }
+    case Type::object: {
+      py::dict dict;
+      for (const auto& [key, value] : j.items()) dict[py::str(key)] = ToPython(value);
+      return std::move(dict);
+    }
+    default: return py::none();  // null (and the binary and discarded kinds, never in a summary)
+  }
 }
 
 /// What the Python formation law hands back to the loop besides its command.
@@ -134,12 +171,15 @@ FormationLaw PythonLaw(py::function law, std::shared_ptr<LawState> state) {
 /// One run (RunSession) driven from Python.
 class Session {
  public:
-  Session(const Scenario& scenario, const std::string& plant, const std::string& out_dir, bool force,
-          bool plots, std::optional<std::string> video, std::optional<py::function> law)
+  /// Without @p out_dir the run writes no folder: the timeseries and the summary stay in memory.
+  Session(const Scenario& scenario, const std::string& plant,
+          const std::optional<std::string>& out_dir, bool force, bool plots,
+          std::optional<std::string> video, std::optional<py::function> law)
       : scenario_(scenario), plant_(plant), state_(std::make_shared<LawState>()) {
     RunRequest request;
     request.plant = plant;
     request.out_dir = out_dir;
+    request.in_memory = !out_dir.has_value();
     request.force = force;
     request.plots = plots;
     request.video.video_path = std::move(video);
@@ -189,7 +229,8 @@ class Session {
     return taken;
   }
 
-  /// Ends the run and writes the folder; returns the parts of RunResult the package needs.
+  /// Ends the run and writes the folder (if any); returns the parts of RunResult the package
+  /// needs: the summary as a dict, and for an in-memory run the timeseries as a dict of arrays.
   py::dict Finish() {
     CheckUsable();
     std::atomic<bool> stopping{interrupted_};
@@ -200,10 +241,20 @@ class Session {
     }
     finished_ = true;
     py::dict d;
-    d["out_dir"] = result.out_dir;
+    d["out_dir"] = result.table ? py::object(py::none()) : py::object(py::str(result.out_dir));
     d["status"] = ToString(result.outcome.status);
     d["message"] = result.outcome.message;
-    d["summary_json"] = result.summary.dump(2);
+    d["summary"] = ToPython(result.summary);
+    py::object timeseries = py::none();
+    if (result.table) {
+      py::dict columns;
+      std::vector<std::vector<double>>& values = result.table->columns();
+      for (size_t j = 0; j < values.size(); ++j) {
+        columns[py::str(result.table->names()[j])] = ToNumpy(std::move(values[j]));
+      }
+      timeseries = std::move(columns);
+    }
+    d["timeseries"] = timeseries;
     d["warning"] = result.warning ? py::object(py::str(*result.warning)) : py::none();
     d["contact_warning"] =
         result.contact_warning ? py::object(py::str(*result.contact_warning)) : py::none();
@@ -238,6 +289,15 @@ class Session {
     return std::move(out);
   }
 
+  /// Releases the run (plant, recorders, renderer, the OpenGL context) without writing more;
+  /// the simulation can no longer be used. Safe to call again.
+  void Close() {
+    renderer_.reset();
+    models_.reset();
+    session_.reset();
+    closed_ = true;
+  }
+
   const Simulation& sim() const {
     CheckUsable();
     return session_->simulation();
@@ -259,10 +319,14 @@ class Session {
   std::string status() const {
     return sim().ended() ? ToString(sim().outcome().status) : std::string("running");
   }
-  const std::string& out_dir() const { return session_->out_dir(); }
+  std::optional<std::string> out_dir() const {
+    CheckUsable();
+    return session_->out_dir().empty() ? std::nullopt : std::optional<std::string>(session_->out_dir());
+  }
 
  private:
   void CheckUsable() const {
+    if (closed_) throw std::runtime_error("this simulation is closed");
     if (broken_) {
       throw std::runtime_error("this simulation stopped on an exception and cannot go on");
     }
@@ -276,6 +340,7 @@ class Session {
   bool broken_ = false;
   bool finished_ = false;
   bool interrupted_ = false;
+  bool closed_ = false;
   // Simulation.render's renderer, built for the camera and size asked for last.
   std::unique_ptr<ModelFiles> models_;
   std::unique_ptr<TeamRenderer> renderer_;
@@ -394,12 +459,13 @@ PYBIND11_MODULE(_formsim, m) {
         "installed with this package, else the source tree it was built from.");
 
   py::class_<Session>(m, "_Session")
-      .def(py::init<const Scenario&, const std::string&, const std::string&, bool, bool,
+      .def(py::init<const Scenario&, const std::string&, const std::optional<std::string>&, bool, bool,
                     std::optional<std::string>, std::optional<py::function>>(),
            py::arg("scenario"), py::arg("plant"), py::arg("out_dir"), py::arg("force"),
            py::arg("plots"), py::arg("video"), py::arg("formation_law"))
       .def("advance", &Session::Advance, py::arg("max_steps"))
       .def("finish", &Session::Finish)
+      .def("close", &Session::Close)
       .def("render", &Session::Render, py::arg("camera"), py::arg("width"), py::arg("height"))
       .def_property_readonly("t_s", &Session::t_s)
       .def_property_readonly("step", &Session::step)

@@ -22,13 +22,14 @@ Entry points: :func:`load_scenario`, :class:`Scenario`, :func:`run`, :class:`Run
 ``formation_law(t, positions, engaged) -> u`` (see :func:`run`).
 """
 
-import json
+from __future__ import annotations
+
 import math
 import os
-import shutil
-import tempfile
+from typing import Any, Callable, Dict, List, Optional, Tuple, Union
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _formsim
 from ._formsim import ScenarioError
@@ -36,15 +37,21 @@ from ._formsim import ScenarioError
 __all__ = ["load_scenario", "Scenario", "run", "Run", "Simulation", "ScenarioError", "PLANTS",
            "data_dir"]
 
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+PathArg = Union[str, "os.PathLike[str]"]
+#: law(t_s, positions_ne_m (N x 2), engaged (N,)) -> u_formation_ne_mps (N x 2)
+FormationLaw = Callable[[float, FloatArray, BoolArray], Any]
+
 #: The plants a scenario can fly on (``formsim run --plant``).
-PLANTS = tuple(_formsim._plant_names())
+PLANTS: Tuple[str, ...] = tuple(_formsim._plant_names())
 
 #: Where formsim reads its models/ and plot scripts (``formsim --version`` prints the same):
 #: ``$FORMSIM_DATA_DIR``, else the data installed with this package, else the source tree.
 data_dir = _formsim.data_dir
 
 
-def _yaml_value(value, key):
+def _yaml_value(value: Any, key: str) -> str:
     """A Python value as the YAML text of a ``--set KEY=VALUE`` override."""
     if value is None:
         return "null"
@@ -70,7 +77,7 @@ def _yaml_value(value, key):
     raise TypeError(f"override {key!r}: cannot express a {type(value).__name__} in YAML")
 
 
-def _override_options(overrides):
+def _override_options(overrides: Optional[Dict[str, Any]]) -> List[str]:
     if overrides is None:
         return []
     if not isinstance(overrides, dict):
@@ -102,29 +109,61 @@ class Scenario:
         overrides (dict): the overrides applied to that file, in order.
     """
 
-    def __init__(self, _cpp, _path, _overrides):
+    def __init__(self, _cpp: Any, _path: Optional[str], _overrides: Dict[str, Any]) -> None:
         self._cpp = _cpp
         self._path = _path
         self._overrides = dict(_overrides)
 
-    name = property(lambda self: self._cpp.name)
-    vehicle_count = property(lambda self: self._cpp.vehicle_count)
-    edges = property(lambda self: [tuple(e) for e in self._cpp.edges])
-    displacements_ne_m = property(lambda self: self._cpp.displacements_ne_m)
-    initial_positions_ne_m = property(lambda self: self._cpp.initial_positions_ne_m)
-    controller_gain = property(lambda self: self._cpp.controller_gain)
-    duration_s = property(lambda self: self._cpp.duration_s)
-    dt_s = property(lambda self: self._cpp.dt_s)
-    step_count = property(lambda self: self._cpp.step_count)
-    path = property(lambda self: self._path)
-    overrides = property(lambda self: dict(self._overrides))
+    @property
+    def name(self) -> str:
+        return self._cpp.name
 
-    def to_yaml(self):
+    @property
+    def vehicle_count(self) -> int:
+        return self._cpp.vehicle_count
+
+    @property
+    def edges(self) -> List[Tuple[int, int]]:
+        return [tuple(e) for e in self._cpp.edges]
+
+    @property
+    def displacements_ne_m(self) -> FloatArray:
+        return self._cpp.displacements_ne_m
+
+    @property
+    def initial_positions_ne_m(self) -> FloatArray:
+        return self._cpp.initial_positions_ne_m
+
+    @property
+    def controller_gain(self) -> float:
+        return self._cpp.controller_gain
+
+    @property
+    def duration_s(self) -> float:
+        return self._cpp.duration_s
+
+    @property
+    def dt_s(self) -> float:
+        return self._cpp.dt_s
+
+    @property
+    def step_count(self) -> int:
+        return self._cpp.step_count
+
+    @property
+    def path(self) -> Optional[str]:
+        return self._path
+
+    @property
+    def overrides(self) -> Dict[str, Any]:
+        return dict(self._overrides)
+
+    def to_yaml(self) -> str:
         """The scenario as YAML with every key explicit (``scenario.resolved.yaml``): reading it
         back gives the same scenario."""
         return self._cpp.to_yaml()
 
-    def with_overrides(self, overrides):
+    def with_overrides(self, overrides: Optional[Dict[str, Any]]) -> Scenario:
         """A new Scenario: this one's file (or the built-in scenario) read again with this one's
         overrides followed by ``overrides`` (a dict of ``--set`` keys to Python values, e.g.
         ``{"controller.gain": 0.03, "vehicles[1].bias_ne_mps": [0.2, 0]}``; ``None`` removes a
@@ -133,7 +172,7 @@ class Scenario:
         merged.update(overrides or {})
         return load_scenario(self._path, merged)
 
-    def _for_plant(self, plant):
+    def _for_plant(self, plant: str) -> Any:
         # The CLI checks a scenario against the plant it is about to fly on (its dt_s against the
         # dynamic plant's physics step): read it again with that plant's rules, so that an error
         # points at the line as the CLI's does.
@@ -141,13 +180,14 @@ class Scenario:
             raise ValueError(f"plant {plant!r}: expected one of {', '.join(PLANTS)}")
         return _formsim._load(self._path, _override_options(self._overrides), [plant])
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         src = self._path or "<built-in report scenario>"
         return (f"<formsim.Scenario {self.name!r} from {src}: {self.vehicle_count} vehicles, "
                 f"{len(self.edges)} edges, {self.duration_s} s at dt {self.dt_s} s>")
 
 
-def load_scenario(path=None, overrides=None):
+def load_scenario(path: Optional[PathArg] = None,
+                  overrides: Optional[Dict[str, Any]] = None) -> Scenario:
     """Reads and validates a scenario, as ``formsim validate`` does.
 
     Args:
@@ -170,7 +210,7 @@ def load_scenario(path=None, overrides=None):
     return Scenario(_formsim._load(path, _override_options(overrides), []), path, overrides or {})
 
 
-def _timeseries(out_dir):
+def _read_timeseries(out_dir: str) -> Dict[str, FloatArray]:
     names, table = _formsim._read_timeseries(os.path.join(out_dir, "timeseries.csv"))
     return {name: np.ascontiguousarray(table[:, j]) for j, name in enumerate(names)}
 
@@ -179,14 +219,17 @@ class Run:
     """The result of a run (of :func:`run` or :meth:`Simulation.finish`).
 
     Attributes:
-        summary (dict): the run's ``summary.json`` as a dict (the same object: see the README's
+        summary (dict): the run's summary, the object ``summary.json`` holds (see the README's
             "Outputs" for its keys, e.g. ``pair_distances_final_m``, ``edge_errors_final_m``,
-            ``vehicles[i]["engage_time_s"]``).
+            ``vehicles[i]["engage_time_s"]``), built in C++. Without ``out`` nothing was written
+            and it has no ``files`` key.
         status (str): "completed", "interrupted" or "diverged".
         message (str): why a run diverged or was interrupted ("" if it completed).
-        timeseries (dict[str, numpy.ndarray]): ``timeseries.csv``, column name -> float64 array
-            (one value per logged row; an empty cell, e.g. ``bias_rate_i`` before it is known, is
-            NaN). Columns: ``t_s``; per vehicle i ``p_north_i``, ``p_east_i`` (true position, m),
+        timeseries (dict[str, numpy.ndarray]): the rows of ``timeseries.csv``, column name ->
+            float64 array (one value per logged row; an empty cell, e.g. ``bias_rate_i`` before
+            it is known, is NaN). Without ``out`` they come straight from the recorder in memory
+            (the same numbers as the file's, which holds each one's shortest round-trip decimal).
+            Columns: ``t_s``; per vehicle i ``p_north_i``, ``p_east_i`` (true position, m),
             ``bhat_north_i``, ``bhat_east_i`` (bias estimate, m/s), ``u_north_i``, ``u_east_i``
             (command sent, m/s), ``engaged_i`` (0/1); ``V`` (m^2); ``d_i_j`` (pair distances, m);
             ``vref_*``, ``bias_rate_i``, ``b_north_i``, ``b_east_i``, ``enorm_j`` and the plant's
@@ -197,17 +240,26 @@ class Run:
         contact_warning (str | None): pairs closer than the airframe span.
     """
 
-    def __init__(self, result, timeseries, out_dir):
-        self.summary = json.loads(result["summary_json"])
+    summary: Dict[str, Any]
+    status: str
+    message: str
+    timeseries: Dict[str, FloatArray]
+    out_dir: Optional[str]
+    figures: List[str]
+    warning: Optional[str]
+    contact_warning: Optional[str]
+
+    def __init__(self, result: Dict[str, Any], timeseries: Dict[str, FloatArray]) -> None:
+        self.summary = result["summary"]
         self.status = result["status"]
         self.message = result["message"]
         self.timeseries = timeseries
-        self.out_dir = out_dir
-        self.figures = list(result["figures"]) if out_dir else []
+        self.out_dir = result["out_dir"]
+        self.figures = list(result["figures"])
         self.warning = result["warning"]
         self.contact_warning = result["contact_warning"]
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (f"<formsim.Run {self.status}: {self.summary.get('sim_time_s')} s on the "
                 f"{self.summary.get('plant')} plant>")
 
@@ -215,12 +267,18 @@ class Run:
 class Simulation:
     """A run stepped from Python: look at the team between steps, render it, finish it.
 
-    ``Simulation(scenario, plant="kinematic", formation_law=None, out=None, plots=False,
-    force=False)`` resets the team and takes step 0 (t = 0). Each :meth:`step` is one outer step
-    of ``scenario.dt_s`` s: the plant moves under the commands of the previous step, then the team
-    measures, fuses, applies the engagement rule and forms its commands. :meth:`finish` ends the
-    run (as "interrupted" if it had not reached ``duration_s``) and returns a :class:`Run`; with
-    ``out`` its folder is the CLI's.
+    ``Simulation(scenario, *, plant="kinematic", formation_law=None, out=None, plots=False,
+    force=False, video=None)`` (options as for :func:`run`) resets the team and takes step 0
+    (t = 0). Each :meth:`step` is one outer step of ``scenario.dt_s`` s: the plant moves under the
+    commands of the previous step, then the team measures, fuses, applies the engagement rule and
+    forms its commands. :meth:`finish` ends the run (as "interrupted" if it had not reached
+    ``duration_s``) and returns a :class:`Run`; with ``out`` its folder is the CLI's, without it
+    nothing is written.
+
+    As a context manager (``with formsim.Simulation(scenario) as sim:``) it is closed on leaving
+    the block: :meth:`close` releases the plant (MuJoCo's model and data), the recorders and the
+    renderer's OpenGL context at once, without waiting for the garbage collector. A run not
+    finished by then writes nothing more (with ``out``, its folder gets no summary.json).
 
     Attributes (of the current step):
         t (float): simulated time, s.
@@ -236,41 +294,41 @@ class Simulation:
         status (str): "running", or how the run ended.
     """
 
-    def __init__(self, scenario, plant="kinematic", formation_law=None, out=None, plots=False,
-                 force=False, video=None):
-        self._temp = None
+    scenario: Scenario
+    plant: str
+
+    def __init__(self, scenario: Scenario, *, plant: str = "kinematic",
+                 formation_law: Optional[FormationLaw] = None, out: Optional[PathArg] = None,
+                 plots: bool = False, force: bool = False,
+                 video: Optional[PathArg] = None) -> None:
+        self._session = None
         if not isinstance(scenario, Scenario):
             raise TypeError("scenario must be a formsim.Scenario (formsim.load_scenario())")
         if formation_law is not None and not callable(formation_law):
             raise TypeError("formation_law must be a callable law(t, positions, engaged) -> N x 2")
+        if plots and out is None:
+            raise ValueError("plots=True needs out= (the folder the figures go to)")
         cpp = scenario._for_plant(plant)
-        self._temp = None
-        self._session = None
-        if out is None:
-            self._temp = tempfile.mkdtemp(prefix="formsim-")
-            out_dir = self._temp
-        else:
-            out_dir = os.fspath(out)
-        self._out = None if out is None else out_dir
         self.scenario = scenario
         self.plant = plant
-        try:
-            self._session = _formsim._Session(cpp, plant, out_dir, bool(force), bool(plots),
-                                              None if video is None else os.fspath(video),
-                                              formation_law)
-        except BaseException:
-            self._cleanup()
-            raise
+        self._session = _formsim._Session(cpp, plant, None if out is None else os.fspath(out),
+                                          bool(force), bool(plots),
+                                          None if video is None else os.fspath(video),
+                                          formation_law)
 
-    def _cleanup(self):
-        if getattr(self, "_temp", None) is not None:
-            shutil.rmtree(self._temp, ignore_errors=True)
-            self._temp = None
+    def __enter__(self) -> Simulation:
+        return self
 
-    def __del__(self):
-        self._cleanup()
+    def __exit__(self, *exc_info: Any) -> None:
+        self.close()
 
-    def step(self, n=1):
+    def close(self) -> None:
+        """Releases the run's resources now (plant, recorders, renderer); safe to call twice.
+        Afterwards every method and attribute of the current step raises RuntimeError."""
+        if self._session is not None:
+            self._session.close()
+
+    def step(self, n: int = 1) -> int:
         """Takes up to ``n`` outer steps (fewer when the run ends); returns how many it took.
         Releases the GIL while it runs. Ctrl-C raises KeyboardInterrupt and leaves the simulation
         where it was (step() or finish() may follow)."""
@@ -279,28 +337,62 @@ class Simulation:
             raise ValueError("n must be >= 0")
         return self._session.advance(n)
 
-    def run_to_end(self):
+    def run_to_end(self) -> int:
         """Steps until the run ends; returns the steps taken."""
         return self._session.advance(-1)
 
-    t = property(lambda self: self._session.t_s, doc="Simulated time of the current step, s.")
-    step_index = property(lambda self: self._session.step, doc="Outer steps taken.")
-    done = property(lambda self: self._session.ended, doc="True once the run has ended.")
-    status = property(lambda self: self._session.status, doc='"running", or how the run ended.')
-    positions = property(lambda self: self._session.positions,
-                         doc="N x 2 measured positions [North, East], m.")
-    true_positions = property(lambda self: self._session.true_positions,
-                              doc="N x 2 true (plant) positions [North, East], m.")
-    bias_estimates = property(lambda self: self._session.bias_estimates,
-                              doc="N x 2 bias estimates [North, East], m/s.")
-    true_biases = property(lambda self: self._session.true_biases,
-                           doc="N x 2 true biases [North, East], m/s.")
-    commands = property(lambda self: self._session.u_sent,
-                        doc="N x 2 commands sent (after bias compensation) [North, East], m/s.")
-    engaged = property(lambda self: self._session.engaged,
-                       doc="N booleans: formation control engaged.")
+    @property
+    def t(self) -> float:
+        """Simulated time of the current step, s."""
+        return self._session.t_s
 
-    def render(self, camera="top", size=(640, 480)):
+    @property
+    def step_index(self) -> int:
+        """Outer steps taken."""
+        return self._session.step
+
+    @property
+    def done(self) -> bool:
+        """True once the run has ended."""
+        return self._session.ended
+
+    @property
+    def status(self) -> str:
+        """"running", or how the run ended."""
+        return self._session.status
+
+    @property
+    def positions(self) -> FloatArray:
+        """N x 2 measured positions [North, East], m."""
+        return self._session.positions
+
+    @property
+    def true_positions(self) -> FloatArray:
+        """N x 2 true (plant) positions [North, East], m."""
+        return self._session.true_positions
+
+    @property
+    def bias_estimates(self) -> FloatArray:
+        """N x 2 bias estimates [North, East], m/s."""
+        return self._session.bias_estimates
+
+    @property
+    def true_biases(self) -> FloatArray:
+        """N x 2 true biases [North, East], m/s."""
+        return self._session.true_biases
+
+    @property
+    def commands(self) -> FloatArray:
+        """N x 2 commands sent (after bias compensation) [North, East], m/s."""
+        return self._session.u_sent
+
+    @property
+    def engaged(self) -> BoolArray:
+        """N booleans: formation control engaged."""
+        return self._session.engaged
+
+    def render(self, camera: str = "top",
+               size: Tuple[int, int] = (640, 480)) -> npt.NDArray[np.uint8]:
         """An image of the current state, drawn by the video's renderer (off-screen OpenGL):
         airframes, graph edges coloured by their error, the desired formation, the text overlay;
         the trails and the live plots accumulate over the frames rendered so far (as in a video).
@@ -315,20 +407,21 @@ class Simulation:
         width, height = (int(v) for v in size)
         return self._session.render(str(camera), width, height)
 
-    def finish(self):
+    def finish(self) -> Run:
         """Ends the run (status "interrupted" if it had not reached duration_s), writes its folder
-        (scenario.resolved.yaml, timeseries.csv, figures if asked for, summary.json) and returns
-        the :class:`Run`."""
-        try:
-            result = self._session.finish()
-            timeseries = _timeseries(result["out_dir"])
-        finally:
-            self._cleanup()
-        return Run(result, timeseries, self._out)
+        with ``out`` (scenario.resolved.yaml, timeseries.csv, figures if asked for,
+        summary.json) and returns the :class:`Run`."""
+        result = self._session.finish()
+        if result["timeseries"] is not None:
+            timeseries = result["timeseries"]
+        else:
+            timeseries = _read_timeseries(result["out_dir"])
+        return Run(result, timeseries)
 
 
-def run(scenario, plant="kinematic", out=None, plots=False, video=None, formation_law=None,
-        force=False):
+def run(scenario: Scenario, *, plant: str = "kinematic", out: Optional[PathArg] = None,
+        plots: bool = False, video: Optional[PathArg] = None,
+        formation_law: Optional[FormationLaw] = None, force: bool = False) -> Run:
     """Flies a scenario to its end, as ``formsim run`` does, and returns a :class:`Run`.
 
     Args:
@@ -336,8 +429,10 @@ def run(scenario, plant="kinematic", out=None, plots=False, video=None, formatio
         plant: "kinematic" (the report's model p' = u + b), "lagged" (first-order velocity lag)
             or "dynamic" (rigid-body quadrotors in MuJoCo).
         out: a run folder to write, the same folder the CLI writes (``--out``): it must not exist
-            or be empty, unless ``force``. None: nothing is kept.
-        plots: write the six PNG figures into ``out`` (matplotlib; a second or two).
+            or be empty, unless ``force``. None: no file is written; the timeseries and the
+            summary are kept in memory.
+        plots: write the six PNG figures into ``out`` (matplotlib; a second or two; needs
+            ``out``).
         video: an MP4 file to write (``--video``; needs ffmpeg).
         formation_law: None for the report's consensus law, or a callable
             ``formation_law(t, positions, engaged) -> u`` called once per outer step, with t in s,
@@ -349,20 +444,19 @@ def run(scenario, plant="kinematic", out=None, plots=False, video=None, formatio
             propagates (the folder then has no summary.json).
         force: reuse a non-empty ``out`` folder (``--force``).
 
-    The loop runs without the GIL (a Python law takes it for each call). Ctrl-C raises
-    KeyboardInterrupt; with ``out`` the folder is written first, with status "interrupted".
+    Every option after the scenario is keyword-only. The loop runs without the GIL (a Python law
+    takes it for each call). Ctrl-C raises KeyboardInterrupt; with ``out`` the folder is written
+    first, with status "interrupted".
 
     Raises:
         ScenarioError: the scenario breaks the plant's rules (dt_s on the dynamic plant).
         ValueError: a bad plant, folder or video option (the CLI's message).
     """
-    sim = Simulation(scenario, plant, formation_law, out=out, plots=plots, force=force, video=video)
-    try:
-        sim.run_to_end()
-    except KeyboardInterrupt:
-        sim.finish()  # the folder ends as "interrupted", as the CLI's does
-        raise
-    except BaseException:
-        sim._cleanup()  # the temporary folder goes now, not when the traceback is dropped
-        raise
-    return sim.finish()
+    with Simulation(scenario, plant=plant, formation_law=formation_law, out=out, plots=plots,
+                    force=force, video=video) as sim:
+        try:
+            sim.run_to_end()
+        except KeyboardInterrupt:
+            sim.finish()  # the folder ends as "interrupted", as the CLI's does
+            raise
+        return sim.finish()

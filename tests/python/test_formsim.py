@@ -1,11 +1,15 @@
-"""The Python API (issue 16) against the CLI, closed forms and its own contract."""
+"""The Python API against the CLI, closed forms and its own contract."""
 
 import json
 import math
 import os
 import signal
+import subprocess
+import sys
+import textwrap
 import threading
 import time
+import typing
 
 import numpy as np
 import pytest
@@ -21,10 +25,12 @@ def test_run_reproduces_the_cli_numbers_exactly(formsim_binary, tmp_path, builti
     r = run_cli(formsim_binary, "run", "--no-plots", "--out", str(cli_dir))
     assert r.returncode == 0, r.stderr
     cli_summary = json.loads((cli_dir / "summary.json").read_text())
-    py_summary = builtin_run.summary
-    # wall_time_s is the one measured (not simulated) value.
+    py_summary = dict(builtin_run.summary)
+    # wall_time_s is the one measured (not simulated) value; an in-memory run lists no files.
     for s in (cli_summary, py_summary):
         s.pop("wall_time_s")
+    assert "files" not in py_summary
+    cli_summary.pop("files")
     assert py_summary == cli_summary
     cli_ts = read_csv(cli_dir / "timeseries.csv")
     assert list(builtin_run.timeseries) == list(cli_ts)
@@ -74,6 +80,88 @@ def test_an_existing_folder_is_refused_as_by_the_cli(tmp_path):
     with pytest.raises(ValueError, match="exists and is not empty"):
         formsim.run(formsim.load_scenario(), out=tmp_path)
     assert (tmp_path / "x").read_text() == "mine"
+
+
+def assert_same_bits(memory, csv, label):
+    """Every column of the in-memory timeseries holds the CSV's numbers to the bit (the file
+    writes each one's shortest round-trip decimal, which strtod reads back exactly); NaN where
+    the file has an empty cell."""
+    assert list(memory) == list(csv), label
+    for name, column in csv.items():
+        got = memory[name]
+        assert got.dtype == np.float64 and got.shape == column.shape, (label, name)
+        nan = np.isnan(column)
+        np.testing.assert_array_equal(np.isnan(got), nan, err_msg=f"{label}: {name}")
+        np.testing.assert_array_equal(got[~nan].view(np.uint64), column[~nan].view(np.uint64),
+                                      err_msg=f"{label}: {name}")
+
+
+@pytest.mark.parametrize("path, plant, overrides", [
+    (None, "kinematic", {"duration_s": 30, "output.log_every": 7}),   # last row off the grid
+    ("delayed-ring.yaml", "kinematic", {"duration_s": 20}),           # network: empty lambda2 cells
+    ("swap-8.yaml", "lagged", {"duration_s": 10}),                    # safety flags, 8 vehicles
+    (None, "dynamic", {"duration_s": 1.5}),                           # the plant's extra columns
+])
+def test_in_memory_timeseries_and_summary_equal_the_files_of_the_same_run(tmp_path, path, plant,
+                                                                          overrides):
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, os.pardir, "scenarios")
+    scenario = formsim.load_scenario(path and os.path.join(root, path), overrides)
+    memory = formsim.run(scenario, plant=plant)
+    on_disk = formsim.run(scenario, plant=plant, out=tmp_path / "run")
+    assert memory.out_dir is None and memory.figures == []
+    assert_same_bits(memory.timeseries, read_csv(tmp_path / "run" / "timeseries.csv"), path)
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary == on_disk.summary
+    for s in (summary, memory.summary):
+        s.pop("wall_time_s")
+    assert summary.pop("files") == ["scenario.resolved.yaml", "timeseries.csv", "summary.json"]
+    assert memory.summary == summary
+
+
+def test_a_run_without_out_writes_no_file(tmp_path):
+    # A child process with TMPDIR, HOME and its working folder in empty folders of its own. The
+    # law looks at them in the middle of the run (a temporary run folder would be there then,
+    # even if it were removed at the end) and the test at the end.
+    folders = {name: tmp_path / name for name in ("tmp", "home", "cwd")}
+    for folder in folders.values():
+        folder.mkdir()
+    script = textwrap.dedent("""
+        import os, sys
+        import numpy as np
+        import formsim
+        seen = []
+        def law(t, p, engaged):
+            if len(seen) == 500:
+                seen.append(sorted(os.listdir(os.environ["TMPDIR"]) + os.listdir(os.environ["HOME"])
+                                   + os.listdir(".")))
+            else:
+                seen.append(None)
+            return np.zeros((3, 2))
+        run = formsim.run(formsim.load_scenario(overrides={"duration_s": 20}), formation_law=law)
+        assert seen[500] == [], seen[500]
+        assert run.status == "completed" and run.timeseries["t_s"][-1] == 20.0, run.status
+        print("ok")
+    """)
+    package_root = os.path.dirname(os.path.dirname(os.path.abspath(formsim.__file__)))
+    env = dict(os.environ, TMPDIR=str(folders["tmp"]), HOME=str(folders["home"]),
+               PYTHONPATH=package_root)
+    r = subprocess.run([sys.executable, "-c", script], cwd=folders["cwd"], env=env,
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and r.stdout == "ok\n", r.stderr
+    for name, folder in folders.items():
+        assert os.listdir(folder) == [], name
+
+
+def test_plots_need_a_folder(report_scenario):
+    with pytest.raises(ValueError, match="plots=True needs out="):
+        formsim.run(report_scenario, plots=True)
+
+
+def test_options_after_the_scenario_are_keyword_only(report_scenario):
+    with pytest.raises(TypeError):
+        formsim.run(report_scenario, "kinematic")
+    with pytest.raises(TypeError):
+        formsim.Simulation(report_scenario, "kinematic")
 
 
 # --- the formation law ---------------------------------------------------------------------------
@@ -294,50 +382,52 @@ def test_dynamic_plant_steps(report_scenario):
 
 # --- GIL, interrupt, render ----------------------------------------------------------------------
 
-def test_run_releases_the_gil(report_scenario):
+def test_a_python_thread_runs_while_the_loop_goes(report_scenario):
+    # With a switch interval far beyond the test's length, the interpreter never takes the GIL
+    # from a thread that holds it: the counting thread can only run when the stepping thread
+    # gives the GIL up. Between step() calls the stepping thread never does (it runs Python
+    # without blocking), so a count that moves while it steps moved inside step(): the loop ran
+    # without the GIL. Holding it, the run would reach its end with the count where it was.
+    # The count is compared with itself, not with a rate: no clock is involved.
     counter = [0]
     stop = threading.Event()
 
     def count():
         while not stop.is_set():
             counter[0] += 1
+            time.sleep(0.0001)  # gives the GIL up, so that the stepping thread gets it
 
+    long = report_scenario.with_overrides({"duration_s": 20000, "output.log_every": 10000})
+    interval = sys.getswitchinterval()
     thread = threading.Thread(target=count)
-    thread.start()
-    try:
-        time.sleep(0.02)
-        before = counter[0]
-        time.sleep(0.2)  # the main thread sleeps (no GIL): the thread's own rate on this machine
-        free_rate = (counter[0] - before) / 0.2
-        # run() is Simulation(...).run_to_end() and finish(); the loop is the same advance() as
-        # step(), timed here alone, without the Python around it (loading, reading the CSV).
-        sim = formsim.Simulation(report_scenario.with_overrides({"duration_s": 2000}))
-        before = counter[0]
-        t0 = time.perf_counter()
-        sim.run_to_end()  # 200000 steps
-        loop_s = time.perf_counter() - t0
-        during = counter[0] - before
-        sim.finish()
-    finally:
-        stop.set()
-        thread.join()
-    # Holding the GIL through the loop, the thread would count only until the interpreter's
-    # next switch (5 ms, about 1% of the loop); released, it counts through the loop, sharing the
-    # cores with it. A fifth of its free rate leaves room for a loaded machine.
-    assert during > 0.2 * free_rate * loop_s, (during, free_rate, loop_s)
+    with formsim.Simulation(long) as sim:
+        thread.start()
+        try:
+            sys.setswitchinterval(1000.0)
+            while counter[0] == 0:
+                time.sleep(0.001)  # the thread has started counting
+            before = counter[0]
+            steps = 0
+            while counter[0] == before and not sim.done:
+                steps += sim.step(1000)
+            moved = counter[0] - before
+        finally:
+            sys.setswitchinterval(interval)
+            stop.set()
+            thread.join()
+    assert moved > 0, f"the count stood still through {steps} steps, the whole run"
 
 
 def test_ctrl_c_interrupts_the_run_and_writes_the_folder(report_scenario, tmp_path):
     long = report_scenario.with_overrides({"duration_s": 100000, "output.log_every": 1000})
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
-    t0 = time.perf_counter()
     with pytest.raises(KeyboardInterrupt):
         formsim.run(long, out=tmp_path / "run")
     timer.join()
-    assert time.perf_counter() - t0 < 20  # the whole run would take minutes
     summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert summary["status"] == "interrupted"
+    assert summary["sim_time_s"] < long.duration_s  # it stopped before the end
     assert 0 < summary["sim_time_s"] < 100000
     assert (tmp_path / "run" / "timeseries.csv").exists()
 
@@ -371,20 +461,71 @@ def test_help_shows_units_and_frames():
     assert "m/s" in formsim.run.__doc__ and "N x 2" in formsim.Simulation.__doc__
 
 
-def test_the_stubs_name_what_the_package_has():
-    import ast
-    stub = ast.parse(open(os.path.join(os.path.dirname(formsim.__file__), "__init__.pyi")).read())
-    top = {n.name for n in stub.body if isinstance(n, (ast.ClassDef, ast.FunctionDef))}
-    assert set(formsim.__all__) - {"PLANTS"} <= top
-    scenario = formsim.load_scenario(overrides={"duration_s": 0.1})
-    try:
-        formsim.load_scenario(overrides={"dt_s": -1})
-    except formsim.ScenarioError as e:
-        error = e
-    instances = {"Scenario": scenario, "Run": formsim.run(scenario), "ScenarioError": error,
-                 "Simulation": formsim.Simulation(scenario)}
-    for cls in (n for n in stub.body if isinstance(n, ast.ClassDef)):
-        members = {n.name for n in cls.body if isinstance(n, ast.FunctionDef)}
-        members |= {n.target.id for n in cls.body if isinstance(n, ast.AnnAssign)}
-        for name in members - {"__init__"}:
-            assert hasattr(instances[cls.name], name), f"{cls.name}.{name}: in the stubs, not in the package"
+def test_the_package_has_inline_type_hints_for_its_api():
+    # Every public function and method names the types of its arguments and its result, and the
+    # names resolve (typing.get_type_hints evaluates them).
+    public = [formsim.load_scenario, formsim.run, formsim.Simulation.__init__,
+              formsim.Simulation.step, formsim.Simulation.render, formsim.Simulation.finish,
+              formsim.Simulation.close, formsim.Scenario.with_overrides, formsim.Scenario.to_yaml]
+    for f in public:
+        hints = typing.get_type_hints(f)
+        params = [p for p in f.__code__.co_varnames[:f.__code__.co_argcount
+                                                     + f.__code__.co_kwonlyargcount]
+                  if p != "self"]
+        assert set(params) <= set(hints) and "return" in hints, f.__qualname__
+    assert typing.get_type_hints(formsim.run)["return"] is formsim.Run
+    for cls, names in ((formsim.Scenario, ("name", "edges", "displacements_ne_m", "dt_s")),
+                       (formsim.Simulation, ("t", "positions", "engaged", "status"))):
+        for name in names:
+            assert "return" in typing.get_type_hints(getattr(cls, name).fget), (cls, name)
+    assert {"summary", "timeseries", "out_dir"} <= set(typing.get_type_hints(formsim.Run))
+    assert not os.path.exists(os.path.join(os.path.dirname(formsim.__file__), "__init__.pyi"))
+
+
+# --- the context manager -------------------------------------------------------------------------
+
+def task_count():
+    return len(os.listdir("/proc/self/task"))
+
+
+def test_leaving_the_with_block_releases_the_run(report_scenario, tmp_path):
+    # With out, the run has a writer thread (timeseries.csv, when the process may use 2 CPUs) and
+    # a timeseries.csv.partial. Leaving the block ends the thread and removes the partial file at
+    # once, while the object is still referenced. llvmpipe starts its threads with the first
+    # OpenGL context and keeps them for the process: a first render comes before the count.
+    with formsim.Simulation(report_scenario) as warm_up:
+        warm_up.render(size=(160, 120))
+    threads = task_count()
+    with formsim.Simulation(report_scenario, out=tmp_path / "run") as sim:
+        sim.step(100)
+        sim.render(size=(160, 120))
+        if len(os.sched_getaffinity(0)) >= 2:
+            assert task_count() > threads
+        assert "timeseries.csv.partial" in os.listdir(tmp_path / "run")
+    assert task_count() == threads
+    assert sorted(os.listdir(tmp_path / "run")) == ["scenario.resolved.yaml"]  # no summary.json
+    with pytest.raises(RuntimeError, match="closed"):
+        sim.step()
+    with pytest.raises(RuntimeError, match="closed"):
+        sim.positions
+    with pytest.raises(RuntimeError, match="closed"):
+        sim.render()
+    sim.close()  # again: nothing happens
+
+
+def test_a_run_finished_in_the_with_block_keeps_its_result(report_scenario):
+    with formsim.Simulation(report_scenario.with_overrides({"duration_s": 5})) as sim:
+        sim.run_to_end()
+        result = sim.finish()
+    assert result.status == "completed" and result.timeseries["t_s"][-1] == 5.0
+    with pytest.raises(RuntimeError):
+        sim.finish()
+
+
+def test_an_exception_in_the_with_block_closes_the_run(report_scenario):
+    with pytest.raises(ZeroDivisionError):
+        with formsim.Simulation(report_scenario) as sim:
+            sim.step(10)
+            1 / 0
+    with pytest.raises(RuntimeError, match="closed"):
+        sim.t
