@@ -68,7 +68,7 @@ add_dependencies(cli_test formsim)
 # Whether the formsim program links its libraries statically (the top-level CMakeLists.txt).
 target_compile_definitions(cli_test PRIVATE FORMSIM_STATIC_DEPS=$<BOOL:${FORMSIM_STATIC_DEPS}>)
 
-formsim_add_test(plot_test SOURCES app/plot_test.cpp LIBS formsim_app)
+formsim_add_test(plot_test SOURCES app/plot_test.cpp LIBS formsim_app formsim_png)
 add_dependencies(plot_test formsim)  # one test plots real runs of the binary
 
 # The quadrotor inner loop (pure) and the MuJoCo plant (real physics, no mocks).

@@ -1,12 +1,17 @@
 // Tests of `formsim plot` and the comparison figures: the matplotlib scripts run on small
-// synthetic run folders written here from the writers' contract (issue 5), and on broken ones.
+// synthetic run folders written here from the writers' contract, and on broken ones. The
+// figures are read back (libpng) and checked for what they show: their size, the vehicles'
+// colours of models/palette.json, and which figures change when which data changes.
 
 #include "formsim/app/plot.hpp"
 
 #include "cli/subprocess.hpp"
+#include "formsim/io/palette_loader.hpp"
 
 #include <gtest/gtest.h>
+#include <png.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -294,7 +299,63 @@ std::set<std::string> FileNames(const fs::path& dir) {
   return names;
 }
 
-/// Every figure exists, is a PNG of the documented size, and nothing else was left behind.
+/// A PNG's pixels as 8-bit RGB, rows top-down (empty if it cannot be read: see @p problem).
+struct Pixels {
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  std::vector<std::uint8_t> rgb;
+  std::string problem;
+};
+
+Pixels ReadPng(const fs::path& path) {
+  Pixels out;
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  if (png_image_begin_read_from_file(&image, path.c_str()) == 0) {
+    out.problem = image.message;
+    return out;
+  }
+  image.format = PNG_FORMAT_RGB;  // the figures are opaque (a white face)
+  out.rgb.resize(PNG_IMAGE_SIZE(image));
+  if (png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr) == 0) {
+    out.problem = image.message;
+    out.rgb.clear();
+    return out;
+  }
+  out.width = image.width;
+  out.height = image.height;
+  return out;
+}
+
+/// Pixels within @p tolerance (per channel, 0..255) of @p colour (components in [0, 1]).
+long CountColour(const Pixels& p, const Eigen::Vector3d& colour, int tolerance = 4) {
+  const Eigen::Vector3i c = (255.0 * colour).array().round().cast<int>();
+  long count = 0;
+  for (size_t k = 0; k + 2 < p.rgb.size(); k += 3) {
+    count += std::abs(p.rgb[k] - c.x()) <= tolerance && std::abs(p.rgb[k + 1] - c.y()) <= tolerance &&
+             std::abs(p.rgb[k + 2] - c.z()) <= tolerance;
+  }
+  return count;
+}
+
+/// Share of pixels that are not white: the axes, the text and the data.
+double InkShare(const Pixels& p) {
+  long ink = 0;
+  for (size_t k = 0; k + 2 < p.rgb.size(); k += 3) {
+    ink += std::min({p.rgb[k], p.rgb[k + 1], p.rgb[k + 2]}) < 250;
+  }
+  return p.rgb.empty() ? 0.0 : static_cast<double>(ink) / static_cast<double>(p.rgb.size() / 3);
+}
+
+const Palette& VehiclePalette() {
+  static const Palette palette = LoadPalette(std::string(FORMSIM_SOURCE_DIR) + "/models");
+  return palette;
+}
+
+/// Every figure exists, is a PNG of the documented size whose pixels read back, carries ink
+/// beyond an empty frame, and nothing else was left behind. An empty figure of the house style
+/// (axes, grid and title, no data) has about 1% of its pixels inked; every real figure here
+/// has 3% or more.
 void ExpectFigures(const fs::path& dir, const std::set<std::string>& figures,
                    const std::set<std::string>& inputs) {
   std::set<std::string> expected = figures;
@@ -302,7 +363,40 @@ void ExpectFigures(const fs::path& dir, const std::set<std::string>& figures,
   EXPECT_EQ(FileNames(dir), expected) << "in " << dir;
   for (const std::string& name : figures) {
     EXPECT_EQ(PngProblem(dir / name, kFigureWidthPx, kFigureHeightPx), "") << name;
+    const Pixels p = ReadPng(dir / name);
+    EXPECT_EQ(p.problem, "") << name;
+    EXPECT_EQ(p.width, kFigureWidthPx) << name;
+    EXPECT_EQ(p.height, kFigureHeightPx) << name;
+    EXPECT_GT(InkShare(p), 0.02) << name << ": (nearly) blank";
   }
+}
+
+/// Figure @p name draws curves in the palette's colours @p first .. @p first + @p count - 1:
+/// each shows on at least @p min_pixels pixels. A legend entry alone has 123 pixels of its
+/// colour, so the bounds below (500, against 930 to 6700 observed per colour on the runs here;
+/// 300 for the 12-vehicle team's shorter curves, 566 and more observed) need the curve itself.
+void ExpectColours(const fs::path& path, int first, int count, long min_pixels) {
+  const Pixels p = ReadPng(path);
+  ASSERT_EQ(p.problem, "") << path;
+  for (int k = first; k < first + count; ++k) {
+    const Eigen::Vector3d& c = VehiclePalette()[static_cast<size_t>(k) % VehiclePalette().size()];
+    EXPECT_GE(CountColour(p, c), min_pixels)
+        << path.filename() << ": palette colour " << k << " (" << (255.0 * c).transpose() << ")";
+  }
+}
+
+/// Figure @p name shows nothing of the palette's colours @p first .. @p first + @p count - 1.
+void ExpectNoColours(const fs::path& path, int first, int count) {
+  const Pixels p = ReadPng(path);
+  ASSERT_EQ(p.problem, "") << path;
+  for (int k = first; k < first + count; ++k) {
+    EXPECT_EQ(CountColour(p, VehiclePalette()[static_cast<size_t>(k)]), 0) << path.filename() << ": colour " << k;
+  }
+}
+
+std::string FileBytes(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
 }
 
 /// Runs PlotRun, which must throw; returns the message.
@@ -340,6 +434,64 @@ TEST_F(PlotRunTest, WritesEveryFigureAtTheDocumentedSize) {
   EXPECT_EQ(names, kRunFigures);
   EXPECT_EQ(written.size(), kRunFigures.size());
   ExpectFigures(dir_, kRunFigures, {"summary.json", "timeseries.csv"});
+  // Three vehicles, three pairs and two edges (path graph), in the palette's first colours.
+  ExpectColours(dir_ / "trajectories.png", 0, 3, 500);
+  ExpectColours(dir_ / "bias_estimates.png", 0, 3, 500);
+  ExpectColours(dir_ / "bias_rate.png", 0, 3, 500);
+  ExpectColours(dir_ / "side_lengths.png", 0, 3, 500);
+  ExpectColours(dir_ / "lyapunov.png", 0, 2, 500);
+  ExpectNoColours(dir_ / "lyapunov.png", 2, 1);  // no third edge
+  ExpectNoColours(dir_ / "separation.png", 0, 3);  // one black curve: the minimum over pairs
+}
+
+// A figure is drawn from its data only: the same folder plotted twice gives the same bytes, and
+// moving vehicle 2 (its p_north_2 column, 0.5 m North in every row) changes the two figures
+// drawn from positions (trajectories, separation) and none of the others, which read other
+// columns (bias estimates and rates, d_i_j, enorm_j).
+TEST_F(PlotRunTest, AFigureChangesWithItsDataAndOnlyWithIt) {
+  const FakeRun run = MakeFakeRun({});
+  WriteRun(dir_, run);
+  PlotRun(dir_.string());
+  const fs::path same = temp_.path() / "same";
+  WriteRun(same, run);
+  PlotRun(same.string());
+  FakeRun moved = run;
+  const std::vector<std::string> header = Split(moved.lines[0]);
+  const size_t column = static_cast<size_t>(std::find(header.begin(), header.end(), "p_north_2") - header.begin());
+  ASSERT_LT(column, header.size());
+  for (size_t r = 1; r < moved.lines.size(); ++r) {
+    std::vector<std::string> cells = Split(moved.lines[r]);
+    cells[column] = Num(std::stod(cells[column]) + 0.5);
+    moved.lines[r] = Join(cells);
+  }
+  const fs::path other = temp_.path() / "moved";
+  WriteRun(other, moved);
+  PlotRun(other.string());
+  const std::set<std::string> from_positions = {"trajectories.png", "separation.png"};
+  for (const std::string& name : kRunFigures) {
+    const std::string bytes = FileBytes(dir_ / name);
+    EXPECT_EQ(FileBytes(same / name), bytes) << name << ": the same data drawn differently";
+    if (from_positions.count(name) != 0) {
+      EXPECT_NE(FileBytes(other / name), bytes) << name << ": vehicle 2 moved, the figure did not";
+    } else {
+      EXPECT_EQ(FileBytes(other / name), bytes) << name << ": changed, but its data did not";
+    }
+  }
+  // What moved in trajectories.png is vehicle 2's curve (palette colour 1): its pixels are not
+  // where they were. Vehicles 1 and 3 kept theirs (counts within the few pixels that vehicle
+  // 2's curve now covers or uncovers where the curves cross).
+  const Pixels before = ReadPng(dir_ / "trajectories.png");
+  const Pixels after = ReadPng(other / "trajectories.png");
+  long v2_moved = 0;
+  const Eigen::Vector3i v2 = (255.0 * VehiclePalette()[1]).array().round().cast<int>();
+  for (size_t k = 0; k + 2 < before.rgb.size(); k += 3) {
+    const bool was = std::abs(before.rgb[k] - v2.x()) <= 4 && std::abs(before.rgb[k + 1] - v2.y()) <= 4 &&
+                     std::abs(before.rgb[k + 2] - v2.z()) <= 4;
+    const bool is = std::abs(after.rgb[k] - v2.x()) <= 4 && std::abs(after.rgb[k + 1] - v2.y()) <= 4 &&
+                    std::abs(after.rgb[k + 2] - v2.z()) <= 4;
+    v2_moved += was != is;
+  }
+  EXPECT_GT(v2_moved, 500) << "vehicle 2's curve stayed in place";
 }
 
 TEST_F(PlotRunTest, DynamicRunWithPerAxisBiasesAndExtraColumns) {
@@ -349,6 +501,8 @@ TEST_F(PlotRunTest, DynamicRunWithPerAxisBiasesAndExtraColumns) {
   WriteRun(dir_, MakeFakeRun(spec));
   PlotRun(dir_.string());
   ExpectFigures(dir_, kRunFigures, {"summary.json", "timeseries.csv"});
+  ExpectColours(dir_ / "bias_estimates.png", 0, 3, 500);  // North and East panels
+  ExpectColours(dir_ / "trajectories.png", 0, 3, 500);
 }
 
 TEST_F(PlotRunTest, LargeTeamPlotsFromTheEdgeDistances) {
@@ -361,6 +515,10 @@ TEST_F(PlotRunTest, LargeTeamPlotsFromTheEdgeDistances) {
   WriteRun(dir_, run);
   PlotRun(dir_.string());
   ExpectFigures(dir_, kRunFigures, {"summary.json", "timeseries.csv"});
+  // Twelve vehicles: the palette's first ten colours (its last two, grey and black, are also
+  // the figures' inks; the shortest curve showed 566 pixels). The side lengths are not checked
+  // by colour: the synthetic team is a symmetric ring, so the 11 edges' curves lie on one another.
+  ExpectColours(dir_ / "trajectories.png", 0, 10, 300);
 }
 
 TEST_F(PlotRunTest, RowWithTooFewCellsNamesFileAndLine) {
@@ -477,10 +635,16 @@ TEST_F(PlotRunTest, PlotsRealShortRunsOfTheBinaryAndComparesThem) {
     ASSERT_EQ(r.exit_status, 0) << plant << ": " << r.err;
     PlotRun(dir.string());
     ExpectFigures(dir, kRunFigures, {"scenario.resolved.yaml", "summary.json", "timeseries.csv"});
+    ExpectColours(dir / "trajectories.png", 0, 3, 500);
+    ExpectColours(dir / "side_lengths.png", 0, 3, 500);
     runs.emplace_back(plant, dir.string());
   }
+  // The lagged plant flies other paths: its trajectories are not the kinematic run's.
+  EXPECT_NE(FileBytes(temp_.path() / "kinematic" / "trajectories.png"),
+            FileBytes(temp_.path() / "lagged" / "trajectories.png"));
   PlotComparison((temp_.path() / "comparison").string(), runs);
   ExpectFigures(temp_.path() / "comparison", kCompareFigures, {});
+  ExpectColours(temp_.path() / "comparison" / "compare_trajectories.png", 0, 3, 500);
 }
 
 class PlotComparisonTest : public ::testing::Test {
@@ -499,6 +663,9 @@ TEST_F(PlotComparisonTest, WritesItsThreeFigures) {
   const fs::path out = temp_.path() / "comparison";
   PlotComparison(out.string(), runs);
   ExpectFigures(out, kCompareFigures, {});
+  ExpectColours(out / "compare_trajectories.png", 0, 3, 500);
+  ExpectColours(out / "compare_bias_estimates.png", 0, 3, 500);
+  ExpectColours(out / "compare_side_lengths.png", 0, 3, 500);
 }
 
 TEST_F(PlotComparisonTest, PerAxisBiasesGetTwoPanels) {
@@ -552,6 +719,7 @@ TEST(PlotNetworkRunTest, ARunWithANetworkGetsTheNetworkFigure) {
   std::set<std::string> expected = kRunFigures;
   expected.insert("network.png");
   ExpectFigures(dir, expected, {"summary.json", "timeseries.csv", "scenario.resolved.yaml"});
+  ExpectColours(dir / "trajectories.png", 0, 6, 500);  // the hexagon's six vehicles
 }
 
 }  // namespace

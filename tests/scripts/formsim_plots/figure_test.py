@@ -1,17 +1,22 @@
 #!/usr/bin/python3
 """Tests of scripts/formsim_plots/figure.py (write_figures) and of the run's figure families."""
 
+import json
 import os
 import sys
 import tempfile
 import unittest
 
+import matplotlib.colors
+import numpy as np
+
 sys.dont_write_bytecode = True
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), *[os.pardir] * 3,
                                 "scripts"))
-from formsim_plots import compare, run  # noqa: E402
+from formsim_plots import bias, compare, run, side_lengths, trajectories  # noqa: E402
+from formsim_plots.data import load_run  # noqa: E402
 from formsim_plots.figure import Figure, new_figure, write_figures  # noqa: E402
-from formsim_plots.style import FIG_DPI, FIG_HEIGHT_IN, FIG_WIDTH_IN  # noqa: E402
+from formsim_plots.style import FIG_DPI, FIG_HEIGHT_IN, FIG_WIDTH_IN, load_palette  # noqa: E402
 
 
 def empty_figure(subject, colours):
@@ -45,6 +50,109 @@ class WriteFiguresTest(unittest.TestCase):
         with self.assertRaises(OSError):
             write_figures((Figure("taken.png", empty_figure, 1),), None, 1, [], self.temp.name)
         self.assertEqual(os.listdir(self.temp.name), ["taken.png"])
+
+
+def write_run_folder(folder, n=3, rows=40):
+    """A kinematic run folder as the writers make it: vehicles on a line drifting apart, path
+    graph 2-1, 3-2, ..., each column a distinct function of t. Returns the columns written."""
+    t = np.arange(rows) * 0.5
+    cols = {"t_s": t}
+    for i in range(1, n + 1):
+        cols.update({f"p_north_{i}": 0.1 * i * t + i, f"p_east_{i}": np.sin(0.1 * i * t) - i,
+                     f"bhat_north_{i}": 0.1 * (1 - np.exp(-t / (2.0 + i))),
+                     f"bhat_east_{i}": 0.05 * i * (1 - np.exp(-t / (2.0 + i))),
+                     f"u_north_{i}": 0 * t, f"u_east_{i}": 0 * t,
+                     f"engaged_{i}": (t >= 5.0 + i).astype(float)})
+    edges = [(i + 1, i) for i in range(1, n)]
+    pairs = [(a, b) for a in range(1, n + 1) for b in range(a + 1, n + 1)]
+    cols["V"] = np.exp(-0.1 * t)
+    for a, b in pairs:
+        cols[f"d_{a}_{b}"] = np.hypot(cols[f"p_north_{a}"] - cols[f"p_north_{b}"],
+                                      cols[f"p_east_{a}"] - cols[f"p_east_{b}"])
+    for i in range(1, n + 1):
+        cols.update({f"vref_north_{i}": 0 * t, f"vref_east_{i}": 0 * t,
+                     f"bias_rate_{i}": 0.01 * np.exp(-t / (2.0 + i)),
+                     f"b_north_{i}": 0 * t + 0.1, f"b_east_{i}": 0 * t + 0.05 * i})
+    for j, (tail, head) in enumerate(edges, start=1):
+        cols[f"enorm_{j}"] = np.exp(-0.05 * j * t)
+    with open(os.path.join(folder, "timeseries.csv"), "w") as f:
+        f.write(",".join(cols) + "\n")
+        for r in range(rows):
+            f.write(",".join(repr(float(c[r])) for c in cols.values()) + "\n")
+    summary = {
+        "status": "completed", "plant": "kinematic", "scenario": "synthetic",
+        "sim_time_s": float(t[-1]), "wall_time_s": 0.1, "dt_s": 0.01, "duration_s": float(t[-1]),
+        "vehicles": [{"id": i, "engage_time_s": 5.0 + i, "bias_true_ne_mps": [0.1, 0.05 * i],
+                      "bias_estimate_final_ne_mps": [0.1, 0.05 * i],
+                      "final_position_ne_m": [float(cols[f"p_north_{i}"][-1]),
+                                              float(cols[f"p_east_{i}"][-1])],
+                      "fusions_rejected": 0} for i in range(1, n + 1)],
+        "pair_distances_final_m": {f"{a}-{b}": 1.0 for a, b in pairs},
+        "target_distances_m": {f"{a}-{b}": float(b - a) for a, b in pairs},
+        "edge_errors_final_m": [], "min_separation_m": 0.8, "min_separation_time_s": 3.0,
+        "min_separation_pair": "1-2",
+        "graph": {"edges": [list(e) for e in edges], "algebraic_connectivity": 0.5},
+        "controller_gain_per_s": 0.1, "predicted_decay_rate_per_s": 0.05,
+        "engagement": {"min_time_s": 5.0, "bias_rate_threshold_mps2": 1e-4},
+        "airframe_span_m": None,
+    }
+    with open(os.path.join(folder, "summary.json"), "w") as f:
+        json.dump(summary, f)
+    return cols
+
+
+class DrawnDataTest(unittest.TestCase):
+    """The figures' curves, read from the matplotlib figures the draw functions return, are the
+    run's CSV columns, in the vehicles' palette colours (models/palette.json)."""
+
+    def setUp(self):
+        self.temp = tempfile.TemporaryDirectory()
+        self.cols = write_run_folder(self.temp.name)
+        self.run = load_run(self.temp.name)
+        self.colours = load_palette()
+
+    def tearDown(self):
+        self.temp.cleanup()
+
+    def curves(self, fig, axis=0):
+        """The figure's lines with more than one point (the curves, not markers): colour ->
+        (x, y)."""
+        ax = fig.axes[axis]
+        return [(matplotlib.colors.to_hex(line.get_color()), np.asarray(line.get_xdata(), float),
+                 np.asarray(line.get_ydata(), float))
+                for line in ax.get_lines() if len(line.get_xdata()) > 1]
+
+    def find(self, curves, colour, y):
+        return [c for c in curves if c[0] == colour.lower() and np.array_equal(c[2], y)]
+
+    def test_trajectories_are_the_position_columns_in_the_vehicles_colours(self):
+        fig = trajectories.plot_trajectories(self.run, self.colours)
+        curves = self.curves(fig)
+        for k, i in enumerate((1, 2, 3)):
+            found = self.find(curves, self.colours[k], self.cols[f"p_north_{i}"])
+            self.assertEqual(len(found), 1, f"vehicle {i}")
+            np.testing.assert_array_equal(found[0][1], self.cols[f"p_east_{i}"])  # East across
+
+    def test_side_lengths_are_the_distance_columns_in_the_pairs_colours(self):
+        fig = side_lengths.plot_side_lengths(self.run, self.colours)
+        curves = self.curves(fig)
+        for k, (a, b) in enumerate(((1, 2), (1, 3), (2, 3))):
+            found = self.find(curves, self.colours[k], self.cols[f"d_{a}_{b}"])
+            self.assertEqual(len(found), 1, f"pair {a}-{b}")
+            np.testing.assert_array_equal(found[0][1], self.cols["t_s"])
+        # The targets of summary.json: 1 m (pairs 1-2, 2-3) and 2 m (1-3), dashed.
+        targets = sorted({float(line.get_ydata()[0]) for line in fig.axes[0].get_lines()
+                          if line.get_linestyle() == "--"})
+        self.assertEqual(targets, [1.0, 2.0])
+
+    def test_bias_estimates_are_the_filter_columns(self):
+        fig = bias.plot_bias_estimates(self.run, self.colours)
+        # Per-axis biases (East differs between vehicles): North and East panels.
+        for axis, name in ((0, "bhat_north"), (1, "bhat_east")):
+            curves = self.curves(fig, axis)
+            for k, i in enumerate((1, 2, 3)):
+                self.assertEqual(len(self.find(curves, self.colours[k], self.cols[f"{name}_{i}"])),
+                                 1, f"{name}_{i}")
 
 
 class FamiliesTest(unittest.TestCase):
