@@ -98,7 +98,10 @@ def assert_same_bits(memory, csv, label):
 
 @pytest.mark.parametrize("path, plant, overrides", [
     (None, "kinematic", {"duration_s": 30, "output.log_every": 7}),   # last row off the grid
-    ("delayed-ring.yaml", "kinematic", {"duration_s": 20}),           # network: empty lambda2 cells
+    ("delayed-ring.yaml", "kinematic", {"duration_s": 20}),           # network columns
+    ("delayed-ring.yaml", "kinematic", {"duration_s": 2, "vehicles": {   # beyond 100 vehicles
+        "count": 120, "initial_positions": {"grid_spacing_m": 2},      # lambda2 is an empty
+        "biases": {"constant_ne_mps": [0.1, 0.1]}}}),                   # cell; no enorm_j
     ("swap-8.yaml", "lagged", {"duration_s": 10}),                    # safety flags, 8 vehicles
     (None, "dynamic", {"duration_s": 1.5}),                           # the plant's extra columns
 ])
