@@ -46,9 +46,11 @@ FormationLaw = Callable[[float, FloatArray, BoolArray], Any]
 #: The plants a scenario can fly on (``formsim run --plant``).
 PLANTS: Tuple[str, ...] = tuple(_formsim._plant_names())
 
-#: Where formsim reads its models/ and plot scripts (``formsim --version`` prints the same):
-#: ``$FORMSIM_DATA_DIR``, else the data installed with this package, else the source tree.
-data_dir = _formsim.data_dir
+
+def data_dir() -> str:
+    """Where formsim reads its models/ and plot scripts (``formsim --version`` prints the same):
+    ``$FORMSIM_DATA_DIR``, else the data installed with this package, else the source tree."""
+    return _formsim.data_dir()
 
 
 def _yaml_value(value: Any, key: str) -> str:

@@ -467,7 +467,7 @@ def test_help_shows_units_and_frames():
 def test_the_package_has_inline_type_hints_for_its_api():
     # Every public function and method names the types of its arguments and its result, and the
     # names resolve (typing.get_type_hints evaluates them).
-    public = [formsim.load_scenario, formsim.run, formsim.Simulation.__init__,
+    public = [formsim.load_scenario, formsim.run, formsim.data_dir, formsim.Simulation.__init__,
               formsim.Simulation.step, formsim.Simulation.render, formsim.Simulation.finish,
               formsim.Simulation.close, formsim.Scenario.with_overrides, formsim.Scenario.to_yaml]
     for f in public:
