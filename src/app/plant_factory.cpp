@@ -9,6 +9,7 @@
 #include "formsim/io/palette_loader.hpp"
 #include "formsim/plants/kinematic_plant.hpp"
 #include "formsim/plants/lagged_plant.hpp"
+#include "formsim/sim/dynamic_params.hpp"
 
 namespace formsim {
 
@@ -26,6 +27,15 @@ const Palette& ModelFiles::palette() {
 }
 
 std::vector<std::string> PlantNames() { return {"kinematic", "lagged", "dynamic"}; }
+
+InnerLoopParams InnerLoopParamsFor(const DynamicParams& d) {
+  InnerLoopParams p = InnerLoopPreset(d.inner_loop);
+  ApplyParamOverrides(DynamicParamTable(), d, p);  // each given dynamic.<gain> replaces its field
+  // dynamic.gravity_estimate can only remove an estimate the preset has (tuned has none).
+  p.gravity_estimate.enabled = p.gravity_estimate.enabled && d.gravity_estimate;
+  p.Validate();
+  return p;
+}
 
 double LaggedTimeConstant(const Scenario& scenario) {
   if (!scenario.lagged_time_constant_from_preset) return scenario.lagged.velocity_time_constant_s;

@@ -239,15 +239,6 @@ void DynamicPlant::AppendExtraColumns(std::vector<double>& row) const {
   }
 }
 
-InnerLoopParams InnerLoopParamsFor(const DynamicParams& d) {
-  InnerLoopParams p = InnerLoopPreset(d.inner_loop);
-  ApplyParamOverrides(DynamicParamTable(), d, p);  // each given dynamic.<gain> replaces its field
-  // dynamic.gravity_estimate can only remove an estimate the preset has (tuned has none).
-  p.gravity_estimate.enabled = p.gravity_estimate.enabled && d.gravity_estimate;
-  p.Validate();
-  return p;
-}
-
 void CheckDynamicTeamSize(int vehicle_count, bool vehicle_collisions) {
   if (vehicle_collisions && vehicle_count > kMaxDynamicVehiclesWithCollisions) {
     throw std::invalid_argument(

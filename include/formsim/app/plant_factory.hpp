@@ -10,9 +10,11 @@
 #include <vector>
 
 #include "formsim/flight/airframe.hpp"
+#include "formsim/flight/inner_loop.hpp"
 #include "formsim/model/palette.hpp"
 #include "formsim/io/scenario_loader.hpp"
 #include "formsim/mujoco/dynamic_plant.hpp"
+#include "formsim/sim/dynamic_params.hpp"
 #include "formsim/sim/plant.hpp"
 #include "formsim/sim/scenario.hpp"
 
@@ -57,6 +59,10 @@ std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const std::string& na
 /// What the scenario loader should check for a run on @p plants (none: `formsim validate`): the
 /// airframes installed in <DataDir()>/models/airframes, and those plants' rules.
 ScenarioContext ScenarioContextFor(const std::vector<std::string>& plants);
+
+/// The inner-loop gains of a scenario: the preset dynamic.inner_loop with every given override.
+/// @throws std::invalid_argument for an unknown preset (listing them) or a gain out of range.
+InnerLoopParams InnerLoopParamsFor(const DynamicParams& dynamic);
 
 /// The lagged plant's time constant for this scenario: lagged.velocity_time_constant_s when given,
 /// else the horizontal time constant of the dynamic inner-loop preset.

@@ -18,7 +18,6 @@
 #include "formsim/model/scene_xml.hpp"
 #include "formsim/sim/worker_pool.hpp"
 #include "formsim/sim/plant.hpp"
-#include "formsim/sim/dynamic_params.hpp"
 
 namespace formsim {
 
@@ -155,10 +154,6 @@ class DynamicPlant final : public Plant {
   TeamMatrix p_ne_m_;
   std::optional<PlantFault> fault_;
 };
-
-/// The inner-loop gains of a scenario: the preset dynamic.inner_loop with every given override.
-/// @throws std::invalid_argument for an unknown preset (listing them) or a gain out of range.
-InnerLoopParams InnerLoopParamsFor(const DynamicParams& dynamic);
 
 /// The scene of the team a DynamicPlant with @p config builds at @p p0_ne_m (N x 2): free bodies,
 /// the config's timestep, collisions, palette and framing. export-model writes the same scene.
