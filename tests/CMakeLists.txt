@@ -54,6 +54,11 @@ formsim_add_test(sim_test
           sim/param_table_test.cpp
           plants/lagged_plant_test.cpp plants/kinematic_plant_test.cpp sim/worker_pool_test.cpp
   LIBS formsim_sim)
+# Run by sim_test under `taskset` (util-linux): the CPU counts a process with that mask sees.
+add_executable(cpu_count_probe sim/cpu_count_probe.cpp)
+target_link_libraries(cpu_count_probe PRIVATE formsim_sim)
+target_compile_definitions(sim_test PRIVATE FORMSIM_CPU_COUNT_PROBE="$<TARGET_FILE:cpu_count_probe>")
+add_dependencies(sim_test cpu_count_probe)
 
 formsim_add_test(io_test
   SOURCES io/scenario_loader_test.cpp io/dynamic_keys_test.cpp io/safety_keys_test.cpp io/outputs_test.cpp

@@ -1,7 +1,5 @@
 #include "formsim/io/timeseries_recorder.hpp"
 
-#include <sched.h>
-
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
@@ -11,6 +9,7 @@
 #include <stdexcept>
 
 #include "formsim/core/format.hpp"
+#include "formsim/sim/worker_pool.hpp"
 
 namespace formsim {
 namespace {
@@ -117,12 +116,7 @@ void Unlocked(std::unique_lock<std::mutex>& lock, std::exception_ptr& first_erro
 }
 
 // Whether this process may run on 2 CPUs or more (its affinity mask, not the machine's count).
-bool TwoCpusOrMore() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof(set), &set) != 0) return false;
-  return CPU_COUNT(&set) >= 2;
-}
+bool TwoCpusOrMore() { return AvailableCpuCount() >= 2; }
 
 // Which columns a row has besides the per-vehicle ones (fixed for a run).
 struct RowShape {

@@ -1,5 +1,8 @@
 #include "formsim/sim/worker_pool.hpp"
 
+#include <sched.h>
+
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -72,10 +75,13 @@ void WorkerPool::WorkerLoop() {
   }
 }
 
-int ResolveThreadCount(int requested) {
-  if (requested > 0) return requested;
-  const unsigned hardware = std::thread::hardware_concurrency();
-  return hardware > 0 ? static_cast<int>(hardware) : 1;
+int AvailableCpuCount() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
+
+int ResolveThreadCount(int requested) { return requested > 0 ? requested : AvailableCpuCount(); }
 
 }  // namespace formsim

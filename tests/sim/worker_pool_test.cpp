@@ -1,8 +1,13 @@
 // WorkerPool: every call runs once, on any thread count, and exceptions come back to the caller.
 #include "formsim/sim/worker_pool.hpp"
 
+#include <sched.h>
+
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdio>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -44,6 +49,44 @@ TEST(WorkerPoolTest, RejectsNoThreadsAndResolvesTheDefault) {
   EXPECT_THROW(WorkerPool(0), std::invalid_argument);
   EXPECT_EQ(ResolveThreadCount(3), 3);
   EXPECT_GE(ResolveThreadCount(0), 1);
+}
+
+/// The CPUs of this process's affinity mask, in order.
+std::vector<int> OwnCpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  EXPECT_EQ(sched_getaffinity(0, sizeof(set), &set), 0);
+  std::vector<int> cpus;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &set)) cpus.push_back(c);
+  }
+  return cpus;
+}
+
+/// What tests/sim/cpu_count_probe prints when `taskset -c @p cpu_list` starts it.
+std::string ProbeUnderTaskset(const std::string& cpu_list) {
+  const std::string command = "taskset -c " + cpu_list + " " FORMSIM_CPU_COUNT_PROBE;
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(::popen(command.c_str(), "r"), ::pclose);
+  if (!pipe) return "(popen failed)";
+  std::array<char, 128> buffer{};
+  std::string out;
+  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe.get()) != nullptr) out += buffer.data();
+  return out;
+}
+
+// The affinity mask, not the machine, sets the default thread count: `taskset -c C` (as Slurm's
+// cpusets do) leaves one CPU, so the count, the default and a default pool are all 1.
+TEST(AvailableCpuCountTest, FollowsTheAffinityMaskThatTasksetSets) {
+  const std::vector<int> cpus = OwnCpus();
+  ASSERT_FALSE(cpus.empty());
+  EXPECT_EQ(ProbeUnderTaskset(std::to_string(cpus[0])), "1 1 1\n");
+  if (cpus.size() >= 2) {
+    EXPECT_EQ(ProbeUnderTaskset(std::to_string(cpus[0]) + "," + std::to_string(cpus[1])), "2 2 2\n");
+  } else {
+    std::printf("this process may use one CPU only: the two-CPU mask is not tried\n");
+  }
+  EXPECT_EQ(AvailableCpuCount(), static_cast<int>(cpus.size()));
+  EXPECT_EQ(ResolveThreadCount(0), static_cast<int>(cpus.size()));
 }
 
 }  // namespace

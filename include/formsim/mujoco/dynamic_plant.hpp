@@ -63,7 +63,8 @@ struct DynamicPlantConfig {
   /// Without vehicle_collisions, a team of more vehicles is split into shards of this many (the
   /// last one smaller), each its own MuJoCo model with its own ground plane. >= 1.
   int vehicles_per_shard = kDefaultVehiclesPerShard;
-  /// Threads that step the shards (the caller included); 0: std::thread::hardware_concurrency().
+  /// Threads that step the shards (the caller included); 0: AvailableCpuCount() (the CPUs this
+  /// process may run on).
   /// The trajectories are the same, bit for bit, for every count. >= 0.
   int threads = 0;
 };

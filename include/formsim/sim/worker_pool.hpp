@@ -58,7 +58,12 @@ class WorkerPool {
   bool stopping_ = false;  ///< guarded by mutex_
 };
 
-/// Threads for a pool: @p requested if > 0, else std::thread::hardware_concurrency() (at least 1).
+/// The CPUs this process may run on: the count of its affinity mask (sched_getaffinity, which
+/// Slurm, `taskset` and cpusets restrict), or std::thread::hardware_concurrency() where the mask
+/// cannot be read; at least 1. Every default thread count of the program comes from it.
+int AvailableCpuCount();
+
+/// Threads for a pool: @p requested if > 0, else AvailableCpuCount().
 int ResolveThreadCount(int requested);
 
 }  // namespace formsim
