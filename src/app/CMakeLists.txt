@@ -6,6 +6,7 @@ add_library(formsim_app
   export_model.cpp
   plot.cpp
   video.cpp
+  track.cpp
   sweep.cpp
 )
 target_link_libraries(formsim_app PUBLIC formsim_io formsim_mujoco formsim_render)

@@ -14,7 +14,6 @@
 #include "formsim/io/palette_loader.hpp"
 #include "formsim/render/team_renderer.hpp"
 #include "formsim/render/video_recorder.hpp"
-#include "formsim/sim/scenario.hpp"
 
 namespace formsim {
 namespace {
@@ -497,20 +496,6 @@ TEST(FrameScheduleTest, FramesFallOnTheNearestStep) {
   FrameSchedule dense(0.004, 0.01);
   EXPECT_EQ(dense.Due(0.0), 2);   // t = 0 and 0.004
   EXPECT_EQ(dense.Due(0.01), 2);  // 0.008 and 0.012 (<= 0.015)
-}
-
-TEST(KinematicTrackTest, RecordsOneRowSetPerFrameAndTheRunsBox) {
-  Scenario s = ReportScenario();
-  s.duration_s = 20.0;
-  const KinematicTrack track = RecordKinematicTrack(s, 0.5);
-  EXPECT_EQ(track.frames_ne_m.size(), 41u);
-  const TeamMatrix p0 = s.initial_positions_ne_m();
-  EXPECT_EQ(track.frames_ne_m.front(), p0);
-  for (Eigen::Index i = 0; i < p0.rows(); ++i) {
-    for (int a = 0; a < 2; ++a) {
-      EXPECT_LE(std::abs(p0(i, a) - track.box.center_ne_m[a]), track.box.half_size_ne_m[a] + 1e-12);
-    }
-  }
 }
 
 }  // namespace

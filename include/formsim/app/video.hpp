@@ -8,6 +8,7 @@
 
 #include "formsim/app/plant_factory.hpp"
 #include "formsim/app/run.hpp"
+#include "formsim/app/track.hpp"
 #include "formsim/render/video_recorder.hpp"
 
 namespace formsim {

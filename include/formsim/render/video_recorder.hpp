@@ -16,7 +16,6 @@
 
 #include "formsim/render/frame_sinks.hpp"
 #include "formsim/render/team_renderer.hpp"
-#include "formsim/sim/scenario.hpp"
 #include "formsim/sim/simulation.hpp"
 
 namespace formsim {
@@ -39,17 +38,6 @@ class FrameSchedule {
   long next_ = 0;
 };
 
-/// The same scenario run on the kinematic plant, sampled at the frame times: positions for ghost
-/// vehicles, and the box every vehicle stays in (for the top view's framing).
-struct KinematicTrack {
-  std::vector<TeamMatrix> frames_ne_m;  ///< one N x 2 per frame
-  GroundBox box;                        ///< all positions of the run (no margin)
-};
-/// Runs @p scenario on a KinematicPlant (a few tens of ms for the report's scenario).
-KinematicTrack RecordKinematicTrack(const Scenario& scenario, double interval_s);
-/// The same for any (cheap) plant, e.g. the lagged one, whose box approximates a dynamic run's.
-KinematicTrack RecordTrack(const Scenario& scenario, std::unique_ptr<Plant> plant, double interval_s);
-
 /// The phase of vehicle @p i at a step (take-off, estimating, in formation).
 VehiclePhase PhaseOf(const StepView& view, int i);
 
@@ -61,7 +49,9 @@ void FillTeamFrame(const StepView& view, const TeamRendererConfig& config,
 
 class VideoRecorder final : public StepObserver {
  public:
-  /// @param ghosts positions for the renderer's ghosts, per frame (empty: none).
+  /// @param ghosts positions for the renderer's ghosts, one N x 2 per frame of @p schedule (the
+  ///        last one stands for any later frame; empty: none). The caller flies the ghost run
+  ///        (app/track.hpp); the recorder only draws it.
   VideoRecorder(std::unique_ptr<TeamRenderer> renderer, std::unique_ptr<FramePipeline> pipeline,
                 FrameSchedule schedule, std::vector<TeamMatrix> ghosts);
   ~VideoRecorder() override;
