@@ -1,4 +1,4 @@
-add_executable(formsim main.cpp)
+add_executable(formsim main.cpp sweep_progress.cpp)
 target_link_libraries(formsim PRIVATE formsim_app CLI11::CLI11)
 target_compile_definitions(formsim PRIVATE FORMSIM_VERSION="${PROJECT_VERSION}")
 if(FORMSIM_STATIC_DEPS)

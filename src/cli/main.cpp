@@ -22,6 +22,7 @@
 #include "formsim/app/plot.hpp"
 #include "formsim/app/run.hpp"
 #include "formsim/app/sweep.hpp"
+#include "formsim/cli/sweep_progress.hpp"
 #include "formsim/io/scenario_loader.hpp"
 
 namespace {
@@ -280,7 +281,8 @@ int main(int argc, char** argv) {
         return Fail(2, "sweep: --collect, --list and --run-id exclude each other");
       }
       sweep_request.plots = !sweep_no_plots;
-      sweep_request.progress = ::isatty(STDERR_FILENO) != 0;
+      formsim::SweepProgressBar progress_bar(std::cerr);
+      if (::isatty(STDERR_FILENO) != 0) sweep_request.progress = &progress_bar;
       // --list names this very program, so that its commands run the same build.
       char self[4096];
       const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);

@@ -10,6 +10,7 @@ add_library(formsim_io
   airframe_loader.cpp
   palette_loader.cpp
   study_loader.cpp
+  study_output.cpp
 )
 target_link_libraries(formsim_io PUBLIC formsim_sim formsim_flight formsim_model formsim_yaml_cpp nlohmann_json::nlohmann_json)
 formsim_precompile(formsim_io ${FORMSIM_PCH_IO})

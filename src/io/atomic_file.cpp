@@ -1,5 +1,7 @@
 #include "formsim/io/atomic_file.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -7,8 +9,12 @@
 
 namespace formsim {
 
-AtomicFile::AtomicFile(std::string path, std::size_t buffer_bytes)
-    : path_(std::move(path)), partial_path_(path_ + ".partial"), buffer_(buffer_bytes) {
+AtomicFile::AtomicFile(std::string path, std::size_t buffer_bytes, PartialName partial)
+    : path_(std::move(path)),
+      partial_path_(partial == PartialName::kPerProcess
+                        ? path_ + "." + std::to_string(::getpid()) + ".partial"
+                        : path_ + ".partial"),
+      buffer_(buffer_bytes) {
   // A filebuf takes a buffer only before it opens its file.
   if (buffer_bytes > 0) {
     out_.rdbuf()->pubsetbuf(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
@@ -44,8 +50,8 @@ void AtomicFile::Commit() {
   committed_ = true;
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& content) {
-  AtomicFile file(path);
+void WriteFileAtomically(const std::string& path, const std::string& content, PartialName partial) {
+  AtomicFile file(path, 0, partial);
   file.stream() << content;
   file.Commit();
 }

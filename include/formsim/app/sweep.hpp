@@ -18,20 +18,32 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "formsim/io/study_loader.hpp"
+#include "formsim/io/study_output.hpp"
 
 namespace formsim {
 
 /// Exit status of `--collect` when runs are still missing (their ids are printed).
 inline constexpr int kExitRunsMissing = 4;
 
+/// Told how a sweep's runs progress (the CLI draws a progress bar from it). Sweep() calls it from
+/// its worker threads, one call at a time.
+class SweepObserver {
+ public:
+  virtual ~SweepObserver() = default;
+  /// Before the first run: @p total runs are to be flown by this process.
+  virtual void OnStart(long total) = 0;
+  /// After each run: @p done runs finished so far, @p failed of them not completed.
+  virtual void OnRunDone(long done, long failed, long total) = 0;
+  /// After the last run (or the interruption), before the closing message.
+  virtual void OnFinish() = 0;
+};
+
 /// What `formsim sweep` was asked to do.
 struct SweepRequest {
   std::string study_path;
   std::string out_dir;             ///< --out (required)
-  int jobs = 0;                    ///< --jobs; 0: the CPUs this process may use
+  int jobs = 0;                    ///< --jobs; 0: the CPUs this process may use (AvailableCpuCount)
   /// --shard I/N (I 0-based): runs with index k mod N == I. When not given, the Slurm array
   /// variables are read (SweepShardFromEnvironment).
   std::optional<std::pair<long, long>> shard;
@@ -40,7 +52,7 @@ struct SweepRequest {
   bool list = false;               ///< --list: print one command per run
   std::optional<std::string> run_id;  ///< --run-id: fly this run only
   bool plots = true;               ///< --no-plots clears it: no study figures
-  bool progress = false;           ///< a progress bar on stderr (set when it is a terminal)
+  SweepObserver* progress = nullptr;  ///< told of every finished run (none: nobody)
   std::string program = "formsim"; ///< the program --list names in its commands
 };
 
@@ -51,23 +63,6 @@ std::pair<long, long> ParseShard(const std::string& text, const std::string& opt
 /// when unset), N = SLURM_ARRAY_TASK_COUNT; nullopt unless ID and COUNT are both set.
 /// @throws UsageError if they do not describe a contiguous array (I outside 0 .. N-1).
 std::optional<std::pair<long, long>> SweepShardFromEnvironment();
-
-/// One row of runs.csv from a run's summary.json (the metrics; see README "Studies").
-struct StudyMetrics {
-  std::optional<double> engage_time_s_max;      ///< empty if any vehicle never engaged
-  std::optional<double> engage_time_s_min;      ///< empty if none engaged
-  std::optional<double> edge_error_final_max_m;
-  std::optional<double> min_separation_m;
-  std::optional<double> time_to_5cm_s;          ///< summary's formed_time_s
-  std::optional<double> peak_excursion_mps;     ///< max over vehicles of the peak |b_hat - b|
-  std::optional<double> wall_time_s;            ///< the simulation loop's
-};
-
-/// The metrics of a run from its summary.json.
-StudyMetrics MetricsFromSummary(const nlohmann::json& summary);
-
-/// runs.csv's header: run_id, plant, the swept keys, status and the metrics.
-std::vector<std::string> RunsCsvColumns(const Study& study);
 
 /// Runs `formsim sweep` as @p request says; messages go to @p err, --list to @p out.
 /// @return the exit status: 0 (every run asked for has a result, whatever its status),

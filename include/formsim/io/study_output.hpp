@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// A study folder's files (app/sweep.hpp describes the layout): study.json, each run's
+/// result.json read back, runs.csv and vehicles.csv, and the shell commands `sweep --list` prints.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "formsim/io/study_loader.hpp"
+
+namespace formsim {
+
+/// @p text quoted for a POSIX shell when it holds anything but safe characters.
+std::string ShellQuote(const std::string& text);
+
+/// A CSV field, quoted when it holds a comma, quote or line break.
+std::string CsvField(const std::string& text);
+
+/// One row of runs.csv from a run's summary.json (the metrics; see README "Studies").
+struct StudyMetrics {
+  std::optional<double> engage_time_s_max;      ///< empty if any vehicle never engaged
+  std::optional<double> engage_time_s_min;      ///< empty if none engaged
+  std::optional<double> edge_error_final_max_m;
+  std::optional<double> min_separation_m;
+  std::optional<double> time_to_5cm_s;          ///< summary's formed_time_s
+  std::optional<double> peak_excursion_mps;     ///< max over vehicles of the peak |b_hat - b|
+  std::optional<double> wall_time_s;            ///< the simulation loop's
+};
+
+/// The metrics of a run from its summary.json.
+StudyMetrics MetricsFromSummary(const nlohmann::json& summary);
+
+/// The metrics as result.json holds them (null for an empty one), in runs.csv's column order.
+nlohmann::json MetricsJson(const StudyMetrics& metrics);
+
+/// runs.csv's header: run_id, plant, the swept keys, status and the metrics.
+std::vector<std::string> RunsCsvColumns(const Study& study);
+
+/// The study with everything a shard, --collect and a reader need: its keys, counts and runs.
+/// Its text is the same whichever shard writes it (no times, no process ids).
+nlohmann::json StudyJson(const Study& study, const std::vector<StudyRun>& runs,
+                         const std::vector<std::string>& columns);
+
+/// <runs_dir>/<run_id>/result.json if it is there and belongs to @p run of this study (its id,
+/// plant and overrides, and a status).
+std::optional<nlohmann::json> ReadStudyResult(const std::string& runs_dir, const StudyRun& run);
+
+/// Writes <out_dir>/runs.csv and vehicles.csv (atomically) from the result files there are.
+/// @return the ids of the runs without a result, in study order.
+std::vector<std::string> WriteStudyTables(const Study& study, const std::vector<StudyRun>& runs,
+                                          const std::string& out_dir);
+
+/// The first of the keys "runs", "columns", "keep", "scenario" in which <out_dir>/study.json
+/// differs from @p study_text (an unreadable file differs in "runs"); nullopt when the folder
+/// has no study.json or it is this study.
+std::optional<std::string> StudyFolderConflict(const std::string& out_dir,
+                                               const std::string& study_text);
+
+}  // namespace formsim
