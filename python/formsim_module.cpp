@@ -29,9 +29,9 @@
 #include "formsim/app/plant_factory.hpp"
 #include "formsim/app/run.hpp"
 #include "formsim/app/video.hpp"
+#include "formsim/app/video_recorder.hpp"
 #include "formsim/io/scenario_loader.hpp"
 #include "formsim/io/timeseries_recorder.hpp"
-#include "formsim/render/video_recorder.hpp"
 
 namespace py = pybind11;
 

@@ -93,8 +93,7 @@ add_dependencies(mujoco_test formsim)  # the export-model test runs the binary
 
 formsim_add_test(compare_test SOURCES app/compare_test.cpp LIBS formsim_app)
 
-formsim_add_test(app_test SOURCES app/track_test.cpp LIBS formsim_app)
-
+formsim_add_test(app_test SOURCES app/track_test.cpp app/video_recorder_test.cpp LIBS formsim_app)
 
 # Reliability (issue 6): the real formsim binary against bad inputs, interruptions and faults.
 formsim_add_test(reliability_cli_test

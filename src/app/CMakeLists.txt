@@ -7,6 +7,7 @@ add_library(formsim_app
   plot.cpp
   video.cpp
   track.cpp
+  video_recorder.cpp
   sweep.cpp
 )
 target_link_libraries(formsim_app PUBLIC formsim_io formsim_mujoco formsim_render)

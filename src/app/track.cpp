@@ -1,7 +1,7 @@
 #include "formsim/app/track.hpp"
 
 #include "formsim/plants/kinematic_plant.hpp"
-#include "formsim/render/video_recorder.hpp"
+#include "formsim/app/video_recorder.hpp"
 #include "formsim/sim/simulation.hpp"
 
 namespace formsim {

@@ -12,7 +12,6 @@ add_library(formsim_render
   yuv.cpp
   ffmpeg_encoder.cpp
   frame_sinks.cpp
-  video_recorder.cpp
 )
 target_include_directories(formsim_render PRIVATE ${OSMESA_INCLUDE_DIR})
 target_link_libraries(formsim_render PUBLIC formsim_mujoco formsim_io PRIVATE formsim_png Threads::Threads ${CMAKE_DL_LIBS})

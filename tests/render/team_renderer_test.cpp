@@ -13,7 +13,6 @@
 #include "formsim/model/frames.hpp"
 #include "formsim/io/palette_loader.hpp"
 #include "formsim/render/team_renderer.hpp"
-#include "formsim/render/video_recorder.hpp"
 
 namespace formsim {
 namespace {
@@ -484,18 +483,6 @@ TEST(TeamRendererTest, ChaseAndModelCamerasRender) {
 TEST(TeamRendererTest, ResolutionBeyondTheScenesBufferIsARenderError) {
   TeamRendererConfig c = KnownConfig(2560, 1440);
   EXPECT_THROW(TeamRenderer renderer(c), RenderError);
-}
-
-TEST(FrameScheduleTest, FramesFallOnTheNearestStep) {
-  FrameSchedule s(0.1, 0.01);
-  EXPECT_EQ(s.FramesFor(4.0), 41);
-  long frames = 0;
-  for (long k = 0; k <= 400; ++k) frames += s.Due(0.01 * static_cast<double>(k));
-  EXPECT_EQ(frames, 41);
-  // Frames closer than a step: several fall on one step.
-  FrameSchedule dense(0.004, 0.01);
-  EXPECT_EQ(dense.Due(0.0), 2);   // t = 0 and 0.004
-  EXPECT_EQ(dense.Due(0.01), 2);  // 0.008 and 0.012 (<= 0.015)
 }
 
 }  // namespace

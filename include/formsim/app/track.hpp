@@ -2,7 +2,7 @@
 /// @file
 /// A scenario flown on a cheap plant (kinematic, lagged) and sampled at a video's frame times:
 /// the positions the renderer draws as ghosts and the box the top view is framed around. The
-/// video's renderer is handed these as plain data (render/video_recorder.hpp) and runs nothing.
+/// VideoRecorder (app/video_recorder.hpp) hands them to the renderer as plain data.
 
 #include <memory>
 #include <vector>

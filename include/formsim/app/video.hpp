@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The video of a run: checks a VideoRequest against its scenario and builds the observer that
-/// renders it (render/video_recorder.hpp), before anything is written.
+/// renders it (app/video_recorder.hpp), before anything is written.
 
 #include <memory>
 #include <string>
@@ -9,7 +9,7 @@
 #include "formsim/app/plant_factory.hpp"
 #include "formsim/app/run.hpp"
 #include "formsim/app/track.hpp"
-#include "formsim/render/video_recorder.hpp"
+#include "formsim/app/video_recorder.hpp"
 
 namespace formsim {
 

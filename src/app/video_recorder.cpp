@@ -1,4 +1,4 @@
-#include "formsim/render/video_recorder.hpp"
+#include "formsim/app/video_recorder.hpp"
 
 #include <chrono>
 #include <cmath>

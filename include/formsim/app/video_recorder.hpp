@@ -8,6 +8,9 @@
 /// t >= t_j - dt/2 (the nearest step), so a run of duration D gives floor((D + dt/2) / interval) + 1
 /// frames. When a run ends early (interrupted, diverged) its last state is added as a final
 /// frame if it is newer than the last one.
+///
+/// This is where a simulation's steps become the plain TeamFrames the renderer draws
+/// (render/team_renderer.hpp); the renderer knows no simulation.
 
 #include <memory>
 #include <optional>
