@@ -95,6 +95,13 @@ formsim_add_test(compare_test SOURCES app/compare_test.cpp LIBS formsim_app)
 
 formsim_add_test(app_test SOURCES app/track_test.cpp app/video_recorder_test.cpp LIBS formsim_app)
 
+# The layers (tests/architecture/layers_test.py says which): no include or link runs up one, the
+# includes have no cycle, and plants, mujoco and render reach no scenario header; it prints each
+# offence as file:line.
+add_test(NAME architecture.layers
+         COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/architecture/layers_test.py
+                 ${PROJECT_SOURCE_DIR})
+
 # Reliability (issue 6): the real formsim binary against bad inputs, interruptions and faults.
 formsim_add_test(reliability_cli_test
   SOURCES cli/bad_inputs_test.cpp cli/run_outputs_test.cpp cli/interrupt_test.cpp
