@@ -68,6 +68,7 @@ formsim_add_test(io_test
 
 formsim_add_test(cli_test
   SOURCES cli/cli_test.cpp cli/sweep_test.cpp
+          cli/sweep_progress_test.cpp ${PROJECT_SOURCE_DIR}/src/cli/sweep_progress.cpp
   LIBS formsim_io)
 add_dependencies(cli_test formsim)
 # Whether the formsim program links its libraries statically (the top-level CMakeLists.txt).
