@@ -14,6 +14,7 @@ add_library(formsim_core
   core/network.cpp
   core/team.cpp
   core/format.cpp
+  core/axis_ticks.cpp
   core/generators.cpp
   core/safety_filter.cpp
 )
