@@ -125,7 +125,7 @@ formsim_add_test(fuzz_regression_test
 formsim_add_test(render_test
   SOURCES render/team_renderer_test.cpp render/video_cli_test.cpp render/bitmap_font_test.cpp
           render/ffmpeg_encoder_test.cpp render/yuv_test.cpp render/overlays_test.cpp
-          render/team_scene_test.cpp
+          render/team_scene_test.cpp render/overlay_layout_test.cpp
   LIBS formsim_render)
 add_dependencies(render_test formsim)
 

@@ -176,35 +176,75 @@ void BlendRect(RgbImage& image, int x, int y, int width, int height, const Eigen
   }
 }
 
-PixelRect DrawTextTable(RgbImage& image, const BitmapFont& font, TextCorner corner,
-                        const PixelRect& area, const TextTable& rows) {
-  if (rows.empty()) return PixelRect{};
+namespace {
+
+// The columns' widths of a table (each its widest cell) and the gap between two columns.
+std::vector<int> ColumnWidths(const BitmapFont& font, const TextTable& rows) {
   std::vector<int> widths;
   for (const auto& row : rows) {
     if (widths.size() < row.size()) widths.resize(row.size(), 0);
     for (size_t c = 0; c < row.size(); ++c) widths[c] = std::max(widths[c], font.width_px(row[c]));
   }
-  const int lh = font.line_height_px();
+  return widths;
+}
+
+int ColumnGap(const BitmapFont& font) { return std::max(4, (2 * font.line_height_px()) / 3); }
+
+}  // namespace
+
+int TextBoxMarginPx(const BitmapFont& font) { return std::max(2, font.line_height_px() / 4); }
+
+int TextLineRoomPx(const BitmapFont& font, int area_width) {
+  return area_width - 2 * TextBoxMarginPx(font) - 2 * PaddingPx(font);
+}
+
+PixelRect TextTableBox(const BitmapFont& font, TextCorner corner, const PixelRect& area,
+                       const TextTable& rows) {
+  if (rows.empty()) return PixelRect{};
+  const std::vector<int> widths = ColumnWidths(font, rows);
   const int pad = PaddingPx(font);
-  const int gap = std::max(4, (2 * lh) / 3);
   int box_w = 2 * pad;
-  for (size_t c = 0; c < widths.size(); ++c) box_w += widths[c] + (c > 0 ? gap : 0);
-  const int box_h = 2 * pad + static_cast<int>(rows.size()) * lh;
-  const int margin = std::max(2, lh / 4);
+  for (size_t c = 0; c < widths.size(); ++c) box_w += widths[c] + (c > 0 ? ColumnGap(font) : 0);
+  const int box_h = 2 * pad + static_cast<int>(rows.size()) * font.line_height_px();
+  const int margin = TextBoxMarginPx(font);
   const int x = area.x + margin;
   const int y = corner == TextCorner::kTopLeft ? area.y + margin : area.y + area.height - margin - box_h;
-  BlendRect(image, x, y, box_w, box_h, Eigen::Vector3f(0.05f, 0.06f, 0.08f), 0.6f);
-  const int first_baseline = FirstBaseline(font, y + pad);
+  return PixelRect{x, y, box_w, box_h};
+}
+
+PixelRect DrawTextTable(RgbImage& image, const BitmapFont& font, TextCorner corner,
+                        const PixelRect& area, const TextTable& rows) {
+  if (rows.empty()) return PixelRect{};
+  const std::vector<int> widths = ColumnWidths(font, rows);
+  const int lh = font.line_height_px();
+  const int pad = PaddingPx(font);
+  const int gap = ColumnGap(font);
+  const PixelRect box = TextTableBox(font, corner, area, rows);
+  BlendRect(image, box.x, box.y, box.width, box.height, Eigen::Vector3f(0.05f, 0.06f, 0.08f), 0.6f);
+  const int first_baseline = FirstBaseline(font, box.y + pad);
   const Eigen::Vector3f dim(0.72f, 0.76f, 0.82f), bright(1.0f, 1.0f, 1.0f);
   for (size_t r = 0; r < rows.size(); ++r) {
     const int baseline = first_baseline + static_cast<int>(r) * lh;
-    int cx = x + pad;
+    int cx = box.x + pad;
     for (size_t c = 0; c < rows[r].size(); ++c) {
       font.DrawLine(image, cx, baseline, rows[r][c], c == 0 && widths.size() > 1 ? dim : bright);
       cx += widths[c] + gap;
     }
   }
-  return PixelRect{x, y, box_w, box_h};
+  return box;
+}
+
+std::vector<std::string> WrapItems(const BitmapFont& font, const std::vector<std::string>& items,
+                                   const std::string& separator, int max_width_px) {
+  std::vector<std::string> lines;
+  for (const std::string& item : items) {
+    if (!lines.empty() && font.width_px(lines.back() + separator + item) <= max_width_px) {
+      lines.back() += separator + item;
+    } else {
+      lines.push_back(item);
+    }
+  }
+  return lines;
 }
 
 namespace {

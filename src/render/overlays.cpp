@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <string>
 
 namespace formsim {
 
@@ -30,6 +31,21 @@ mjvGeom* AppendConnector(mjvScene& scene, int type, double radius, const Eigen::
   mjvGeom* g = AppendGeom(scene, type, Eigen::Vector3d::Constant(radius), a, rgba);
   if (g != nullptr) mjv_makeConnector(g, type, radius, a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
   return g;
+}
+
+void SetFigureTicks(mjvFigure& f, int axis, const AxisTicks& ticks) {
+  f.range[axis][0] = static_cast<float>(ticks.first);
+  f.range[axis][1] = static_cast<float>(ticks.last());
+  f.gridsize[axis] = ticks.count;
+  char* format = axis == 0 ? f.xformat : f.yformat;
+  std::snprintf(format, sizeof(f.xformat), "%%.%df", ticks.decimals);
+  if (axis == 1) {
+    std::string widest = "-0.000";
+    for (int i = 0; i < ticks.count; ++i) {
+      if (ticks.Label(i).size() > widest.size()) widest = ticks.Label(i);
+    }
+    std::snprintf(f.minwidth, sizeof(f.minwidth), "%s", widest.c_str());
+  }
 }
 
 Eigen::Vector3f ErrorColour(double error_m, double red_at_m) {
@@ -160,9 +176,13 @@ void PlotSeries::Fill(mjvFigure& f) const {
       hi = mid + 0.5f * min_span_;
     }
     const float pad = std::max(0.08f * (hi - lo), 1e-3f);
-    f.range[1][0] = std::max(lo - pad, floor_);
-    f.range[1][1] = hi + pad;
+    lo = std::max(lo - pad, floor_);
+    hi = hi + pad;
+  } else {  // no data yet: mjv_defaultFigure's range, if it has one
+    lo = f.range[1][0] < f.range[1][1] ? f.range[1][0] : 0.0f;
+    hi = f.range[1][0] < f.range[1][1] ? f.range[1][1] : 1.0f;
   }
+  SetFigureTicks(f, 1, NiceTicks(lo, hi, max_ticks_));
 }
 
 }  // namespace formsim

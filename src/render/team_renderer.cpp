@@ -39,7 +39,7 @@ SceneOptions SceneOptionsOf(const TeamRendererConfig& c) {
   return o;
 }
 
-void StyleFigure(mjvFigure& f, const char* title, double duration_s, const char* yformat) {
+void StyleFigure(mjvFigure& f, const char* title, double duration_s) {
   mjv_defaultFigure(&f);
   f.flg_legend = 1;
   f.flg_ticklabel[0] = 1;
@@ -47,8 +47,6 @@ void StyleFigure(mjvFigure& f, const char* title, double duration_s, const char*
   f.flg_extend = 0;
   f.linewidth = 2.5f;
   f.gridwidth = 1.0f;
-  f.gridsize[0] = 5;
-  f.gridsize[1] = 5;
   const float grid[3] = {0.34f, 0.36f, 0.4f};
   const float figure[4] = {0.09f, 0.1f, 0.12f, 1.0f};
   const float pane[4] = {0.13f, 0.14f, 0.17f, 1.0f};
@@ -59,10 +57,7 @@ void StyleFigure(mjvFigure& f, const char* title, double duration_s, const char*
   std::memcpy(f.panergba, pane, sizeof(pane));
   std::memcpy(f.legendrgba, legend, sizeof(legend));
   std::memcpy(f.textrgb, text, sizeof(text));
-  f.range[0][0] = 0.0f;
-  f.range[0][1] = static_cast<float>(duration_s);
-  std::snprintf(f.xformat, sizeof(f.xformat), "%%.0f");
-  std::snprintf(f.yformat, sizeof(f.yformat), "%s", yformat);
+  SetFigureTicks(f, 0, NiceTicks(0.0, duration_s, 6));
   std::snprintf(f.minwidth, sizeof(f.minwidth), "-0.000");
   std::snprintf(f.title, sizeof(f.title), "%s", title);
   std::snprintf(f.xlabel, sizeof(f.xlabel), "t [s]");
@@ -189,9 +184,9 @@ TeamRenderer::TeamRenderer(const TeamRendererConfig& config)
   }
   sides_figure_ = std::make_unique<mjvFigure>();
   biases_figure_ = std::make_unique<mjvFigure>();
-  StyleFigure(*sides_figure_, "Side lengths [m]", config_.duration_s, "%.1f");
+  StyleFigure(*sides_figure_, "Side lengths [m]", config_.duration_s);
   sides_.set_floor(0.0);  // a distance
-  StyleFigure(*biases_figure_, "Bias estimates [m/s]", config_.duration_s, "%.2f");
+  StyleFigure(*biases_figure_, "Bias estimates [m/s]", config_.duration_s);
   sides_legend_ = FittedLegend(sides_);
 }
 
@@ -391,16 +386,41 @@ void TeamRenderer::DrawLabels(const TeamFrame& frame, RgbImage& image) const {
   }
 }
 
-void TeamRenderer::DrawText(const TeamFrame& frame, RgbImage& image) {
+TeamRenderer::TextLayout TeamRenderer::LayOutText(const TeamFrame& frame) const {
+  TextLayout out;
+  if (!font_) return out;
   const int n = scene_.vehicle_count();
-  DrawLabels(frame, image);
+  const PixelRect area{0, 0, scene_viewport_.width, scene_viewport_.height};
+  // The caption (bottom left): the run, then what the marks mean, wrapped to the 3-D view's
+  // width so that no line reaches the plot column.
+  const int room = TextLineRoomPx(*font_, area.width);
+  std::vector<std::string> caption = {config_.caption};
+  if (config_.camera.kind == CameraChoice::Kind::kTop) caption.push_back("North up");
+  if (config_.caption.empty()) caption.erase(caption.begin());
+  std::vector<std::string> legend = {"spheres: desired formation at the centroid"};
+  if (config_.ghost_count > 0 && !config_.ghost_label.empty()) {
+    legend.push_back("faint airframes: " + config_.ghost_label);
+  }
+  if (!frame.contacts.empty()) legend.push_back("red ring: airframes touching");
+  if (std::any_of(frame.safety_active.begin(), frame.safety_active.end(),
+                  [](unsigned char a) { return a != 0; })) {
+    legend.push_back("amber ring: safety filter active");
+  }
+  for (const std::vector<std::string>& items : {caption, legend}) {
+    for (const std::string& line : WrapItems(*font_, items, "   ", room)) out.caption.push_back({line});
+  }
+  out.caption_box = TextTableBox(*font_, TextCorner::kBottomLeft, area, out.caption);
+
+  // The status table (top left): time, a row per vehicle, the pairs in contact. Vehicle rows
+  // that would reach the caption are left out ("... N more").
   char buf[160];
   std::snprintf(buf, sizeof(buf), "%.1f s of %.0f s", frame.t_s, config_.duration_s);
-  TextTable table{{"time", buf}};
+  const std::vector<std::string> time_row = {"time", buf};
   bool axes_equal = true;
   for (int i = 0; i < n; ++i) {
     axes_equal = axes_equal && std::abs(frame.bias_estimates_ne_mps(i, 0) - frame.bias_estimates_ne_mps(i, 1)) < 5e-4;
   }
+  TextTable vehicle_rows;
   for (int i = 0; i < std::min(n, kMaxTextRows); ++i) {
     const double bn = frame.bias_estimates_ne_mps(i, 0), be = frame.bias_estimates_ne_mps(i, 1);
     if (axes_equal) {
@@ -408,34 +428,58 @@ void TeamRenderer::DrawText(const TeamFrame& frame, RgbImage& image) {
     } else {
       std::snprintf(buf, sizeof(buf), "est. bias N %+.3f, E %+.3f m/s", bn, be);
     }
-    table.push_back({"Q" + std::to_string(i + 1), ToString(frame.phases[static_cast<size_t>(i)]), buf});
+    vehicle_rows.push_back({"Q" + std::to_string(i + 1), ToString(frame.phases[static_cast<size_t>(i)]), buf});
   }
-  if (n > kMaxTextRows) table.push_back({"...", std::to_string(n - kMaxTextRows) + " more"});
   // Pairs in contact, closest first (at most three rows; the rings show every pair).
   std::vector<ClosestPair> contacts = frame.contacts;
   std::sort(contacts.begin(), contacts.end(),
             [](const ClosestPair& x, const ClosestPair& y) { return x.distance_m < y.distance_m; });
+  TextTable contact_rows;
+  // The pair where the vehicles' numbers are, the distance in the bias column: no column grows
+  // much wider than the vehicles' rows make it (the table must stay inside the 3-D view).
   for (size_t k = 0; k < std::min<size_t>(contacts.size(), 3); ++k) {
-    std::snprintf(buf, sizeof(buf), "%d-%d %.3f m apart < span %.2f m", contacts[k].first + 1,
-                  contacts[k].second + 1, contacts[k].distance_m, config_.airframe.span_m());
-    table.push_back({"CONTACT", buf});
+    std::snprintf(buf, sizeof(buf), "%.3f m apart < span %.2f m", contacts[k].distance_m,
+                  config_.airframe.span_m());
+    contact_rows.push_back({std::to_string(contacts[k].first + 1) + "-" + std::to_string(contacts[k].second + 1),
+                            "CONTACT", buf});
   }
-  if (contacts.size() > 3) table.push_back({"CONTACT", std::to_string(contacts.size() - 3) + " more pairs"});
+  if (contacts.size() > 3) contact_rows.push_back({"...", "CONTACT", std::to_string(contacts.size() - 3) + " more pairs"});
+  const int gap = TextBoxMarginPx(*font_);
+  for (int shown = static_cast<int>(vehicle_rows.size());; --shown) {
+    out.status = {time_row};
+    out.status.insert(out.status.end(), vehicle_rows.begin(), vehicle_rows.begin() + shown);
+    if (n > shown) out.status.push_back({"...", std::to_string(n - shown) + " more"});
+    out.status.insert(out.status.end(), contact_rows.begin(), contact_rows.end());
+    out.status_box = TextTableBox(*font_, TextCorner::kTopLeft, area, out.status);
+    if (shown == 0 || out.status_box.y + out.status_box.height + gap <= out.caption_box.y) break;
+  }
+  return out;
+}
+
+void TeamRenderer::DrawText(const TeamFrame& frame, RgbImage& image) {
+  DrawLabels(frame, image);
+  const TextLayout text = LayOutText(frame);
   // MuJoCo's font, drawn on the CPU (bitmap_font.hpp: mjr_overlay costs a fifth of a frame).
   const PixelRect area{0, 0, scene_viewport_.width, scene_viewport_.height};
-  DrawTextTable(image, *font_, TextCorner::kTopLeft, area, table);
-  std::string caption = config_.caption;
-  if (config_.camera.kind == CameraChoice::Kind::kTop) caption += (caption.empty() ? "" : "   ") + std::string("North up");
-  std::string legend = "spheres: desired formation at the centroid";
-  if (config_.ghost_count > 0 && !config_.ghost_label.empty()) {
-    legend += "   faint airframes: " + config_.ghost_label;
+  DrawTextTable(image, *font_, TextCorner::kTopLeft, area, text.status);
+  DrawTextTable(image, *font_, TextCorner::kBottomLeft, area, text.caption);
+}
+
+OverlayBoxes TeamRenderer::Boxes(const TeamFrame& frame) const {
+  OverlayBoxes b;
+  if (config_.text) {
+    const TextLayout text = LayOutText(frame);
+    b.status = text.status_box;
+    b.caption = text.caption_box;
   }
-  if (!frame.contacts.empty()) legend += "   red ring: airframes touching";
-  if (std::any_of(frame.safety_active.begin(), frame.safety_active.end(),
-                  [](unsigned char a) { return a != 0; })) {
-    legend += "   amber ring: safety filter active";
+  if (config_.plots) {
+    const PlotLayout l = Layout();
+    b.sides = l.sides;
+    b.sides_legend = l.sides_legend;
+    b.biases = l.biases;
+    b.biases_legend = l.biases_legend;
   }
-  DrawTextTable(image, *font_, TextCorner::kBottomLeft, area, {{caption}, {legend}});
+  return b;
 }
 
 void TeamRenderer::UpdatePlots(const TeamFrame& frame) {
@@ -506,10 +550,14 @@ void TeamRenderer::DrawPlots() {
   auto gl_rect = [&](const PixelRect& r) {  // MuJoCo counts rows from the bottom
     return mjrRect{r.x, config_.height - r.y - r.height, r.width, r.height};
   };
+  // Tick labels need room: fewer of them on a narrow or short figure.
+  const int x_ticks = l.sides.width < 320 ? 4 : 6;
   for (mjvFigure* f : {sides_figure_.get(), biases_figure_.get()}) {
     f->flg_legend = font_ ? 0 : 1;
-    f->gridsize[0] = l.sides.width < 320 ? 3 : 5;  // tick labels need room
+    SetFigureTicks(*f, 0, NiceTicks(0.0, config_.duration_s, x_ticks));
   }
+  sides_.set_max_ticks(l.sides.height < 200 ? 4 : 6);
+  biases_.set_max_ticks(l.biases.height < 200 ? 4 : 6);
   sides_.Fill(*sides_figure_);
   biases_.Fill(*biases_figure_);
   mjr_figure(gl_rect(l.sides), sides_figure_.get(), con);

@@ -83,9 +83,21 @@ using TextTable = std::vector<std::vector<std::string>>;
 
 /// A table of text in a box, as mjr_overlay draws its two columns: each column as wide as its
 /// widest cell, the first column in a dimmer colour, on a translucent dark background, in the
-/// corner @p corner of @p area. Returns the box drawn (empty for no rows).
+/// corner @p corner of @p area. Returns the box drawn (empty for no rows), TextTableBox's.
 PixelRect DrawTextTable(RgbImage& image, const BitmapFont& font, TextCorner corner,
                         const PixelRect& area, const TextTable& rows);
+/// The box DrawTextTable draws @p rows in (a margin inside @p area's corner; as wide as the
+/// rows need, whatever the area's width: see TextLineRoomPx).
+PixelRect TextTableBox(const BitmapFont& font, TextCorner corner, const PixelRect& area,
+                       const TextTable& rows);
+/// Gap between a text box and its area's edge, px.
+int TextBoxMarginPx(const BitmapFont& font);
+/// The widest line of a one-column table whose box stays inside an area @p area_width wide, px.
+int TextLineRoomPx(const BitmapFont& font, int area_width);
+/// @p items joined by @p separator into lines at most @p max_width_px wide, each item whole and
+/// in order (an item wider than that on its own stays one line).
+std::vector<std::string> WrapItems(const BitmapFont& font, const std::vector<std::string>& items,
+                                   const std::string& separator, int max_width_px);
 
 /// One entry of a plot legend: a line's name and colour (no stroke: a note, "+40 more").
 struct LegendEntry {

@@ -12,6 +12,8 @@
 #include <Eigen/Dense>
 #include <mujoco/mujoco.h>
 
+#include "formsim/core/axis_ticks.hpp"
+
 namespace formsim {
 
 /// Appends a geom to @p scene; returns it, or nullptr when the scene is full (then nothing more
@@ -21,6 +23,13 @@ mjvGeom* AppendGeom(mjvScene& scene, int type, const Eigen::Vector3d& size,
 /// A capsule (or other connector type) of @p radius from @p a to @p b.
 mjvGeom* AppendConnector(mjvScene& scene, int type, double radius, const Eigen::Vector3d& a,
                          const Eigen::Vector3d& b, const Eigen::Vector4f& rgba);
+
+/// Sets axis @p axis (0: x, 1: y) of @p figure to @p ticks: the range from the first tick to the
+/// last, a grid line at each tick, labels with the ticks' decimals. mjr_figure (flg_extend 0)
+/// draws gridsize[axis] grid lines evenly from range[axis][0] to range[axis][1] and labels each
+/// with its value, so the lines and labels drawn are the ticks. For the y axis, minwidth (the
+/// room mjr_figure keeps for a label) grows to the longest label.
+void SetFigureTicks(mjvFigure& figure, int axis, const AxisTicks& ticks);
 
 /// Green (no error) through yellow to red (error >= @p red_at_m).
 Eigen::Vector3f ErrorColour(double error_m, double red_at_m);
@@ -69,8 +78,8 @@ class PlotSeries {
   void Add(int line, double x, double y);
   /// A constant line from x0 to x1 (a target, say).
   void SetConstant(int line, double x0, double x1, double y);
-  /// Copies the lines into @p figure (linepnt, linedata, linergb, linename) and sets its y range
-  /// to the data's (with 8% margin).
+  /// Copies the lines into @p figure (linepnt, linedata, linergb, linename) and sets its y axis
+  /// to the nice ticks (at most max_ticks()) that enclose the data's range with 8% margin.
   void Fill(mjvFigure& figure) const;
   int line_count() const { return static_cast<int>(lines_.size()); }
   const std::vector<Line>& lines() const { return lines_; }
@@ -78,11 +87,15 @@ class PlotSeries {
   void set_floor(double y) { floor_ = static_cast<float>(y); }
   /// The y range spans at least @p span (so that a flat start does not magnify noise).
   void set_min_span(double span) { min_span_ = static_cast<float>(span); }
+  /// The most ticks on the y axis (>= 3).
+  void set_max_ticks(int ticks) { max_ticks_ = ticks < 3 ? 3 : ticks; }
+  int max_ticks() const { return max_ticks_; }
 
  private:
   std::vector<Line> lines_;
   float floor_ = -std::numeric_limits<float>::infinity();
   float min_span_ = 0.0f;
+  int max_ticks_ = 6;
 };
 
 }  // namespace formsim

@@ -6,7 +6,11 @@
 /// the bias estimates), read back as an RgbImage.
 ///
 /// Layout: the 3-D view fills the left part of the frame; with plots on, the right 34% holds the
-/// two figures, one above the other.
+/// two figures, one above the other, each with its legend below it. The text overlay stays in the
+/// 3-D view: the status table at its top left gives up vehicle rows rather than reach the
+/// caption, and the caption at its bottom left wraps rather than reach the plot column
+/// (Boxes(); tests/render/overlay_layout_test.cpp checks them over team sizes and marks). Each
+/// plot axis has nice-number ticks (NiceTicks).
 
 #include <memory>
 #include <optional>
@@ -85,6 +89,18 @@ struct TeamFrame {
   std::vector<unsigned char> safety_active;
 };
 
+/// Where a frame's text and plots sit (rows from the top; an empty rectangle for a part that is
+/// not drawn): the status table at the top left of the 3-D view, the caption at its bottom left
+/// (wrapped to the view's width), and the plot column's two figures, each with its legend below.
+struct OverlayBoxes {
+  PixelRect status;
+  PixelRect caption;
+  PixelRect sides;
+  PixelRect sides_legend;
+  PixelRect biases;
+  PixelRect biases_legend;
+};
+
 class TeamRenderer {
  public:
   /// Builds the scene, the GL context and checks the camera.
@@ -98,6 +114,11 @@ class TeamRenderer {
   void Render(const TeamFrame& frame, RgbImage& out);
 
   const TeamRendererConfig& config() const { return config_; }
+  /// The boxes Render() would draw @p frame's text and plots in.
+  OverlayBoxes Boxes(const TeamFrame& frame) const;
+  /// The live plots as last drawn (their data, ranges and ticks once a frame has been drawn).
+  const mjvFigure& sides_figure() const { return *sides_figure_; }
+  const mjvFigure& biases_figure() const { return *biases_figure_; }
   /// The free camera of the top view (for tests projecting positions).
   const mjvCamera& top_camera() const { return top_camera_; }
   /// The GL camera the last frame's 3-D view was drawn with (for ProjectToPixel).
@@ -111,6 +132,12 @@ class TeamRenderer {
 
  private:
   void AddOverlayGeoms(const TeamFrame& frame);
+  /// The text overlay's tables and boxes for @p frame (empty without a font).
+  struct TextLayout {
+    TextTable status, caption;
+    PixelRect status_box, caption_box;
+  };
+  TextLayout LayOutText(const TeamFrame& frame) const;
   void DrawText(const TeamFrame& frame, RgbImage& image);
   void DrawLabels(const TeamFrame& frame, RgbImage& image) const;
   void UpdatePlots(const TeamFrame& frame);
