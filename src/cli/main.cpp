@@ -119,9 +119,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
 
   // validate
-  std::string validate_path;
-  CLI::App* validate = app.add_subcommand("validate", "Check a scenario file and print it resolved");
-  validate->add_option("scenario", validate_path, "Scenario file (YAML)")->required();
+  std::optional<std::string> validate_path;
+  CLI::App* validate = app.add_subcommand(
+      "validate", "Check a scenario file (the report's when none is named) and print it resolved");
+  validate->add_option("scenario", validate_path, "Scenario file (YAML)");
   validate->add_option("--set", overrides, "Override a scenario key")->take_all();
 
   // export-model

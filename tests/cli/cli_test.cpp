@@ -194,6 +194,29 @@ TEST(CliTest, ValidatePrintsTheResolvedScenario) {
   EXPECT_NE(r.out.find("gain: 0.015"), std::string::npos);
 }
 
+// With no file, validate checks and prints the built-in scenario as `run` flies it: the very
+// text run writes as scenario.resolved.yaml, --set applied; a bad --set is refused as run
+// refuses it.
+TEST(CliTest, ValidateWithoutAFilePrintsTheBuiltInScenarioAsRunFliesIt) {
+  const auto v = RunProcess({FORMSIM_BINARY, "validate", "--set", "duration_s=0.5"});
+  ASSERT_EQ(v.exit_status, 0) << v.err;
+  const fs::path out = FreshDir("validate_built_in");
+  const auto r = RunProcess({FORMSIM_BINARY, "run", "--out", out.string(), "--no-plots", "--set",
+                             "duration_s=0.5"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  std::ifstream in(out / "scenario.resolved.yaml", std::ios::binary);
+  const std::string resolved((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(v.out, resolved);
+  EXPECT_EQ(v.out.rfind("name: report-triangle\nduration_s: 0.5\n", 0), 0u) << v.out.substr(0, 200);
+  const auto bad = RunProcess({FORMSIM_BINARY, "validate", "--set", "controller.gain=-1"});
+  const auto bad_run = RunProcess({FORMSIM_BINARY, "run", "--out", (out / "bad").string(), "--set",
+                                   "controller.gain=-1"});
+  EXPECT_EQ(bad.exit_status, 2);
+  EXPECT_EQ(bad.err, bad_run.err);
+  EXPECT_NE(bad.err.find("controller.gain"), std::string::npos) << bad.err;
+  EXPECT_TRUE(bad.out.empty()) << bad.out;
+}
+
 // libmujoco is opened at its first call (src/mujoco/mujoco_runtime.cpp), not at every start: a
 // kinematic run never loads it, a dynamic one does. The dynamic loader reports each library it
 // loads when LD_DEBUG=files; the children inherit it, this test program does not read it.
