@@ -237,6 +237,21 @@ int Sweep(const SweepRequest& request, const std::atomic<bool>* stop, std::ostre
   const std::vector<std::string> columns = RunsCsvColumns(study);
   const std::string study_text = StudyJson(study, runs, columns).dump(1) + "\n";
 
+  // The base scenario and the checks that need it, before anything is written or listed: a
+  // study that a sweep refuses gets no commands either (each would fail under GNU parallel).
+  Base base;
+  if (!request.collect) {
+    if (study.scenario_path) {
+      base.text = ReadInputFile(*study.scenario_path, "scenario");
+      base.source = *study.scenario_path;
+    } else {
+      base.text = ScenarioToYaml(ReportScenario());
+      base.source = kBuiltInScenarioSource;
+    }
+    for (const std::string& plant : study.plants) base.contexts[plant] = ScenarioContextFor({plant});
+    CheckStudyKeys(study, base);
+  }
+
   if (request.list) {
     // One command per run (or per run still to do, with --resume), absolute paths so that GNU
     // parallel may start them from anywhere; each writes the same files as a sweep does.
@@ -275,18 +290,6 @@ int Sweep(const SweepRequest& request, const std::atomic<bool>* stop, std::ostre
     }
     return status;
   }
-
-  // The base scenario and the checks that need it, before anything is written.
-  Base base;
-  if (study.scenario_path) {
-    base.text = ReadInputFile(*study.scenario_path, "scenario");
-    base.source = *study.scenario_path;
-  } else {
-    base.text = ScenarioToYaml(ReportScenario());
-    base.source = kBuiltInScenarioSource;
-  }
-  for (const std::string& plant : study.plants) base.contexts[plant] = ScenarioContextFor({plant});
-  CheckStudyKeys(study, base);
 
   // The folder: a new one, or one holding this very study (shards share it).
   std::error_code ec;

@@ -400,6 +400,26 @@ TEST(SweepTest, BadStudyFilesGetLocatedErrorsAndWriteNothing) {
   EXPECT_NE(other.err.find("holds another study"), std::string::npos) << other.err;
 }
 
+// --list checks the study as a sweep does, before it prints anything: a study the sweep refuses
+// gets the same message and exit status from --list, and no commands.
+TEST(SweepTest, ListRefusesWhatASweepRefusesWithTheSameMessage) {
+  const TempDir dir("sweep-list-bad");
+  for (const char* study : {"plants: [kinematic]\ngrid:\n  controller.gian: [1, 2]\n",
+                            "plants: [kinematic]\nset:\n  controller.gain: -1\n",
+                            "plants: [kinematic]\nrandom:\n  count: 2\n  seed: 1\n  keys:\n"
+                            "    vehicles[7].bias_ne_mps: {uniform: [[0, 0], [1, 1]]}\n"}) {
+    WriteText(dir / "study.yaml", study);
+    const ProcessResult sweep = Formsim({"sweep", dir / "study.yaml", "--out", dir / "out"});
+    const ProcessResult list = Formsim({"sweep", dir / "study.yaml", "--out", dir / "out", "--list"});
+    EXPECT_EQ(sweep.exit_status, 2) << study;
+    EXPECT_EQ(list.exit_status, sweep.exit_status) << study;
+    EXPECT_EQ(list.err, sweep.err) << study;
+    EXPECT_NE(list.err.find("study.yaml:"), std::string::npos) << list.err;
+    EXPECT_EQ(list.out, "") << study;
+    EXPECT_FALSE(fs::exists(dir / "out")) << study;
+  }
+}
+
 // The study figures (matplotlib) of a 2-D grid, drawn by `formsim plot` on the study folder (the
 // sweep itself calls the same script at its end; --no-plots here keeps the test to one drawing).
 TEST(SweepTest, StudyFiguresAreDrawnByFormsimPlot) {
