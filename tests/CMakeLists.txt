@@ -138,7 +138,7 @@ formsim_add_test(scenario_library_test
 
 # The figures' Python package (scripts/formsim_plots), run by Debian's interpreter as formsim
 # runs it; -B: no __pycache__ in the source tree.
-foreach(module cli figure summary study)
+foreach(module cli figure summary study separation)
   add_test(NAME formsim_plots.${module}
            COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/scripts/formsim_plots/${module}_test.py)
 endforeach()

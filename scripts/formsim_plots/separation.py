@@ -1,6 +1,8 @@
 """separation.png: the minimum pairwise separation against time, with the airframe span and, with
 the safety filter on, its radius marked, and the closest pass of the log and of every step."""
 
+import math
+
 import matplotlib.ticker
 import numpy as np
 
@@ -19,6 +21,29 @@ def min_separation(run):
                 best = np.minimum(best, np.linalg.norm(p[:, a] - p[:, b], axis=1))
         return best, True
     return np.min(np.stack(list(run.d.values()), axis=1), axis=1), False
+
+
+def log_ticks(lo, hi):
+    """Mantissas of the labelled ticks of a log axis from lo to hi: 1, 2 and 5 per decade (0.5,
+    1, 2, 5, ...) over up to three decades, 1 and 3 up to six, every decade beyond; 1 to 9 when
+    the axis spans less than a decade, so that at least three ticks fall inside any range of a
+    factor 3 or more."""
+    decades = math.log10(hi / lo)
+    if decades < 1.0:
+        return tuple(float(m) for m in range(1, 10))
+    if decades <= 3.0:
+        return (1.0, 2.0, 5.0)
+    if decades <= 6.0:
+        return (1.0, 3.0)
+    return (1.0,)
+
+
+def log_axis_ticks(axis, lo, hi):
+    """Labels the ticks log_ticks chooses on a log-scaled axis, as plain numbers ("0.05", "2")."""
+    axis.set_major_locator(matplotlib.ticker.LogLocator(base=10.0, subs=log_ticks(lo, hi),
+                                                        numticks=100))
+    axis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda y, _: f"{y:g}"))
+    axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
 
 
 def plot_separation(run, colours):
@@ -56,8 +81,9 @@ def plot_separation(run, colours):
         if line is not None:
             low = min(low, line)
     ax.set_yscale("log")
-    ax.set_ylim(low / 2.0, max(float(np.max(sep)), span or 0.0, radius or 0.0) * 1.5)
-    ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda y, _: f"{y:g}"))
+    ylim = (low / 2.0, max(float(np.max(sep)), span or 0.0, radius or 0.0) * 1.5)
+    ax.set_ylim(*ylim)
+    log_axis_ticks(ax.yaxis, *ylim)
     ax.set_ylabel("minimum separation [m] (log scale)")
     which = "" if all_pairs else " — graph edges only (N > 10)"
     ax.set_title(f"Minimum pairwise separation{which} — {run.title_tag}")
