@@ -20,7 +20,9 @@ engaged, the fraction whose estimate was off by more than 10% at engagement (veh
 false_trigger).
 Runs whose status is not "completed" are left out. time_to_5cm_s is empty for a run that never
 got every edge within 5 cm: its median counts such runs as later than every reached time (so it
-exists only where at least half the runs got there), and the panels say how many did.
+exists only where at least half the runs got there), and the panels say how many did. Those runs
+are drawn as censored markers (hollow triangles) at the top of the time_to_5cm_s panels, at the
+runs' duration when the study sets it, each with its count, and a legend entry with the total.
 """
 
 import csv
@@ -159,6 +161,46 @@ def note_reached(ax, runs, metric, duration_s):
             color="0.35")
 
 
+CENSORED_LABEL = "never formed"
+# Bottom right, above the note of how many runs got there (note_reached, bottom left).
+CENSORED_LEGEND = {"loc": "lower right", "bbox_to_anchor": (1.0, 0.07)}
+
+
+def censored_level(ax, reached, duration_s):
+    """Where runs that never reached an event time are drawn: at the runs' end when the study
+    sets the duration (they had not got there by then), else a little above every reached time;
+    the axis is stretched to show it."""
+    reached = [v for v in reached if math.isfinite(v)]
+    if duration_s is not None and (not reached or duration_s >= max(reached)):
+        level = duration_s
+    else:
+        level = 1.15 * max(reached) if reached else 1.0
+    lo, hi = ax.get_ylim()
+    if not reached:
+        lo = 0.0
+    ax.set_ylim(min(lo, level * 0.9), max(hi, level * 1.06))
+    return level
+
+
+def draw_censored(ax, xs, counts, level, colour, name=None, dx=0.0):
+    """Runs that never reached the event: a hollow triangle at the top per x with any (counts:
+    how many), labelled with the count; one legend entry naming how many in all. dx shifts the
+    markers sideways (several lines at one x). Returns that total."""
+    points = [(x + dx, c) for x, c in zip(xs, counts) if c > 0]
+    total = sum(c for _, c in points)
+    if not points:
+        return 0
+    label = f"{CENSORED_LABEL}: {total} run{'s' if total != 1 else ''}"
+    if name:
+        label = f"{name}, {label}"
+    ax.plot([x for x, _ in points], [level] * len(points), ls="none", marker="^", ms=6,
+            mfc="none", mec=colour, mew=1.4, label=label, clip_on=False, zorder=4)
+    for x, c in points:
+        ax.annotate(f"{c}", (x, level), textcoords="offset points", xytext=(0, 5), ha="center",
+                    va="bottom", fontsize=6, color=colour)
+    return total
+
+
 def file_part(key):
     return re.sub(r"[^A-Za-z0-9]+", "_", key).strip("_")
 
@@ -186,6 +228,7 @@ def plot_vs_key(study, runs, key, other, colours):
     styles = {"kinematic": "--", "lagged": ":", "dynamic": "-"}
     for ax, (metric, label) in zip(axes, METRICS):
         line = 0
+        censored = []  # per line: xs, runs that never reached the event at each, colour, name
         for plant in study["plants"]:
             for o in others:
                 group = [r for r in runs if r["plant"] == plant and (o is None or r[other] == o)]
@@ -200,14 +243,27 @@ def plot_vs_key(study, runs, key, other, colours):
                         markersize=3, label=name)
                 ax.fill_between(xs, stats[:, 1], stats[:, 2], color=colour, alpha=0.18, lw=0)
                 if metric in EVENT_TIMES:
+                    never = []
                     for x, v in zip(xs, values):
                         k, n = reached_count([r for r in group if r[key] == v], metric)
+                        never.append(n - k)
                         if 0 < k < n:  # the band's runs: how many of the point's samples
                             y = stats[values.index(v), 2]
                             ax.annotate(f"{k}/{n}", (x, y), textcoords="offset points",
                                         xytext=(0, 3), ha="center", fontsize=6, color=colour)
+                    censored.append((list(xs), never, colour, name))
         if metric in EVENT_TIMES:
+            level = censored_level(ax, [number(r.get(metric)) for r in runs], duration_of(study))
+            # Lines side by side at each x: a fortieth of the x range apart.
+            width = (max(xs) - min(xs)) if len(xs) > 1 else 1.0
+            for j, (xs_c, never, colour, name) in enumerate(censored):
+                draw_censored(ax, xs_c, never, level, colour, name if len(censored) > 1 else None,
+                              dx=0.025 * width * (j - (len(censored) - 1) / 2.0))
             note_reached(ax, runs, metric, duration_of(study))
+            if any(sum(never) for _, never, _, _ in censored):
+                ax.legend(handles=[h for h in ax.get_legend_handles_labels()[0]
+                                   if h.get_label().find(CENSORED_LABEL) >= 0], fontsize=6,
+                          **CENSORED_LEGEND)
         ax.set_title(label, fontsize=9)
         ax.set_xlabel(key, fontsize=8)
         if not numeric:
@@ -273,6 +329,14 @@ def plot_samples(study, runs, colours):
                 if values.size:
                     ax.boxplot([values], positions=[k], widths=0.6)
         if metric in EVENT_TIMES:
+            # The runs that never got there, as censored markers at the top, one per plant.
+            level = censored_level(ax, [number(r.get(metric)) for r in runs], duration_of(study))
+            for k, plant in enumerate(study["plants"]):
+                reached, n = reached_count([r for r in runs if r["plant"] == plant], metric)
+                draw_censored(ax, [k], [n - reached], level, colours[k % len(colours)],
+                              plant if len(study["plants"]) > 1 else None)
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=6, **CENSORED_LEGEND)
             note_reached(ax, runs, metric, duration_of(study))
         ax.set_xticks(range(len(study["plants"])), study["plants"], fontsize=7)
         ax.set_title(label, fontsize=9)

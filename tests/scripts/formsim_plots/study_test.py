@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""Tests of scripts/formsim_plots/study.py's numbers (no drawing): the per-grid-point summaries
-and the false-trigger rate, from a synthetic study folder whose values are chosen by hand."""
+"""Tests of scripts/formsim_plots/study.py: the per-grid-point summaries and the false-trigger
+rate, from a synthetic study folder whose values are chosen by hand; and the runs that never
+formed, as the time_to_5cm_s panels draw them (read from the matplotlib objects)."""
 
 import json
 import math
@@ -83,6 +84,75 @@ class StudyFolderTest(unittest.TestCase):
         p, _, _ = study.summarize(runs, study.FALSE_TRIGGER)
         self.assertEqual(p, 2 / 4)  # two of the four vehicles with a ratio; one never engaged
         self.assertEqual([r["engage_error_ratio_max"] for r in runs], [0.2, 0.3, 0.01])
+
+
+class CensoredRunsTest(unittest.TestCase):
+    """The time_to_5cm_s panels draw the runs that never formed: a marker at the top (the runs'
+    duration, 400 s here) with their count, and a legend entry naming how many."""
+
+    def setUp(self):
+        import matplotlib.pyplot as plt
+        from formsim_plots.style import STYLE
+        self.plt, self.style = plt, STYLE
+        self.study = {"name": "mc", "plants": ["lagged"], "counts": {"samples": 5},
+                      "grid": [], "set": ["duration_s=400"]}
+        # Two of five formed (at 120 and 150 s); three never did.
+        self.runs = [{"run_id": f"{i:04d}", "plant": "lagged", "k": k, "status": "completed",
+                      "time_to_5cm_s": t, "_triggers": [0, 0]}
+                     for i, (k, t) in enumerate([("1", "120"), ("1", ""), ("2", "150"),
+                                                 ("2", ""), ("2", "")])]
+
+    def panel(self, fig):
+        index = [m for m, _ in study.METRICS].index("time_to_5cm_s")
+        return fig.axes[index] if len(fig.axes) == len(study.METRICS) else None
+
+    def censored_line(self, ax):
+        lines = [ln for ln in ax.get_lines() if study.CENSORED_LABEL in ln.get_label()]
+        self.assertEqual(len(lines), 1, [ln.get_label() for ln in ax.get_lines()])
+        return lines[0]
+
+    def test_the_monte_carlo_figure_marks_each_run_that_never_formed(self):
+        with self.plt.rc_context(self.style):
+            fig = study.plot_samples(self.study, self.runs, ["#1f77b4"])
+        try:
+            ax = self.panel(fig)
+            line = self.censored_line(ax)
+            self.assertEqual(list(line.get_ydata()), [400.0])  # at the runs' end
+            self.assertEqual(line.get_marker(), "^")
+            self.assertIn("3 runs", line.get_label())
+            legend = [t.get_text() for t in ax.get_legend().get_texts()]
+            self.assertIn("never formed: 3 runs", legend)
+            self.assertIn("3", [t.get_text() for t in ax.texts])  # the count by the marker
+            self.assertIn("2 of 5 runs got there in 400 s; median where half did",
+                          [t.get_text() for t in ax.texts])
+            self.assertGreaterEqual(ax.get_ylim()[1], 400.0)  # on the panel, at its top
+        finally:
+            self.plt.close(fig)
+
+    def test_the_grid_figure_marks_them_at_each_grid_value(self):
+        with self.plt.rc_context(self.style):
+            fig = study.plot_vs_key(self.study, self.runs, "k", None, ["#1f77b4"])
+        try:
+            ax = self.panel(fig)
+            line = self.censored_line(ax)
+            self.assertEqual(list(line.get_xdata()), [1.0, 2.0])
+            self.assertEqual(list(line.get_ydata()), [400.0, 400.0])
+            self.assertIn("3 runs", line.get_label())
+            self.assertEqual(sorted(t.get_text() for t in ax.texts if t.get_text() in "12"),
+                             ["1", "2"])  # one run at k = 1, two at k = 2
+        finally:
+            self.plt.close(fig)
+
+    def test_no_marker_when_every_run_formed(self):
+        runs = [dict(r, time_to_5cm_s="100") for r in self.runs]
+        with self.plt.rc_context(self.style):
+            fig = study.plot_samples(self.study, runs, ["#1f77b4"])
+        try:
+            ax = self.panel(fig)
+            self.assertEqual([ln for ln in ax.get_lines()
+                              if study.CENSORED_LABEL in ln.get_label()], [])
+        finally:
+            self.plt.close(fig)
 
 
 if __name__ == "__main__":
