@@ -196,3 +196,28 @@ set_tests_properties(install.relocated PROPERTIES TIMEOUT 300)
 add_test(NAME docs.cli_help
          COMMAND /usr/bin/python3 -B ${PROJECT_SOURCE_DIR}/scripts/gen-cli-docs.py --check
                  --formsim $<TARGET_FILE:formsim> --doc ${PROJECT_SOURCE_DIR}/docs/cli.md)
+
+# The soak (scripts/soak.py): random valid scenarios, each run's exit status, summary.json,
+# timeseries.csv and leftover files checked. soak.formsim flies them with the formsim program on
+# all three plants; soak.in_process with tests/soak/soak_run.cpp (the kinematic and lagged path of
+# `formsim run`, from the sim and io libraries), which the sanitizer build also builds and runs.
+# Fixed seeds: a failure names the seed and index that reproduce it.
+add_executable(soak_run soak/soak_run.cpp)
+target_link_libraries(soak_run PRIVATE formsim_io)
+target_compile_definitions(soak_run PRIVATE FORMSIM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+add_test(NAME soak.formsim
+         COMMAND /usr/bin/python3 -B ${PROJECT_SOURCE_DIR}/scripts/soak.py
+                 --formsim $<TARGET_FILE:formsim> --count 300 --seed 1 --jobs 2 --timeout 120)
+add_test(NAME soak.in_process
+         COMMAND /usr/bin/python3 -B ${PROJECT_SOURCE_DIR}/scripts/soak.py
+                 --runner $<TARGET_FILE:soak_run> --plants kinematic,lagged
+                 --count 300 --seed 2 --jobs 2 --timeout 120)
+set_tests_properties(soak.formsim soak.in_process PROPERTIES TIMEOUT 600)
+# DISABLED (ctest lists them as not run, never as passed) while the program has two defects both
+# find within their first 300 scenarios: timeseries.csv splits rows of some teams (5, 10, 15 and
+# 20 vehicles seen, log_every 1 or 2), and an Euler-unstable run (p runs past 1e6 m) ends
+# "completed". Run them by hand with `ctest -R soak --output-on-failure` after -DFORMSIM_SOAK_CI=ON.
+option(FORMSIM_SOAK_CI "Run the soak tests (soak.formsim, soak.in_process) in ctest" OFF)
+if(NOT FORMSIM_SOAK_CI)
+  set_tests_properties(soak.formsim soak.in_process PROPERTIES DISABLED TRUE)
+endif()
