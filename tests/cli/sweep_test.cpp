@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
+#include <thread>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -327,6 +329,77 @@ TEST(SweepTest, ResumeAfterAKillFinishesTheStudyAsACleanSweep) {
   const std::vector<Row> rows = ReadRows(out + "/runs.csv");
   EXPECT_EQ(rows.size(), 40u);
   EXPECT_EQ(WithoutWallTime(rows), WithoutWallTime(ReadRows(dir / "clean/runs.csv")));
+}
+
+// Killed with SIGKILL three times, at seeded random instants (anywhere: while it starts, in the
+// middle of a run's timeseries.csv, between runs), each time resumed by the next `--resume`, the
+// sweep then finishes with the table of a sweep never interrupted, cell for cell but wall times,
+// and every run folder a finished run's. keep: all makes each run write its timeseries, so that a
+// kill also lands in a run's own outputs; --jobs 2 has two runs in flight at a kill.
+TEST(SweepTest, KilledThreeTimesAtRandomInstantsThenResumedGivesTheUninterruptedTable) {
+  const TempDir dir("sweep-kill9");
+  WriteText(dir / "study.yaml",
+            "plants: [kinematic, lagged]\n"
+            "set: {duration_s: 300}\n"
+            "random:\n"
+            "  count: 25\n"
+            "  seed: 5\n"
+            "  keys:\n"
+            "    vehicles[0].bias_ne_mps: {uniform: [[-0.2, -0.2], [0.2, 0.2]]}\n"
+            "keep: all\n");
+  const std::string out = dir / "out";
+  const long total = 50;
+  auto finished = [&] {
+    long n = 0;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(out + "/runs", ec)) n += fs::exists(e.path() / "result.json");
+    return n;
+  };
+  // The whole sweep takes about 1.8 s here (50 runs of 70 ms on 2 threads); three kills at most
+  // 0.5 s after their process started leave runs to do for the last --resume.
+  std::mt19937 random(20261223);
+  std::uniform_int_distribution<int> delay_ms(0, 500);
+  for (int kill = 0; kill < 3; ++kill) {
+    const TempDir capture("sweep-kill9-" + std::to_string(kill));
+    std::vector<std::string> argv = {FORMSIM_BINARY, "sweep", dir / "study.yaml", "--out", out,
+                                     "--jobs", "2", "--no-plots"};
+    if (kill > 0) argv.push_back("--resume");
+    const int after_ms = delay_ms(random);
+    Subprocess sweep(argv, capture.path().string());
+    std::this_thread::sleep_for(std::chrono::milliseconds(after_ms));
+    sweep.Signal(SIGKILL);
+    const ProcessResult killed = sweep.Wait();
+    ASSERT_EQ(killed.term_signal, SIGKILL)
+        << "kill " << kill << " at " << after_ms << " ms: the sweep ended first: " << killed.err;
+  }
+  const long before = finished();
+  ASSERT_LT(before, total) << "every run had finished before the last kill: nothing to resume";
+  EXPECT_FALSE(fs::exists(out + "/runs.csv"));
+
+  const ProcessResult resumed =
+      Formsim({"sweep", dir / "study.yaml", "--out", out, "--resume", "--jobs", "2", "--no-plots"});
+  ASSERT_EQ(resumed.exit_status, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find(std::to_string(total - before) + " runs flown"), std::string::npos)
+      << resumed.err;
+  ASSERT_EQ(Formsim({"sweep", dir / "study.yaml", "--out", dir / "clean", "--jobs", "2",
+                     "--no-plots"})
+                .exit_status,
+            0);
+  const std::vector<Row> rows = ReadRows(out + "/runs.csv");
+  EXPECT_EQ(rows.size(), static_cast<size_t>(total));
+  EXPECT_EQ(WithoutWallTime(rows), WithoutWallTime(ReadRows(dir / "clean/runs.csv")));
+  EXPECT_EQ(ReadText(out + "/vehicles.csv"), ReadText(dir / "clean/vehicles.csv"));
+  // Every run's folder holds what a finished run's holds, and the same timeseries.
+  for (const auto& e : fs::directory_iterator(dir / "clean/runs")) {
+    const fs::path run = fs::path(out) / "runs" / e.path().filename();
+    std::vector<std::string> names, clean_names;
+    for (const auto& f : fs::directory_iterator(run)) names.push_back(f.path().filename().string());
+    for (const auto& f : fs::directory_iterator(e.path())) clean_names.push_back(f.path().filename().string());
+    std::sort(names.begin(), names.end());
+    std::sort(clean_names.begin(), clean_names.end());
+    EXPECT_EQ(names, clean_names) << run;
+    EXPECT_EQ(ReadText(run / "timeseries.csv"), ReadText(e.path() / "timeseries.csv")) << run;
+  }
 }
 
 // MuJoCo runs on the sweep's worker threads: each run has its own models (compiled one at a time),
