@@ -6,7 +6,10 @@
 #     starts a single-node Slurm on localhost (scripts/slurm/localhost-cluster.sh), submits the
 #     study as a 3-task job array with scripts/slurm/sweep.sbatch, then the collect step as a job
 #     that depends on the array (the README's recipe), waits for both, checks that each array
-#     task ran its own shard and ended well, and stops the cluster (also on failure).
+#     task ran its own shard and ended well; then submits a longer study as a 3-task array,
+#     cancels task 1 with scancel while it flies its shard, lets the other two finish, resubmits
+#     task 1 alone (sbatch --array=1 ... --shard 1/3), collects, and stops the cluster (also on
+#     failure).
 #   cluster_sweep_test.sh parallel FORMSIM SOURCE_DIR WORK_DIR
 #     `formsim sweep STUDY --out DIR --list | parallel -j 2`, then --collect.
 #
@@ -66,6 +69,23 @@ grid:
 random:
   count: 2
   seed: 7
+  keys:
+    vehicles[0].bias_ne_mps: {uniform: [[-0.2, -0.2], [0.2, 0.2]]}
+    measurement.seed: {integers: [0, 1000000]}
+keep: summary
+EOF
+
+# The study of the scancel check: 12 runs of a few tenths of a second each (4 a shard), long
+# enough for the test to see task 1 finish a run and cancel it before it finishes its shard.
+cat > study-cancel.yaml <<'EOF'
+name: cluster-cancel-test
+plants: [kinematic]
+set:
+  duration_s: 6000
+  measurement.noise_std_m: 0.01
+random:
+  count: 12
+  seed: 11
   keys:
     vehicles[0].bias_ne_mps: {uniform: [[-0.2, -0.2], [0.2, 0.2]]}
     measurement.seed: {integers: [0, 1000000]}
@@ -243,6 +263,57 @@ run_slurm() {
   compgen -G "slurm-out/study_*.png" > /dev/null ||
     { cat slurm/collect.out >&2; fail "the collect job drew no study figure"; }
   same_table local/runs.csv slurm-out/runs.csv || fail "slurm-out/runs.csv differs from local/runs.csv"
+  slurm_cancel_and_resubmit
+}
+
+# scancel one array task in the middle of its shard, resubmit that task alone, collect: the table
+# of a local sweep.
+slurm_cancel_and_resubmit() {
+  "$formsim" sweep study-cancel.yaml --out local-cancel --jobs 1 --no-plots > local-cancel.log 2>&1 ||
+    { cat local-cancel.log >&2; fail "the local sweep of study-cancel.yaml failed"; }
+  local start=$SECONDS array_job
+  array_job="$(FORMSIM="$formsim" sbatch --parsable --array=0-2 --output="slurm/cancel_%A_%a.out" \
+    "$source_dir/scripts/slurm/sweep.sbatch" study-cancel.yaml cancel-out)" ||
+    fail "sbatch of the array to cancel failed"
+  array_job="${array_job%%;*}"
+  # Shard 1 of 3 is runs 0001, 0004, 0007 and 0010: cancel its task once it has finished one.
+  local end=$((SECONDS + wait_limit_s))
+  until compgen -G "cancel-out/runs/000[147]/result.json" > /dev/null ||
+        [ -f cancel-out/runs/0010/result.json ]; do
+    if [ "$SECONDS" -ge "$end" ]; then
+      scancel "$array_job" 2>/dev/null || true
+      fail "task 1 finished no run in $wait_limit_s s"
+    fi
+    sleep 0.05
+  done
+  scancel "${array_job}_1" || fail "scancel ${array_job}_1 failed"
+  wait_jobs "$array_job"
+  local state done_before
+  state="$(job_results "${array_job}_1")"
+  grep -q 'JobState=CANCELLED' <<< "$state" ||
+    fail "task 1 was not cancelled in the middle of its shard ($state): nothing to resubmit"
+  done_before="$(compgen -G "cancel-out/runs/*/result.json" | wc -l)"
+  [ "$done_before" -lt 12 ] || fail "all 12 runs finished although task 1 was cancelled"
+  [ ! -f cancel-out/runs.csv ] || fail "the cancelled array wrote a runs.csv"
+  say "task 1 cancelled with $done_before of 12 runs finished"
+
+  # Resubmitted alone, the task is an array of one: --shard says which shard it is.
+  local again
+  again="$(FORMSIM="$formsim" sbatch --parsable --array=1 --output="slurm/cancel_again_%A_%a.out" \
+    "$source_dir/scripts/slurm/sweep.sbatch" study-cancel.yaml cancel-out --shard 1/3)" ||
+    fail "sbatch of task 1 again failed"
+  again="${again%%;*}"
+  wait_jobs "$again"
+  job_results "$again" | grep -q 'JobState=COMPLETED ExitCode=0:0' ||
+    { cat slurm/cancel_again_*.out >&2; fail "the resubmitted task 1 failed"; }
+  grep -q "runs flown (0 not completed), [1-3] already done, 12 in the study, shard 1/3" \
+      slurm/cancel_again_*.out ||
+    { cat slurm/cancel_again_*.out >&2; fail "the resubmitted task did not resume shard 1/3"; }
+  "$formsim" sweep study-cancel.yaml --out cancel-out --collect --no-plots > cancel-collect.log 2>&1 ||
+    { cat cancel-collect.log >&2; fail "formsim sweep --collect after the resubmission failed"; }
+  say "cancel, resubmit and collect in $((SECONDS - start)) s"
+  same_table local-cancel/runs.csv cancel-out/runs.csv ||
+    fail "cancel-out/runs.csv differs from local-cancel/runs.csv"
 }
 
 case "$mode" in
