@@ -1,5 +1,7 @@
 #include "formsim/io/airframe_loader.hpp"
 
+#include "formsim/io/yaml_reader.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -70,14 +72,10 @@ std::vector<std::string> AirframeNames(const std::string& models_dir) {
   return names;
 }
 
-Airframe ParseAirframe(const std::string& yaml_text, const std::string& name,
-                       const std::string& origin) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(origin + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+namespace {
+
+Airframe ParseAirframeTree(const YAML::Node& root, const std::string& name,
+                           const std::string& origin) {
   if (!root.IsMap()) Fail(origin, &root, "(top level)", "must be a mapping of airframe keys");
   const std::set<std::string> allowed(AllowedKeys().begin(), AllowedKeys().end());
   for (const auto& kv : root) {
@@ -119,6 +117,34 @@ Airframe ParseAirframe(const std::string& yaml_text, const std::string& name,
     throw std::invalid_argument(origin + ": " + e.what());
   }
   return a;
+}
+
+}  // namespace
+
+Airframe ParseAirframe(const std::string& yaml_text, const std::string& name,
+                       const std::string& origin) {
+  // One line whatever the file holds (a key or a byte yaml-cpp quotes may be a newline), and a
+  // value of the wrong YAML kind (a list as `source`, a mapping as a key) is a located error too,
+  // not a yaml-cpp exception.
+  try {
+    YAML::Node root;
+    try {
+      root = YAML::Load(yaml_text);
+    } catch (const YAML::Exception& e) {
+      throw std::invalid_argument(origin + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    }
+    try {
+      return ParseAirframeTree(root, name, origin);
+    } catch (const YAML::Exception& e) {
+      std::string where = origin;
+      if (!e.mark.is_null()) {
+        where += ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
+      }
+      throw std::invalid_argument(where + ": " + e.msg);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(ScenarioLoadError::OneLine(e.what()));
+  }
 }
 
 Airframe LoadAirframe(const std::string& models_dir, const std::string& name) {

@@ -6,3 +6,9 @@
 add_executable(scenario_loader_fuzz scenario_loader_fuzz.cpp)
 target_link_libraries(scenario_loader_fuzz PRIVATE formsim_io)
 target_link_options(scenario_loader_fuzz PRIVATE -fsanitize=fuzzer)
+# The study loader, the --set override parser and the airframe loader (parser_inputs.hpp).
+foreach(target study_loader_fuzz override_fuzz airframe_loader_fuzz)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE formsim_io)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()

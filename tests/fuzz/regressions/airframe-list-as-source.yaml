@@ -1,0 +1,2 @@
+source: [1]
+mass_kg: 1
