@@ -202,6 +202,9 @@ add_test(NAME docs.cli_help
 # all three plants; soak.in_process with tests/soak/soak_run.cpp (the kinematic and lagged path of
 # `formsim run`, from the sim and io libraries), which the sanitizer build also builds and runs.
 # Fixed seeds: a failure names the seed and index that reproduce it.
+# soak.check: the runner's own checks on run folders made by the test (no program needed).
+add_test(NAME soak.check
+         COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/scripts/soak_check_test.py)
 add_executable(soak_run soak/soak_run.cpp)
 target_link_libraries(soak_run PRIVATE formsim_io)
 target_compile_definitions(soak_run PRIVATE FORMSIM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
