@@ -180,7 +180,7 @@ def generate(seed, index, plants=PLANTS):
             gen["initial_positions"] = {"grid_spacing_m": _r(rng.uniform(0.5, 4.0))}
         if rng.random() < 0.5:
             lo = _r(rng.uniform(-0.3, 0.2))
-            gen["biases"] = {"random_uniform_ne_mps": [lo, _r(lo + rng.uniform(0.0, 0.3))],
+            gen["biases"] = {"random_uniform_ne_mps": [lo, _r(lo + rng.uniform(0.01, 0.3))],  # low < high
                              "seed": rng.randrange(1000)}
         else:
             gen["biases"] = {"constant_ne_mps": _pair(rng, -0.3, 0.3)}
