@@ -11,7 +11,9 @@ complete, star, explicit edges), a formation (regular polygon, positions, displa
 (constant, step, ramp, sinusoid, random walk; or the vehicle generator's), measurement noise, and
 optionally a network block (delay, loss, range), a safety block, the lagged plant's time constant
 and dynamic keys, an estimator model, and a plant (kinematic, lagged, dynamic). Runs are short:
-1 to 4 s of simulated time, 0.4 to 1.5 s on the dynamic plant.
+1 to 4 s of simulated time, 0.4 to 1.5 s on the dynamic plant. 3 % of the scenarios (when the
+kinematic plant is among --plants) are valid but Euler-unstable (_unstable()): their state runs
+away, and the run must end "diverged" (exit 3) with outputs consistent up to that step.
 
 For every scenario the runner checks (Check() below):
   - the process ends within --timeout seconds;

@@ -355,22 +355,28 @@ TEST(SweepTest, KilledThreeTimesAtRandomInstantsThenResumedGivesTheUninterrupted
     for (const auto& e : fs::directory_iterator(out + "/runs", ec)) n += fs::exists(e.path() / "result.json");
     return n;
   };
-  // The whole sweep takes about 1.8 s here (50 runs of 70 ms on 2 threads); three kills at most
-  // 0.5 s after their process started leave runs to do for the last --resume.
+  // Each kill comes a seeded random number of finished runs (1 to 6) after the process started,
+  // plus a seeded random 0 to 40 ms (a run takes about 70 ms here), so that it lands anywhere in
+  // a run or between two, whatever the machine's speed; the three kills leave more than half of
+  // the 50 runs for the last --resume.
   std::mt19937 random(20261223);
-  std::uniform_int_distribution<int> delay_ms(0, 500);
+  std::uniform_int_distribution<long> runs_before_kill(1, 6);
+  std::uniform_int_distribution<int> extra_ms(0, 40);
   for (int kill = 0; kill < 3; ++kill) {
     const TempDir capture("sweep-kill9-" + std::to_string(kill));
     std::vector<std::string> argv = {FORMSIM_BINARY, "sweep", dir / "study.yaml", "--out", out,
                                      "--jobs", "2", "--no-plots"};
     if (kill > 0) argv.push_back("--resume");
-    const int after_ms = delay_ms(random);
+    const long target = finished() + runs_before_kill(random);
+    const int after_ms = extra_ms(random);
     Subprocess sweep(argv, capture.path().string());
+    ASSERT_TRUE(reliability::WaitFor([&] { return finished() >= target; }, std::chrono::seconds(60)))
+        << "kill " << kill << ": " << target << " runs never finished: " << sweep.StderrSoFar();
     std::this_thread::sleep_for(std::chrono::milliseconds(after_ms));
     sweep.Signal(SIGKILL);
     const ProcessResult killed = sweep.Wait();
     ASSERT_EQ(killed.term_signal, SIGKILL)
-        << "kill " << kill << " at " << after_ms << " ms: the sweep ended first: " << killed.err;
+        << "kill " << kill << " after " << target << " runs: the sweep ended first: " << killed.err;
   }
   const long before = finished();
   ASSERT_LT(before, total) << "every run had finished before the last kill: nothing to resume";
