@@ -217,9 +217,10 @@ add_test(NAME soak.in_process
                  --count 300 --seed 2 --jobs 2 --timeout 120)
 set_tests_properties(soak.formsim soak.in_process PROPERTIES TIMEOUT 600)
 # DISABLED (ctest lists them as not run, never as passed) while the program has two defects both
-# find within their first 300 scenarios: timeseries.csv splits rows of some teams (5, 10, 15 and
-# 20 vehicles seen, log_every 1 or 2), and an Euler-unstable run (p runs past 1e6 m) ends
-# "completed". Run them by hand with `ctest -R soak --output-on-failure` after -DFORMSIM_SOAK_CI=ON.
+# find within their first 300 scenarios: timeseries.csv splits rows of some teams (5, 10, 15, 20
+# and 30 vehicles seen), and an Euler-unstable run (p runs past 1e6 m) ends "completed"
+# (docs/reliability.md, "Soak"). Run them with -DFORMSIM_SOAK_CI=ON, then
+# `ctest -R '^soak' --output-on-failure`.
 option(FORMSIM_SOAK_CI "Run the soak tests (soak.formsim, soak.in_process) in ctest" OFF)
 if(NOT FORMSIM_SOAK_CI)
   set_tests_properties(soak.formsim soak.in_process PROPERTIES DISABLED TRUE)
