@@ -1,6 +1,7 @@
 # The MuJoCo quadrotor plant (--plant dynamic): the compiled model, rotor physics, the plant.
 add_library(formsim_mujoco
   mj_model.cpp
+  mj_vehicle.cpp
   quadrotor_team.cpp
   dynamic_plant.cpp
   mujoco_runtime.cpp

@@ -145,6 +145,10 @@ void mj_forward(const mjModel* m, mjData* d) {
   FORMSIM_MJ(mj_forward);
   fn(m, d);
 }
+void mj_fwdActuation(const mjModel* m, mjData* d) {
+  FORMSIM_MJ(mj_fwdActuation);
+  fn(m, d);
+}
 void mj_kinematics(const mjModel* m, mjData* d) {
   FORMSIM_MJ(mj_kinematics);
   fn(m, d);
