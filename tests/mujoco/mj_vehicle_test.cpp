@@ -31,7 +31,10 @@ constexpr double kRotor[4][3] = {
     {-0.14, -0.18, 0.09}, {-0.14, 0.18, 0.09}, {0.15, 0.12, 0.06}, {0.15, -0.12, 0.06}};
 constexpr double kYaw[4] = {-0.0201, 0.0201, -0.0201, 0.0201};
 
-std::string X2Style(double core_mass = kCoreMass, const std::string& extra_world = "") {
+// With pods_as_bodies, each pod and its site sit in a child body turned 90 degrees about z, at
+// 0.02 m along the child's x (so at the same point of B only if the rotation is composed).
+std::string X2Style(double core_mass = kCoreMass, const std::string& extra_world = "",
+                    bool pods_as_bodies = false) {
   std::string xml = R"(<mujoco model="x2_style">
   <option timestep="0.002" gravity="0 0 -9.81"/>
   <default>
@@ -52,9 +55,16 @@ std::string X2Style(double core_mass = kCoreMass, const std::string& extra_world
   for (int k = 0; k < 4; ++k) {
     const std::string pos = std::to_string(kRotor[k][0]) + " " + std::to_string(kRotor[k][1]) +
                             " " + std::to_string(kRotor[k][2]);
-    xml += "      <geom type=\"sphere\" size=\"" + std::to_string(kPodRadius) + "\" pos=\"" + pos +
-           "\" mass=\"" + std::to_string(kPodMass) + "\"/>\n";
-    xml += "      <site name=\"thrust" + std::to_string(k + 1) + "\" pos=\"" + pos + "\"/>\n";
+    const std::string pod = "<geom type=\"sphere\" size=\"" + std::to_string(kPodRadius) +
+                            "\" mass=\"" + std::to_string(kPodMass) + "\" pos=\"";
+    const std::string site = "<site name=\"thrust" + std::to_string(k + 1) + "\" pos=\"";
+    if (pods_as_bodies) {
+      xml += "      <body euler=\"0 0 90\" pos=\"" + std::to_string(kRotor[k][0]) + " " +
+             std::to_string(kRotor[k][1] - 0.02) + " " + std::to_string(kRotor[k][2]) + "\">" +
+             pod + "0.02 0 0\"/>" + site + "0.02 0 0\"/></body>\n";
+    } else {
+      xml += "      " + pod + pos + "\"/>" + site + pos + "\"/>\n";
+    }
   }
   xml += "    </body>\n" + extra_world + "  </worldbody>\n  <actuator>\n";
   for (int k = 0; k < 4; ++k) {
@@ -201,9 +211,18 @@ void ExpectMixerMatchesMujoco(const mjModel& model, const MjVehicle& v, double m
 
 // ---------------------------------------------------------------------------------------------
 
-TEST_F(MjVehicleTest, X2StyleMassAndInertiaAreTheClosedFormOfItsGeoms) {
-  const MjModelPtr model = CompileMjcf(X2Style());
+// The X2 style twice: one body with five geoms (MuJoCo combines them into one inertial frame),
+// and its pods in child bodies (ReadMjVehicle combines the subtree's bodies).
+class X2StyleTest : public MjVehicleTest, public ::testing::WithParamInterface<bool> {};
+INSTANTIATE_TEST_SUITE_P(OneBodyAndPodBodies, X2StyleTest, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& info) {
+                           return std::string(info.param ? "PodsInChildBodies" : "OneBody");
+                         });
+
+TEST_P(X2StyleTest, MassAndInertiaAreTheClosedFormOfItsGeoms) {
+  const MjModelPtr model = CompileMjcf(X2Style(kCoreMass, "", GetParam()));
   const MjVehicle v = ReadMjVehicle(*model);
+  ASSERT_EQ(model->nbody, GetParam() ? 6 : 2);
   const MassProperties p = X2ClosedForm();
   EXPECT_EQ(v.body_name, "'x2'");
   // MJCF numbers pass through text with 6 decimals (std::to_string): exact for these values.
@@ -222,8 +241,8 @@ TEST_F(MjVehicleTest, X2StyleMassAndInertiaAreTheClosedFormOfItsGeoms) {
       << p.inertia;
 }
 
-TEST_F(MjVehicleTest, X2StyleRotorsAreReadFromTheirSitesAndGears) {
-  const MjModelPtr model = CompileMjcf(X2Style());
+TEST_P(X2StyleTest, RotorsAreReadFromTheirSitesAndGears) {
+  const MjModelPtr model = CompileMjcf(X2Style(kCoreMass, "", GetParam()));
   const MjVehicle v = ReadMjVehicle(*model);
   EXPECT_EQ(v.actuation, MjActuation::kPerRotor);
   EXPECT_STREQ(MjActuationName(v.actuation), "per_rotor");
@@ -249,8 +268,8 @@ TEST_F(MjVehicleTest, X2StyleRotorsAreReadFromTheirSitesAndGears) {
   EXPECT_LT((v.allocation * v.mixer - Eigen::Matrix4d::Identity()).norm(), 1e-12);
 }
 
-TEST_F(MjVehicleTest, X2StyleMixerGivesTheCommandedWrenchInMujoco) {
-  const MjModelPtr model = CompileMjcf(X2Style());
+TEST_P(X2StyleTest, MixerGivesTheCommandedWrenchInMujoco) {
+  const MjModelPtr model = CompileMjcf(X2Style(kCoreMass, "", GetParam()));
   const MjVehicle v = ReadMjVehicle(*model);
   ExpectMixerMatchesMujoco(*model, v, 0.2);
 }
@@ -339,6 +358,18 @@ TEST_F(MjVehicleTest, RefusesARotorWhoseForceIsNotAlongBodyZ) {
   const std::string why = RefusalOf(xml);
   EXPECT_NE(why.find("actuator 'thrust1'"), std::string::npos) << why;
   EXPECT_NE(why.find("expected a force along the body's +z axis"), std::string::npos) << why;
+}
+
+// The centre of mass 1 cm off the thrust's line: holding the vehicle level takes a pitch moment
+// of m g x 0.01 m = 2.6e-3 N m, beyond the moment motor's 1e-5 N m, though 0.35 N of thrust lifts
+// 0.265 N.
+TEST_F(MjVehicleTest, RefusesAHoverThatNeedsAControlOutsideItsRange) {
+  std::string xml = CrazyflieStyle();
+  const std::string inertial = "<inertial pos=\"0 0 0\"";
+  xml.replace(xml.find(inertial), inertial.size(), "<inertial pos=\"0.01 0 0\"");
+  const std::string why = RefusalOf(xml);
+  EXPECT_NE(why.find("cannot hover: actuator 'y_moment' needs ctrl"), std::string::npos) << why;
+  EXPECT_NE(why.find("outside its ctrlrange [-1, 1]"), std::string::npos) << why;
 }
 
 }  // namespace
