@@ -11,8 +11,9 @@ namespace formsim {
 namespace {
 
 // A direction counts as along an axis if its components off that axis are at most this fraction
-// of its length: MJCF orientations written as euler or axisangle reach the compiled quaternion
-// with rounding of about 1e-16, far below it.
+// of its length: far above the rounding that an orientation written as euler or axisangle picks
+// up on its way to the compiled quaternion, far below any tilt meant in a model (1 degree is
+// 1.7e-2).
 constexpr double kAlignTolerance = 1e-9;
 
 std::string Name(const mjModel& m, int type, int id, const char* what) {

@@ -67,7 +67,8 @@ struct MjVehicle {
   /// qpos0 configuration) and I_b their principal moments.
   Eigen::Matrix3d inertia_B_kg_m2 = Eigen::Matrix3d::Zero();
   /// True if J is diagonal in B: every off-diagonal entry at most 1e-9 of its largest diagonal
-  /// entry (the compiler's quaternion round trip leaves about 1e-17 relative on a diagonal one).
+  /// entry (MuJoCo stores principal moments and a quaternion, so a diagonal tensor comes back
+  /// with off-diagonal rounding, not zeros).
   bool inertia_is_diagonal = true;
   /// Gravitational acceleration's magnitude |mjOption::gravity|, m/s^2.
   double gravity_m_s2 = 0.0;
