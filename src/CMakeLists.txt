@@ -17,6 +17,7 @@ add_library(formsim_core
   core/axis_ticks.cpp
   core/generators.cpp
   core/safety_filter.cpp
+  core/wind.cpp
 )
 target_include_directories(formsim_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(formsim_core PUBLIC Eigen3::Eigen)
