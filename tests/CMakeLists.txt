@@ -80,7 +80,7 @@ add_dependencies(plot_test formsim)  # one test plots real runs of the binary
 # The quadrotor inner loop (pure) and the MuJoCo plant (real physics, no mocks).
 formsim_add_test(flight_test
   SOURCES flight/airframe_test.cpp flight/mixer_test.cpp flight/attitude_controller_test.cpp
-          flight/inner_loop_test.cpp
+          flight/inner_loop_test.cpp flight/aero_test.cpp
   LIBS formsim_flight)
 
 formsim_add_test(mujoco_test

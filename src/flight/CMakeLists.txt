@@ -4,6 +4,7 @@ add_library(formsim_flight
   mixer.cpp
   attitude_controller.cpp
   inner_loop.cpp
+  aero.cpp
 )
 # InnerLoopParams::Validate checks the gains with the ranges of the dynamic.* keys that override
 # them (sim/dynamic_params.hpp: one table).
