@@ -17,7 +17,7 @@ using formsim::testing::MatricesNear;
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The closed-form autocorrelations of the Dryden forms (MIL-HDBK-1797 4.9.2), unit variance.
+// The closed-form autocorrelations of the Dryden forms (MIL-HDBK-1797), unit variance.
 double RhoLongitudinal(double tau, double L, double V) { return std::exp(-V * std::abs(tau) / L); }
 double RhoLateral(double tau, double L, double V) {
   const double x = V * std::abs(tau) / L;
@@ -307,6 +307,31 @@ TEST(DrydenTest, VarianceAndAutocorrelationMatchTheClosedForms) {
         }() /
         c.steps);
     EXPECT_NEAR(SampleCrossCorrelation(s.u, s.v), 0.0, kStandardErrors * se);
+  }
+}
+
+TEST(DrydenTest, StationaryFromTheFirstSample) {
+  // Across 20000 seeds, the samples at k = 0 and k = 1 have variance sigma^2 on both axes
+  // (independent samples: the standard error of the variance is sigma^2 sqrt(2 / N)).
+  const int n = 20000;
+  const double sigma = 0.6;
+  for (int k : {0, 1}) {
+    std::vector<double> u, v;
+    for (int s = 0; s < n; ++s) {
+      DrydenParams p;
+      p.sigma_mps = sigma;
+      p.length_scale_m = 4.0;
+      p.seed = VehicleGustSeed(99, s);
+      DrydenGust gust(p, 0.05);
+      for (int j = 0; j < k; ++j) gust.Step();
+      u.push_back(gust.gust_uv_mps()[0]);
+      v.push_back(gust.gust_uv_mps()[1]);
+    }
+    const double se = sigma * sigma * std::sqrt(2.0 / n);
+    EXPECT_NEAR(SampleVariance(u), sigma * sigma, kStandardErrors * se)
+        << "k " << k << ", z = " << (SampleVariance(u) - sigma * sigma) / se;
+    EXPECT_NEAR(SampleVariance(v), sigma * sigma, kStandardErrors * se)
+        << "k " << k << ", z = " << (SampleVariance(v) - sigma * sigma) / se;
   }
 }
 

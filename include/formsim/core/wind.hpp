@@ -4,9 +4,10 @@
 ///
 /// Sources:
 /// - MIL-F-8785C, "Flying Qualities of Piloted Airplanes", US Department of Defense, 1980,
-///   section 3.7.2 (the Dryden forms) and 3.7.3 (low-altitude intensities and scales).
-/// - MIL-HDBK-1797, "Flying Qualities of Piloted Aircraft", 1997, section 4.9.2 (the same
-///   low-altitude formulas, with the autocorrelations of the Dryden forms).
+///   section 3.7 (atmospheric disturbances: the Dryden forms, and the low-altitude intensities
+///   and scales).
+/// - MIL-HDBK-1797, "Flying Qualities of Piloted Aircraft", 1997 (the same low-altitude
+///   formulas, with the autocorrelations of the Dryden forms).
 ///
 /// Frames: North/East pairs (`_ne`), as in core/types.hpp. The gusts' longitudinal axis u points
 /// along the mean wind (North when the mean is zero); the lateral axis v is u turned 90 degrees
@@ -29,7 +30,8 @@ struct DrydenParams {
   double sigma_mps = 0.0;        ///< sigma_u = sigma_v, m/s (finite, >= 0; 0: no gusts)
   double length_scale_m = 30.0;  ///< L_u = L_v, m (finite, > 0)
   /// V in the transfer functions, m/s (finite, > 0): the speed at which the vehicle crosses the
-  /// frozen turbulence field, which sets the correlation time L / V.
+  /// frozen turbulence field, which sets the correlation time L / V. The default, 1 m/s, is of
+  /// the order of a formation's manoeuvring speeds; callers set it.
   double airspeed_mps = 1.0;
   std::uint64_t seed = 1;  ///< generator seed; the same seed gives the same gusts
 
@@ -47,7 +49,7 @@ enum class GustIntensity {
 /// W20 of @p intensity, m/s (1 kt = 1852/3600 m/s): 15, 30 or 45 kt.
 double WindSpeedAt20FtMps(GustIntensity intensity);
 
-/// sigma and L of the horizontal gusts at an altitude (MIL-F-8785C 3.7.3, low altitude), with
+/// sigma and L of the horizontal gusts at an altitude (MIL-F-8785C, low altitude), with
 /// h in feet:
 ///   sigma_w = 0.1 W20,
 ///   sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4,
@@ -64,7 +66,7 @@ LowAltitudeGusts LowAltitudeDryden(GustIntensity intensity, double altitude_m);
 
 /// The exact discretisation of the longitudinal form at a step dt.
 ///
-/// H_u(s) = sigma_u sqrt(2 L_u / (pi V)) / (1 + (L_u / V) s)   (MIL-F-8785C, table IV),
+/// H_u(s) = sigma_u sqrt(2 L_u / (pi V)) / (1 + (L_u / V) s)   (MIL-F-8785C),
 /// driven by white noise of unit one-sided power spectral density (variance = integral over
 /// omega in [0, inf) of |H(j omega)|^2, which is sigma_u^2 here). Its output is the stationary
 /// Gauss-Markov process with R(tau) = sigma_u^2 exp(-V |tau| / L_u), so at t_k = k dt
@@ -80,7 +82,7 @@ FirstOrderGustStep DiscretiseLongitudinal(double length_scale_m, double airspeed
 /// (the gust is sigma_v times its output).
 ///
 /// H_v(s) = sigma_v sqrt(L_v / (pi V)) (1 + sqrt(3) (L_v / V) s) / (1 + (L_v / V) s)^2
-/// (MIL-F-8785C, table IV), with the same unit one-sided white noise; its output has
+/// (MIL-F-8785C), with the same unit one-sided white noise; its output has
 /// R(tau) = sigma_v^2 (1 - V |tau| / (2 L_v)) exp(-V |tau| / L_v).
 ///
 /// Realisation, with beta = V / L and x = [x1, x2]:

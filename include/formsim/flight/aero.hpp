@@ -8,8 +8,7 @@
 ///   forward flight", Aeronautical Research Council R&M 3021, 1955 (the image-source model of
 ///   the ground effect in hover).
 /// - J. G. Leishman, "Principles of Helicopter Aerodynamics", 2nd ed., Cambridge University
-///   Press, 2006, chapter 2 (momentum theory: the hover induced velocity) and chapter 5 (the
-///   ground effect).
+///   Press, 2006, chapter 2 (momentum theory: the hover induced velocity).
 /// - S. B. Pope, "Turbulent Flows", Cambridge University Press, 2000, section 5.1 (the
 ///   self-similar round jet: centreline velocity decaying as 1 / distance, half-width spreading
 ///   rate S = 0.094).
