@@ -76,6 +76,7 @@ struct FirstOrderGustStep {
   double a = 0.0;          ///< exp(-V dt / L)
   double noise_gain = 0;   ///< sqrt(1 - a^2), for a unit-variance process
 };
+/// Arguments finite and > 0 (not checked here; DrydenGust checks them).
 FirstOrderGustStep DiscretiseLongitudinal(double length_scale_m, double airspeed_mps, double dt_s);
 
 /// The exact discretisation of the lateral form at a step dt, for a unit-variance process
@@ -86,7 +87,7 @@ FirstOrderGustStep DiscretiseLongitudinal(double length_scale_m, double airspeed
 /// R(tau) = sigma_v^2 (1 - V |tau| / (2 L_v)) exp(-V |tau| / L_v).
 ///
 /// Realisation, with beta = V / L and x = [x1, x2]:
-///   x1' = x2,  x2' = -beta^2 x1 - 2 beta x2 + w,  E[w(t) w(t')] = pi delta(t - t')
+///   x' = A x + b w,  A = [0, 1; -beta^2, -2 beta],  b = [0, 1],  E[w(t) w(t')] = pi delta(t - t')
 ///   (unit one-sided density is two-sided intensity pi),
 ///   y = c^T x,  c = k [beta^2, sqrt(3) beta],  k = 1 / sqrt(pi beta)   (sigma_v = 1),
 /// so that c^T (sI - A)^-1 b = H_v(s) / sigma_v. Over a step T = dt, exactly:
@@ -110,6 +111,7 @@ struct SecondOrderGustStep {
   Eigen::Vector2d output = Eigen::Vector2d::Zero();       ///< c
   Eigen::Vector2d stationary_var = Eigen::Vector2d::Zero();  ///< diag of P_inf
 };
+/// Arguments finite and > 0 (not checked here; DrydenGust checks them).
 SecondOrderGustStep DiscretiseLateral(double length_scale_m, double airspeed_mps, double dt_s);
 
 /// One Dryden gust process: the longitudinal and lateral gust along the axes (u, v), sampled at
