@@ -39,7 +39,7 @@ add_library(formsim_sim
   sim/scenario.cpp
   sim/dynamic_params.cpp
   sim/safety_params.cpp
-  sim/network_params.cpp
+  sim/lagged_params.cpp
   sim/simulation.cpp
   sim/run_statistics.cpp
   sim/trajectory_recorder.cpp
@@ -47,7 +47,7 @@ add_library(formsim_sim
   sim/inertia_budget.cpp
   sim/worker_pool.cpp
 )
-target_link_libraries(formsim_sim PUBLIC formsim_core Threads::Threads)
+target_link_libraries(formsim_sim PUBLIC formsim_core formsim_flight Threads::Threads)
 formsim_precompile(formsim_sim ${FORMSIM_PCH_CORE})
 # The scenario loader's inputs reach here (FORMSIM_BUILD_FUZZ: libFuzzer's coverage, top level).
 target_compile_options(formsim_sim PRIVATE ${FORMSIM_FUZZ_COVERAGE} ${FORMSIM_LTO_OBJECTS})

@@ -14,7 +14,7 @@
 #include <Eigen/Dense>
 
 #include "formsim/core/format.hpp"
-#include "formsim/sim/param_table.hpp"
+#include "formsim/core/param_table.hpp"
 
 namespace formsim::testing {
 
@@ -45,17 +45,9 @@ template <typename A, typename B>
 /// it, "(empty)" for an empty optional.
 template <class Row, class Owner>
 std::string ParamMemberText(const Row& row, const Owner& owner) {
-  return std::visit(
-      [&](auto m) -> std::string {
-        const auto& v = owner.*m;
-        using T = std::decay_t<decltype(v)>;
-        if constexpr (IsOptionalParam<T>::value) {
-          return v ? ParamValueText(*v) : "(empty)";
-        } else {
-          return ParamValueText(v);
-        }
-      },
-      row.member);
+  const std::string text = ParamText(row, owner);
+  const bool is_string = std::holds_alternative<std::string Owner::*>(row.member);
+  return text.empty() && !is_string ? "(empty)" : text;
 }
 
 /// Passes when docs/scenarios.md has a line starting with @p row_prefix (the last one counts) that names

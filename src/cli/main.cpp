@@ -23,6 +23,7 @@
 #include "formsim/app/run.hpp"
 #include "formsim/app/sweep.hpp"
 #include "formsim/cli/sweep_progress.hpp"
+#include "formsim/io/scenario_keys.hpp"
 #include "formsim/io/scenario_loader.hpp"
 
 namespace {
@@ -124,6 +125,12 @@ int main(int argc, char** argv) {
       "validate", "Check a scenario file (the report's when none is named) and print it resolved");
   validate->add_option("scenario", validate_path, "Scenario file (YAML)");
   validate->add_option("--set", overrides, "Override a scenario key")->take_all();
+
+  // keys
+  bool keys_markdown = false;
+  CLI::App* keys = app.add_subcommand(
+      "keys", "List every scenario key with its unit, range, default and doc");
+  keys->add_flag("--markdown", keys_markdown, "Print the list as a Markdown page (docs/scenario-keys.md)");
 
   // export-model
   std::optional<std::string> export_scenario;
@@ -235,6 +242,10 @@ int main(int argc, char** argv) {
       const formsim::Scenario scenario = LoadScenario(validate_path, overrides, {});
       if (const auto note = formsim::DelayRoundingNote(scenario)) std::cerr << "formsim: note: " << *note << "\n";
       std::cout << formsim::ScenarioToYaml(scenario);
+      return 0;
+    }
+    if (*keys) {
+      std::cout << (keys_markdown ? formsim::ScenarioKeysMarkdown() : formsim::ScenarioKeysText());
       return 0;
     }
     if (*export_model) {

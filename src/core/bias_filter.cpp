@@ -23,17 +23,27 @@ bool SameWords(const double* a, const double* b, int n) {
   return same;
 }
 
-bool AllPositiveFinite(const Eigen::VectorXd& v) {
-  return v.allFinite() && (v.array() > 0.0).all();
-}
-
 }  // namespace
 
+const ParamTable<BiasFilterParams>& BiasFilterParamTable() {
+  using B = BiasFilterParams;
+  // clang-format off
+  static const ParamTable<B> table = {
+    {"model", EnumOf<&B::axes>(), "", ParamRange::OneOf({"shared_axes", "per_axis"}), "shared_axes: one bias on both axes (the report's); per_axis: one per axis"},
+    {"fuse_every", &B::fuse_every, "steps", ParamRange::Integers(1, 1e6), "fuse a position measurement every this many steps"},
+    // Bounds: a standard deviation of 1 km (positions) or 1 km/s (bias) at the start, of 100 m/s
+    // on the command and 1 km on the measurement; far beyond any vehicle, finite for the filter.
+    {"initial_covariance_diag", &B::initial_covariance_diag, "m^2, (m/s)^2", ParamRange::PositiveDiagonal(1e6), "diagonal of P(0), eq. 4: [p_N, p_E, b] (per_axis: [p_N, p_E, b_N, b_E] or 3 entries)"},
+    {"input_covariance_diag", &B::input_covariance_diag, "(m/s)^2", ParamRange::PositiveDiagonal(1e4), "Q, eq. 6: the command's noise per axis"},
+    {"measurement_covariance_diag", &B::measurement_covariance_diag, "m^2", ParamRange::PositiveDiagonal(1e6), "P_ym, eq. 7: the position measurement's noise per axis"},
+    {"bias_process_noise_psd", &B::bias_process_noise_psd, "(m/s)^2/s", ParamRange::Closed(0.0, 100.0), "random-walk PSD of the modelled bias (0: the report's filter)"},
+  };
+  // clang-format on
+  return table;
+}
+
 void BiasFilterParams::Validate() const {
-  if (fuse_every < 1) {
-    throw std::invalid_argument("estimator.fuse_every must be >= 1, got " +
-                                std::to_string(fuse_every));
-  }
+  ThrowIfInvalidParam(BiasFilterParamTable(), *this, "estimator");
   const bool size_ok = axes == BiasAxes::kShared
                            ? initial_covariance_diag.size() == 3
                            : (initial_covariance_diag.size() == 3 || initial_covariance_diag.size() == 4);
@@ -42,21 +52,6 @@ void BiasFilterParams::Validate() const {
         std::string("estimator.initial_covariance_diag needs ") +
         (axes == BiasAxes::kShared ? "3 entries [p_N, p_E, b]" : "3 or 4 entries [p_N, p_E, b_N, b_E]") +
         ", got " + std::to_string(initial_covariance_diag.size()));
-  }
-  if (!AllPositiveFinite(initial_covariance_diag)) {
-    throw std::invalid_argument(
-        "estimator.initial_covariance_diag is not positive definite (every entry must be > 0)");
-  }
-  if (!AllPositiveFinite(input_covariance_diag)) {
-    throw std::invalid_argument(
-        "estimator.input_covariance_diag is not positive definite (every entry must be > 0)");
-  }
-  if (!AllPositiveFinite(measurement_covariance_diag)) {
-    throw std::invalid_argument(
-        "estimator.measurement_covariance_diag is not positive definite (every entry must be > 0)");
-  }
-  if (!std::isfinite(bias_process_noise_psd) || bias_process_noise_psd < 0.0) {
-    throw std::invalid_argument("estimator.bias_process_noise_psd must be finite and >= 0");
   }
 }
 

@@ -5,19 +5,26 @@
 
 namespace formsim {
 
-void BiasProfile::Validate() const {
-  const bool finite = initial_ne_mps.allFinite() && step_to_ne_mps.allFinite() &&
-                      std::isfinite(step_time_s) && rate_ne_mps2.allFinite() &&
-                      amplitude_ne_mps.allFinite() && std::isfinite(period_s) &&
-                      std::isfinite(random_walk_std_mps_per_sqrt_s);
-  if (!finite) throw std::invalid_argument("bias values must be finite");
-  if (kind == Kind::kSinusoid && period_s <= 0.0) {
-    throw std::invalid_argument("bias period_s must be > 0");
-  }
-  if (random_walk_std_mps_per_sqrt_s < 0.0) {
-    throw std::invalid_argument("bias random_walk_std must be >= 0");
-  }
+const ParamTable<BiasProfile>& BiasProfileParamTable() {
+  using B = BiasProfile;
+  const ParamRange bias = ParamRange::Closed(-50.0, 50.0);
+  // clang-format off
+  static const ParamTable<B> table = {
+    {"kind", EnumOf<&B::kind>(), "", ParamRange::OneOf({"constant", "step", "ramp", "sinusoid", "random_walk"}), "how the bias evolves; every kind starts at initial_ne_mps"},
+    {"initial_ne_mps", &B::initial_ne_mps, "m/s", bias, "b(0), [north, east]"},
+    {"step_to_ne_mps", &B::step_to_ne_mps, "m/s", bias, "step: the value after step_time_s"},
+    {"step_time_s", &B::step_time_s, "s", ParamRange::Closed(0.0, 1e9), "step: when the bias jumps"},
+    {"rate_ne_mps2", &B::rate_ne_mps2, "m/s^2", bias, "ramp: d b / dt"},
+    {"amplitude_ne_mps", &B::amplitude_ne_mps, "m/s", bias, "sinusoid: A in b = initial + A sin(2 pi t / T)"},
+    {"period_s", &B::period_s, "s", ParamRange::LeftOpen(0.0, 1e9), "sinusoid: T"},
+    {"random_walk_std_mps_per_sqrt_s", &B::random_walk_std_mps_per_sqrt_s, "m/s/sqrt(s)", ParamRange::Closed(0.0, 50.0), "random_walk: standard deviation of the increment per sqrt(s)"},
+    {"seed", &B::seed, "", ParamRange::Any(), "random_walk: generator seed"},
+  };
+  // clang-format on
+  return table;
 }
+
+void BiasProfile::Validate() const { ThrowIfInvalidParam(BiasProfileParamTable(), *this, "bias"); }
 
 BiasProcess::BiasProcess(const BiasProfile& profile) : profile_(profile) {
   profile_.Validate();

@@ -8,12 +8,18 @@
 
 namespace formsim {
 
-void ConsensusParams::Validate() const {
-  if (!std::isfinite(gain_per_s) || gain_per_s < 0.0) {
-    throw std::invalid_argument("controller.gain must be a finite number >= 0, got " +
-                                FormatNumber(gain_per_s));
-  }
+const ParamTable<ConsensusParams>& ConsensusParamTable() {
+  using C = ConsensusParams;
+  // clang-format off
+  static const ParamTable<C> table = {
+    // 100 1/s: a time constant of 10 ms, the scenario's smallest sensible step.
+    {"gain", &C::gain_per_s, "1/s", ParamRange::Closed(0.0, 100.0), "k in u = -k B (B^T p - delta) (report Table I: 0.015)"},
+  };
+  // clang-format on
+  return table;
 }
+
+void ConsensusParams::Validate() const { ThrowIfInvalidParam(ConsensusParamTable(), *this, "controller"); }
 
 ConsensusController::ConsensusController(Graph graph, Formation formation, ConsensusParams params)
     : graph_(std::move(graph)), formation_(std::move(formation)), params_(params) {

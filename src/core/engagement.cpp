@@ -8,16 +8,20 @@
 
 namespace formsim {
 
-void EngagementParams::Validate() const {
-  if (!std::isfinite(min_time_s) || min_time_s < 0.0) {
-    throw std::invalid_argument("engagement.min_time_s must be finite and >= 0, got " +
-                                FormatNumber(min_time_s));
-  }
-  if (!std::isfinite(bias_rate_threshold_mps2) || bias_rate_threshold_mps2 <= 0.0) {
-    throw std::invalid_argument("engagement.bias_rate_threshold must be finite and > 0, got " +
-                                FormatNumber(bias_rate_threshold_mps2));
-  }
+const ParamTable<EngagementParams>& EngagementParamTable() {
+  using E = EngagementParams;
+  // clang-format off
+  static const ParamTable<E> table = {
+    {"min_time_s", &E::min_time_s, "s", ParamRange::Closed(0.0, 1e9), "no formation command before this time (take-off)"},
+    // 1e9 m/s^2: every rate is below it, the vehicle engages at min_time_s (a way to switch the
+    // rule off); beyond it the number means nothing.
+    {"bias_rate_threshold", &E::bias_rate_threshold_mps2, "m/s^2", ParamRange::LeftOpen(0.0, 1e9), "engage once |d b_hat/dt| falls below this"},
+  };
+  // clang-format on
+  return table;
 }
+
+void EngagementParams::Validate() const { ThrowIfInvalidParam(EngagementParamTable(), *this, "engagement"); }
 
 EngagementSupervisor::EngagementSupervisor(EngagementParams params) : params_(params) {
   params_.Validate();

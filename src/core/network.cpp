@@ -8,27 +8,26 @@
 
 namespace formsim {
 
+const ParamTable<NetworkParams>& NetworkParamTable() {
+  using N = NetworkParams;
+  // clang-format off
+  static const ParamTable<N> table = {
+    // One hour: past it a link is no link (the delay line is bounded again by the team's size:
+    // RunLimits::kMaxDelayLineRows).
+    {"delay_s", &N::delay_s, "s", ParamRange::Closed(0.0, 3600.0), "transport delay of every link, rounded to whole dt_s steps"},
+    {"delay_applies_to", &N::delay_applies_to, "", ParamRange::OneOf({"relative", "neighbours"}), "relative: p_i(t - tau) - p_j(t - tau); neighbours: own position now, the neighbour's delayed"},
+    // [0, 1): a link that loses everything is no link.
+    {"loss_probability", &N::loss_probability, "", ParamRange::RightOpen(0.0, 1.0), "each message on each directed link is lost with this probability; the last received is held"},
+    {"range_m", &N::range_m, "m", ParamRange::LeftOpen(0.0, 1e6), "a link exists only while the pair is within this distance (absent: always)"},
+    {"range_hysteresis_m", &N::range_hysteresis_m, "m", ParamRange::Closed(0.0, 1e6), "a link that is down comes back only within range_m minus this (< range_m; 0: one threshold)"},
+    {"seed", &N::seed, "", ParamRange::Any(), "seed of the loss draws"},
+  };
+  // clang-format on
+  return table;
+}
+
 void NetworkParams::Validate() const {
-  if (!std::isfinite(delay_s) || delay_s < 0.0) {
-    throw std::invalid_argument("network.delay_s must be a finite number >= 0, got " +
-                                FormatNumber(delay_s));
-  }
-  if (delay_applies_to != "relative" && delay_applies_to != "neighbours") {
-    throw std::invalid_argument("network.delay_applies_to must be one of relative, neighbours, got " +
-                                delay_applies_to);
-  }
-  if (!std::isfinite(loss_probability) || loss_probability < 0.0 || loss_probability >= 1.0) {
-    throw std::invalid_argument("network.loss_probability must be in [0, 1), got " +
-                                FormatNumber(loss_probability));
-  }
-  if (range_m && (!std::isfinite(*range_m) || *range_m <= 0.0)) {
-    throw std::invalid_argument("network.range_m must be a finite number > 0, got " +
-                                FormatNumber(*range_m));
-  }
-  if (!std::isfinite(range_hysteresis_m) || range_hysteresis_m < 0.0) {
-    throw std::invalid_argument("network.range_hysteresis_m must be a finite number >= 0, got " +
-                                FormatNumber(range_hysteresis_m));
-  }
+  ThrowIfInvalidParam(NetworkParamTable(), *this, "network");
   if (const auto problem = RangeHysteresisProblem()) {
     throw std::invalid_argument("network.range_hysteresis_m " + *problem);
   }

@@ -8,11 +8,19 @@
 
 namespace formsim {
 
+const ParamTable<PositionSensorParams>& PositionSensorParamTable() {
+  using P = PositionSensorParams;
+  // clang-format off
+  static const ParamTable<P> table = {
+    {"noise_std_m", &P::noise_std_m, "m", ParamRange::Closed(0.0, 1e4), "standard deviation of each axis' white position noise"},
+    {"seed", &P::seed, "", ParamRange::Any(), "seed of the noise generator"},
+  };
+  // clang-format on
+  return table;
+}
+
 void PositionSensorParams::Validate() const {
-  if (!std::isfinite(noise_std_m) || noise_std_m < 0.0) {
-    throw std::invalid_argument("measurement.noise_std_m must be finite and >= 0, got " +
-                                FormatNumber(noise_std_m));
-  }
+  ThrowIfInvalidParam(PositionSensorParamTable(), *this, "measurement");
 }
 
 PositionSensor::PositionSensor(PositionSensorParams params) : params_(params) {

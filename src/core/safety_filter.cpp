@@ -235,29 +235,34 @@ long long CellIndex(double x_m, double inverse_cell_m) {
 
 }  // namespace
 
-void SafetyParams::Validate() const {
-  auto positive = [](const char* key, double value) {
-    if (!std::isfinite(value) || value <= 0.0) {
-      throw std::invalid_argument(std::string("safety.") + key + " must be a finite number > 0, got " +
-                                  FormatNumber(value));
-    }
+const ParamTable<SafetyParams>& SafetyFilterParamTable() {
+  using S = SafetyParams;
+  // clang-format off
+  static const ParamTable<S> table = {
+    {"enabled", &S::enabled, "", {}, "filter the command with the barrier certificate"},
+    // Radii: 1 km is no longer a collision; speeds: 100 m/s is beyond any rotorcraft.
+    {"radius_m", &S::radius_m, "m", ParamRange::LeftOpen(0.0, 1e3), "minimum centre distance kept"},
+    {"gain_per_s", &S::gain_per_s, "1/s", ParamRange::LeftOpen(0.0, 100.0), "gamma in dh/dt >= -gamma h, h = |p_i - p_j|^2 - r^2"},
+    {"sensing_radius_m", &S::sensing_radius_m, "m", ParamRange::LeftOpen(0.0, 1e4), "neighbours within this centre distance (> the barrier radius)"},
+    {"max_speed_mps", &S::max_speed_mps, "m/s", ParamRange::LeftOpen(0.0, 100.0), "|v| limit on the filtered velocity (default: none)"},
+    {"stall_fraction", &S::stall_fraction, "", ParamRange::Open(0.0, 1.0), "kappa of the deadlock tie-break"},
+    {"max_neighbours", &S::max_neighbours, "", ParamRange::Integers(1, 1e6), "rows per vehicle at most (the closest sensed neighbours)"},
   };
-  positive("radius_m", radius_m);
-  positive("gain_per_s", gain_per_s);
-  positive("sensing_radius_m", sensing_radius_m);
-  if (!(sensing_radius_m > radius_m)) {
-    throw std::invalid_argument("safety.sensing_radius_m must be > safety.radius_m (" +
-                                FormatNumber(radius_m) + "), got " +
-                                FormatNumber(sensing_radius_m));
-  }
-  if (max_speed_mps) positive("max_speed_mps", *max_speed_mps);
-  if (max_neighbours < 1) {
-    throw std::invalid_argument("safety.max_neighbours must be >= 1, got " +
-                                std::to_string(max_neighbours));
-  }
-  if (!std::isfinite(stall_fraction) || stall_fraction <= 0.0 || stall_fraction >= 1.0) {
-    throw std::invalid_argument("safety.stall_fraction must be in (0, 1), got " +
-                                FormatNumber(stall_fraction));
+  // clang-format on
+  return table;
+}
+
+std::optional<std::string> SafetyParams::SensingRadiusProblem(double barrier_radius_m,
+                                                              const std::string& radius_text) const {
+  if (sensing_radius_m > barrier_radius_m) return std::nullopt;
+  return "must exceed " + radius_text + ", got " + FormatNumber(sensing_radius_m);
+}
+
+void SafetyParams::Validate() const {
+  ThrowIfInvalidParam(SafetyFilterParamTable(), *this, "safety");
+  if (const auto problem =
+          SensingRadiusProblem(radius_m, "safety.radius_m (" + FormatNumber(radius_m) + ")")) {
+    throw std::invalid_argument("safety.sensing_radius_m " + *problem);
   }
 }
 

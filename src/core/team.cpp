@@ -7,6 +7,25 @@
 
 namespace formsim {
 
+const ParamTable<TeamSafetyParams>& TeamSafetyParamTable() {
+  using T = TeamSafetyParams;
+  // clang-format off
+  static const ParamTable<T> table = {
+    {"disturbance_sigmas", &T::disturbance_sigmas, "", ParamRange::Closed(0.0, 100.0), "k: the bias error bound w_i = min(k sigma_i, max_disturbance_mps)"},
+    {"max_disturbance_mps", &T::max_disturbance_mps, "m/s", ParamRange::Closed(0.0, 50.0), "cap on w_i (0: the bias estimate is trusted)"},
+  };
+  // clang-format on
+  return table;
+}
+
+const ParamTable<TeamParams>& TeamParamTable() {
+  using T = TeamParams;
+  static const ParamTable<T> table = {
+      {"compensate", &T::compensate, "", {}, "subtract the bias estimate from the command (false: show the bias' effect)"},
+  };
+  return table;
+}
+
 FormationTeam::FormationTeam(ConsensusController controller, TeamParams params)
     : controller_(std::move(controller)), params_(std::move(params)) {
   params_.estimator.Validate();

@@ -1,4 +1,5 @@
-# The inner loop of the quadrotor plant: pure (Eigen and the standard library), like the core.
+# The inner loop of the quadrotor plant: pure (Eigen and the standard library), like the core, and
+# beside it: it knows no scenario key (sim's dynamic.* table takes its ranges from flight's).
 add_library(formsim_flight
   airframe.cpp
   mixer.cpp
@@ -6,7 +7,5 @@ add_library(formsim_flight
   inner_loop.cpp
   aero.cpp
 )
-# InnerLoopParams::Validate checks the gains with the ranges of the dynamic.* keys that override
-# them (sim/dynamic_params.hpp: one table).
-target_link_libraries(formsim_flight PUBLIC formsim_sim)
+target_link_libraries(formsim_flight PUBLIC formsim_core)
 formsim_precompile(formsim_flight ${FORMSIM_PCH_CORE})

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "formsim/sim/dynamic_params.hpp"
+#include "formsim/core/format.hpp"
 
 namespace formsim {
 namespace {
@@ -54,10 +54,44 @@ InnerLoopParams TunedPreset() {
 
 }  // namespace
 
+const std::vector<InnerLoopField>& InnerLoopFieldTable() {
+  using P = InnerLoopParams;
+  using A = AttitudeGains;
+  const ParamRange non_negative = ParamRange::Closed(0.0, 1e4);
+  // Upper bounds: gains a thousand times the tuned preset's are no longer a controller a motor
+  // could follow; 100 s of velocity lag is no longer a rotorcraft.
+  // clang-format off
+  static const std::vector<InnerLoopField> table = {
+    {"velocity_time_constant_s", &FieldOf<&P::velocity_time_constant_s>, "s", ParamRange::LeftOpen(0.0, 100.0)},
+    {"altitude_gain_per_s2", &FieldOf<&P::altitude_gain_per_s2>, "1/s^2", ParamRange::LeftOpen(0.0, 1e4)},
+    {"vertical_damping_per_s", &FieldOf<&P::vertical_damping_per_s>, "1/s", ParamRange::LeftOpen(0.0, 1e3)},
+    {"max_tilt_deg", &FieldOf<&P::max_tilt_deg>, "deg", ParamRange::LeftOpen(0.0, 80.0)},
+    {"roll_pitch_gain_per_s2", &FieldOf<&P::attitude, &A::roll_pitch_gain_per_s2>, "1/s^2", ParamRange::LeftOpen(0.0, 1e5)},
+    {"roll_pitch_rate_gain_per_s", &FieldOf<&P::attitude, &A::roll_pitch_rate_gain_per_s>, "1/s", ParamRange::LeftOpen(0.0, 1e4)},
+    {"yaw_gain_per_s2", &FieldOf<&P::attitude, &A::yaw_gain_per_s2>, "1/s^2", ParamRange::LeftOpen(0.0, 1e5)},
+    {"yaw_rate_gain_per_s", &FieldOf<&P::attitude, &A::yaw_rate_gain_per_s>, "1/s", ParamRange::LeftOpen(0.0, 1e4)},
+    {"takeoff_clearance_m", &FieldOf<&P::takeoff_clearance_m>, "m", non_negative},
+    {"control_period_s", &FieldOf<&P::control_period_s>, "s", ParamRange::Closed(0.0, 1.0)},
+  };
+  // clang-format on
+  return table;
+}
+
+const InnerLoopField& InnerLoopFieldNamed(const std::string& name) {
+  for (const InnerLoopField& f : InnerLoopFieldTable()) {
+    if (name == f.name) return f;
+  }
+  throw std::out_of_range("no inner-loop field '" + name + "'");
+}
+
 void InnerLoopParams::Validate() const {
-  // The ranges of the dynamic.* keys that override these fields: one table for both.
-  if (const auto bad = FirstInvalidPresetField(DynamicParamTable(), *this, "dynamic")) {
-    throw std::invalid_argument(bad->first + ": " + bad->second);
+  InnerLoopParams copy = *this;  // the rows reach a field through a non-const reference
+  for (const InnerLoopField& f : InnerLoopFieldTable()) {
+    const double v = f.field(copy);
+    if (!f.range.Contains(v)) {
+      throw std::invalid_argument(std::string("inner loop ") + f.name + ": " + f.range.Rule() +
+                                  ", got " + FormatNumber(v));
+    }
   }
 }
 

@@ -4,6 +4,7 @@ add_library(formsim_io
   scenario_loader.cpp
   dynamic_keys.cpp
   scenario_writer.cpp
+  scenario_keys.cpp
   timeseries_recorder.cpp
   summary.cpp
   child_process.cpp

@@ -154,37 +154,8 @@ void ApplyOverride(YAML::Node& root, const std::string& option, YamlReader& read
 // Sections
 
 BiasProfile ReadBiasProfile(YamlReader& r, const YAML::Node& node, const std::string& key) {
-  r.ExpectMap(node, key,
-              {"kind", "initial_ne_mps", "step_to_ne_mps", "step_time_s", "rate_ne_mps2",
-               "amplitude_ne_mps", "period_s", "random_walk_std_mps_per_sqrt_s", "seed"});
   BiasProfile b;
-  const std::string kind = node["kind"] ? r.String(node["kind"], JoinKey(key, "kind")) : "constant";
-  using K = BiasProfile::Kind;
-  if (kind == "constant") b.kind = K::kConstant;
-  else if (kind == "step") b.kind = K::kStep;
-  else if (kind == "ramp") b.kind = K::kRamp;
-  else if (kind == "sinusoid") b.kind = K::kSinusoid;
-  else if (kind == "random_walk") b.kind = K::kRandomWalk;
-  else r.Fail(node["kind"], JoinKey(key, "kind"),
-              "unknown bias kind '" + kind + "' (constant, step, ramp, sinusoid, random_walk)");
-  auto vec = [&](const char* name, Vector2d& out) {
-    if (const YAML::Node n = node[name]) out = r.Vec2(n, JoinKey(key, name));
-  };
-  auto num = [&](const char* name, double& out) {
-    if (const YAML::Node n = node[name]) out = r.Double(n, JoinKey(key, name));
-  };
-  vec("initial_ne_mps", b.initial_ne_mps);
-  vec("step_to_ne_mps", b.step_to_ne_mps);
-  num("step_time_s", b.step_time_s);
-  vec("rate_ne_mps2", b.rate_ne_mps2);
-  vec("amplitude_ne_mps", b.amplitude_ne_mps);
-  num("period_s", b.period_s);
-  num("random_walk_std_mps_per_sqrt_s", b.random_walk_std_mps_per_sqrt_s);
-  if (const YAML::Node n = node["seed"]) {
-    const long seed = r.Int(n, JoinKey(key, "seed"));
-    if (seed < 0) r.Fail(n, JoinKey(key, "seed"), "must be >= 0");
-    b.seed = static_cast<std::uint64_t>(seed);
-  }
+  ReadParams(r, node, key, BiasProfileParamTable(), b);
   return b;
 }
 
@@ -378,36 +349,13 @@ TeamMatrix ReadFormation(YamlReader& r, const YAML::Node& node,
   return delta;
 }
 
+// The estimator: block fills the bias filter's parameters and the team's `compensate`.
 void ReadEstimator(YamlReader& r, const YAML::Node& node, Scenario& s) {
-  r.ExpectMap(node, "estimator",
-              {"model", "fuse_every", "initial_covariance_diag", "input_covariance_diag",
-               "measurement_covariance_diag", "compensate", "bias_process_noise_psd"});
-  BiasFilterParams& e = s.team.estimator;
-  if (const YAML::Node n = node["model"]) {
-    const std::string model = r.String(n, "estimator.model");
-    if (model == "shared_axes") e.axes = BiasAxes::kShared;
-    else if (model == "per_axis") e.axes = BiasAxes::kPerAxis;
-    else r.Fail(n, "estimator.model", "unknown model '" + model + "' (shared_axes, per_axis)");
-  }
-  if (const YAML::Node n = node["fuse_every"]) {
-    const long v = r.Int(n, "estimator.fuse_every");
-    if (v < 1 || v > 1'000'000) r.Fail(n, "estimator.fuse_every", "must be in 1..1000000");
-    e.fuse_every = static_cast<int>(v);
-  }
-  if (const YAML::Node n = node["initial_covariance_diag"]) {
-    const std::vector<double> d = r.Doubles(n, "estimator.initial_covariance_diag");
-    e.initial_covariance_diag = Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<long>(d.size()));
-  }
-  if (const YAML::Node n = node["input_covariance_diag"]) {
-    e.input_covariance_diag = r.Vec2(n, "estimator.input_covariance_diag");
-  }
-  if (const YAML::Node n = node["measurement_covariance_diag"]) {
-    e.measurement_covariance_diag = r.Vec2(n, "estimator.measurement_covariance_diag");
-  }
-  if (const YAML::Node n = node["bias_process_noise_psd"]) {
-    e.bias_process_noise_psd = r.Double(n, "estimator.bias_process_noise_psd");
-  }
-  if (const YAML::Node n = node["compensate"]) s.team.compensate = r.Bool(n, "estimator.compensate");
+  std::vector<std::string> keys = ParamKeys(BiasFilterParamTable());
+  for (const std::string& k : ParamKeys(TeamParamTable())) keys.push_back(k);
+  r.ExpectMap(node, "estimator", keys);
+  ReadParamValues(r, node, "estimator", BiasFilterParamTable(), s.team.estimator);
+  ReadParamValues(r, node, "estimator", TeamParamTable(), s.team);
 }
 
 // Whether @p name is one of the presets @p available (any name when none are listed).
@@ -455,10 +403,7 @@ Scenario ReadScenario(YamlReader& r, const YAML::Node& root, const ScenarioConte
                "dynamic", "safety", "network"});
   Scenario s;
   s.vehicles.clear();
-  if (const YAML::Node n = root["name"]) s.name = r.String(n, "name");
-  if (const YAML::Node n = root["description"]) s.description = r.String(n, "description");
-  if (const YAML::Node n = root["duration_s"]) s.duration_s = r.Double(n, "duration_s");
-  if (const YAML::Node n = root["dt_s"]) s.dt_s = r.Double(n, "dt_s");
+  ReadParamValues(r, root, "", ScenarioParamTable(), s);
 
   if (!root["vehicles"]) r.Fail(root, "vehicles", "missing");
   s.vehicles = root["vehicles"].IsMap() ? ReadVehicleGenerator(r, root["vehicles"])
@@ -470,40 +415,20 @@ Scenario ReadScenario(YamlReader& r, const YAML::Node& root, const ScenarioConte
   s.displacements_ne_m = ReadFormation(r, root["formation"], s.edges, n);
 
   if (const YAML::Node c = root["controller"]) {
-    r.ExpectMap(c, "controller", {"gain"});
-    if (const YAML::Node g = c["gain"]) s.team.controller.gain_per_s = r.Double(g, "controller.gain");
+    ReadParams(r, c, "controller", ConsensusParamTable(), s.team.controller);
   }
   if (const YAML::Node e = root["estimator"]) ReadEstimator(r, e, s);
   if (const YAML::Node e = root["engagement"]) {
-    r.ExpectMap(e, "engagement", {"min_time_s", "bias_rate_threshold"});
-    if (const YAML::Node v = e["min_time_s"]) s.team.engagement.min_time_s = r.Double(v, "engagement.min_time_s");
-    if (const YAML::Node v = e["bias_rate_threshold"]) {
-      s.team.engagement.bias_rate_threshold_mps2 = r.Double(v, "engagement.bias_rate_threshold");
-    }
+    ReadParams(r, e, "engagement", EngagementParamTable(), s.team.engagement);
   }
   if (const YAML::Node m = root["measurement"]) {
-    r.ExpectMap(m, "measurement", {"noise_std_m", "seed"});
-    if (const YAML::Node v = m["noise_std_m"]) s.measurement.noise_std_m = r.Double(v, "measurement.noise_std_m");
-    if (const YAML::Node v = m["seed"]) {
-      const long seed = r.Int(v, "measurement.seed");
-      if (seed < 0) r.Fail(v, "measurement.seed", "must be >= 0");
-      s.measurement.seed = static_cast<std::uint64_t>(seed);
-    }
+    ReadParams(r, m, "measurement", PositionSensorParamTable(), s.measurement);
   }
-  if (const YAML::Node o = root["output"]) {
-    r.ExpectMap(o, "output", {"log_every"});
-    if (const YAML::Node v = o["log_every"]) {
-      const long every = r.Int(v, "output.log_every");
-      if (every < 1 || every > 1'000'000'000) r.Fail(v, "output.log_every", "must be in 1..1000000000");
-      s.output.log_every = static_cast<int>(every);
-    }
-  }
+  if (const YAML::Node o = root["output"]) ReadParams(r, o, "output", OutputParamTable(), s.output);
   if (const YAML::Node l = root["lagged"]) {
-    r.ExpectMap(l, "lagged", {"velocity_time_constant_s"});
-    if (const YAML::Node v = l["velocity_time_constant_s"]) {
-      s.lagged.velocity_time_constant_s = r.Double(v, "lagged.velocity_time_constant_s");
-      s.lagged_time_constant_from_preset = false;
-    }
+    ReadParams(r, l, "lagged", LaggedParamTable(), s.lagged);
+    // Given: no longer the dynamic inner-loop preset's time constant.
+    if (l["velocity_time_constant_s"]) s.lagged_time_constant_from_preset = false;
   }
   if (const YAML::Node d = root["dynamic"]) ReadDynamicKeys(r, d, "dynamic", s.dynamic);
   if (const YAML::Node b = root["safety"]) ReadParams(r, b, "safety", SafetyParamTable(), s.safety);

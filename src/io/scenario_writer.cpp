@@ -1,6 +1,7 @@
 #include <cctype>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -19,51 +20,25 @@ YAML::Emitter& Pair(YAML::Emitter& out, double north, double east) {
 
 YAML::Emitter& Pair(YAML::Emitter& out, const Vector2d& v) { return Pair(out, v(0), v(1)); }
 
-const char* KindName(BiasProfile::Kind k) {
-  switch (k) {
-    case BiasProfile::Kind::kConstant: return "constant";
-    case BiasProfile::Kind::kStep: return "step";
-    case BiasProfile::Kind::kRamp: return "ramp";
-    case BiasProfile::Kind::kSinusoid: return "sinusoid";
-    case BiasProfile::Kind::kRandomWalk: return "random_walk";
-  }
-  return "constant";
-}
-
+// A `bias:` mapping writes its kind, its start, and the rows its kind uses.
 void WriteBias(YAML::Emitter& out, const BiasProfile& b) {
   using K = BiasProfile::Kind;
+  const ParamTable<BiasProfile>& table = BiasProfileParamTable();
   if (b.kind == K::kConstant) {
     out << YAML::Key << "bias_ne_mps" << YAML::Value;
     Pair(out, b.initial_ne_mps);
     return;
   }
-  out << YAML::Key << "bias" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  out << YAML::Key << "kind" << YAML::Value << KindName(b.kind);
-  out << YAML::Key << "initial_ne_mps" << YAML::Value;
-  Pair(out, b.initial_ne_mps);
+  std::vector<const char*> rows = {"kind", "initial_ne_mps"};
   switch (b.kind) {
-    case K::kStep:
-      out << YAML::Key << "step_to_ne_mps" << YAML::Value;
-      Pair(out, b.step_to_ne_mps);
-      out << YAML::Key << "step_time_s" << YAML::Value << FormatNumber(b.step_time_s);
-      break;
-    case K::kRamp:
-      out << YAML::Key << "rate_ne_mps2" << YAML::Value;
-      Pair(out, b.rate_ne_mps2);
-      break;
-    case K::kSinusoid:
-      out << YAML::Key << "amplitude_ne_mps" << YAML::Value;
-      Pair(out, b.amplitude_ne_mps);
-      out << YAML::Key << "period_s" << YAML::Value << FormatNumber(b.period_s);
-      break;
-    case K::kRandomWalk:
-      out << YAML::Key << "random_walk_std_mps_per_sqrt_s" << YAML::Value
-          << FormatNumber(b.random_walk_std_mps_per_sqrt_s);
-      out << YAML::Key << "seed" << YAML::Value << b.seed;
-      break;
-    case K::kConstant:
-      break;
+    case K::kStep: rows.insert(rows.end(), {"step_to_ne_mps", "step_time_s"}); break;
+    case K::kRamp: rows.push_back("rate_ne_mps2"); break;
+    case K::kSinusoid: rows.insert(rows.end(), {"amplitude_ne_mps", "period_s"}); break;
+    case K::kRandomWalk: rows.insert(rows.end(), {"random_walk_std_mps_per_sqrt_s", "seed"}); break;
+    case K::kConstant: break;
   }
+  out << YAML::Key << "bias" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  for (const char* key : rows) WriteParamRow(out, ParamRow(table, key), b);
   out << YAML::EndMap;
 }
 
@@ -81,12 +56,6 @@ YAML::Emitter& Text(YAML::Emitter& out, const std::string& value) {
   return out << YAML::DoubleQuoted << value;
 }
 
-void Numbers(YAML::Emitter& out, const Eigen::VectorXd& v) {
-  out << YAML::Flow << YAML::BeginSeq;
-  for (int i = 0; i < v.size(); ++i) out << FormatNumber(v(i));
-  out << YAML::EndSeq;
-}
-
 }  // namespace
 
 std::string ScenarioToYaml(const Scenario& s) {
@@ -98,15 +67,13 @@ std::string ScenarioToYaml(const Scenario& s) {
     out << YAML::Key << "description" << YAML::Value;
     Text(out, s.description);
   }
-  out << YAML::Key << "duration_s" << YAML::Value << FormatNumber(s.duration_s);
-  out << YAML::Key << "dt_s" << YAML::Value << FormatNumber(s.dt_s);
+  WriteParamRow(out, ParamRow(ScenarioParamTable(), "duration_s"), s);
+  WriteParamRow(out, ParamRow(ScenarioParamTable(), "dt_s"), s);
 
   out << YAML::Key << "vehicles" << YAML::Value << YAML::BeginSeq;
   for (const VehicleSpec& v : s.vehicles) {
     out << YAML::Flow << YAML::BeginMap;
-    out << YAML::Key << "id" << YAML::Value << v.id;
-    out << YAML::Key << "initial_position_ne_m" << YAML::Value;
-    Pair(out, v.initial_position_ne_m);
+    WriteParams(out, VehicleParamTable(), v);
     WriteBias(out, v.bias);
     out << YAML::EndMap;
   }
@@ -124,46 +91,21 @@ std::string ScenarioToYaml(const Scenario& s) {
   for (int j = 0; j < s.displacements_ne_m.rows(); ++j) Pair(out, s.displacements_ne_m(j, 0), s.displacements_ne_m(j, 1));
   out << YAML::EndSeq << YAML::EndMap;
 
-  out << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "gain" << YAML::Value << FormatNumber(s.team.controller.gain_per_s);
-  out << YAML::EndMap;
-
-  const BiasFilterParams& e = s.team.estimator;
-  out << YAML::Key << "estimator" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "model" << YAML::Value
-      << (e.axes == BiasAxes::kShared ? "shared_axes" : "per_axis");
-  out << YAML::Key << "fuse_every" << YAML::Value << e.fuse_every;
-  out << YAML::Key << "initial_covariance_diag" << YAML::Value;
-  Numbers(out, e.initial_covariance_diag);
-  out << YAML::Key << "input_covariance_diag" << YAML::Value;
-  Numbers(out, e.input_covariance_diag);
-  out << YAML::Key << "measurement_covariance_diag" << YAML::Value;
-  Numbers(out, e.measurement_covariance_diag);
-  out << YAML::Key << "bias_process_noise_psd" << YAML::Value << FormatNumber(e.bias_process_noise_psd);
-  out << YAML::Key << "compensate" << YAML::Value << s.team.compensate;
-  out << YAML::EndMap;
-
-  out << YAML::Key << "engagement" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "min_time_s" << YAML::Value << FormatNumber(s.team.engagement.min_time_s);
-  out << YAML::Key << "bias_rate_threshold" << YAML::Value
-      << FormatNumber(s.team.engagement.bias_rate_threshold_mps2);
-  out << YAML::EndMap;
-
-  out << YAML::Key << "measurement" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "noise_std_m" << YAML::Value << FormatNumber(s.measurement.noise_std_m);
-  out << YAML::Key << "seed" << YAML::Value << s.measurement.seed;
-  out << YAML::EndMap;
-
-  out << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "log_every" << YAML::Value << s.output.log_every;
-  out << YAML::EndMap;
-
-  if (!s.lagged_time_constant_from_preset) {
-    out << YAML::Key << "lagged" << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "velocity_time_constant_s" << YAML::Value
-        << FormatNumber(s.lagged.velocity_time_constant_s);
+  const auto block = [&](const char* key, const auto& table, const auto& owner) {
+    out << YAML::Key << key << YAML::Value << YAML::BeginMap;
+    WriteParams(out, table, owner);
     out << YAML::EndMap;
-  }
+  };
+  block("controller", ConsensusParamTable(), s.team.controller);
+  out << YAML::Key << "estimator" << YAML::Value << YAML::BeginMap;
+  WriteParams(out, BiasFilterParamTable(), s.team.estimator);
+  WriteParams(out, TeamParamTable(), s.team);
+  out << YAML::EndMap;
+  block("engagement", EngagementParamTable(), s.team.engagement);
+  block("measurement", PositionSensorParamTable(), s.measurement);
+  block("output", OutputParamTable(), s.output);
+  // Written only when given: otherwise the lagged plant follows the inner-loop preset's tau.
+  if (!s.lagged_time_constant_from_preset) block("lagged", LaggedParamTable(), s.lagged);
 
   out << YAML::Key << "dynamic" << YAML::Value << YAML::BeginMap;
   WriteDynamicKeys(out, s.dynamic);

@@ -8,13 +8,6 @@
 
 namespace formsim {
 
-void LaggedParams::Validate() const {
-  if (!std::isfinite(velocity_time_constant_s) || velocity_time_constant_s <= 0.0) {
-    throw std::invalid_argument("lagged.velocity_time_constant_s must be finite and > 0, got " +
-                                FormatNumber(velocity_time_constant_s));
-  }
-}
-
 LaggedPlant::LaggedPlant(const TeamMatrix& initial_positions_ne_m, LaggedParams params)
     : params_(params),
       p_ne_m_(initial_positions_ne_m),

@@ -7,17 +7,18 @@ namespace formsim {
 
 const ParamTable<SafetyKeys>& SafetyParamTable() {
   using S = SafetyKeys;
-  const ParamRange positive = ParamRange::Positive();
-  const ParamRange non_negative = ParamRange::NonNegative();
+  // The ranges are the core's (SafetyFilterParamTable, TeamSafetyParamTable): one place each.
+  const auto filter = [](const char* key) { return ParamRow(SafetyFilterParamTable(), key).range; };
+  const auto team = [](const char* key) { return ParamRow(TeamSafetyParamTable(), key).range; };
   // clang-format off
   static const ParamTable<S> table = {
     {"enabled", &S::enabled, "", {}, "filter the command with the barrier certificate (off: runs as without the block)"},
-    {"radius_m", &S::radius_m, "m", positive, "minimum centre distance kept (default: dynamic.airframe's span + 0.1 m)"},
-    {"gain_per_s", &S::gain_per_s, "1/s", positive, "gamma in dh/dt >= -gamma h, h = |p_i - p_j|^2 - r^2"},
-    {"sensing_radius_m", &S::sensing_radius_m, "m", positive, "neighbours within this centre distance (> the barrier radius)"},
-    {"max_speed_mps", &S::max_speed_mps, "m/s", positive, "|v| limit on the filtered velocity (default: none)"},
-    {"disturbance_sigmas", &S::disturbance_sigmas, "", non_negative, "k: the bias error bound w_i = min(k sigma_i, max_disturbance_mps)"},
-    {"max_disturbance_mps", &S::max_disturbance_mps, "m/s", non_negative, "cap on w_i (0: the bias estimate is trusted)"},
+    {"radius_m", &S::radius_m, "m", filter("radius_m"), "minimum centre distance kept (default: dynamic.airframe's span + 0.1 m)"},
+    {"gain_per_s", &S::gain_per_s, "1/s", filter("gain_per_s"), "gamma in dh/dt >= -gamma h, h = |p_i - p_j|^2 - r^2"},
+    {"sensing_radius_m", &S::sensing_radius_m, "m", filter("sensing_radius_m"), "neighbours within this centre distance (> the barrier radius)"},
+    {"max_speed_mps", &S::max_speed_mps, "m/s", filter("max_speed_mps"), "|v| limit on the filtered velocity (default: none)"},
+    {"disturbance_sigmas", &S::disturbance_sigmas, "", team("disturbance_sigmas"), "k: the bias error bound w_i = min(k sigma_i, max_disturbance_mps)"},
+    {"max_disturbance_mps", &S::max_disturbance_mps, "m/s", team("max_disturbance_mps"), "cap on w_i (0: the bias estimate is trusted)"},
   };
   // clang-format on
   return table;
@@ -43,12 +44,12 @@ std::optional<TeamSafetyParams> ResolveSafety(const SafetyKeys& keys, double air
   t.filter.gain_per_s = keys.gain_per_s;
   t.filter.sensing_radius_m = keys.sensing_radius_m;
   t.filter.max_speed_mps = keys.max_speed_mps;
-  if (!(t.filter.radius_m < keys.sensing_radius_m)) {
-    throw ScenarioError("safety.sensing_radius_m",
-                        "must exceed the barrier radius (" + FormatNumber(t.radius_m) +
-                            (t.lag_margin_m > 0.0 ? " m + lag margin " + FormatNumber(t.lag_margin_m)
-                                                  : std::string()) +
-                            " m), got " + FormatNumber(keys.sensing_radius_m));
+  if (const auto problem = t.filter.SensingRadiusProblem(
+          t.filter.radius_m,
+          "the barrier radius (" + FormatNumber(t.radius_m) +
+              (t.lag_margin_m > 0.0 ? " m + lag margin " + FormatNumber(t.lag_margin_m) : std::string()) +
+              " m)")) {
+    throw ScenarioError("safety.sensing_radius_m", *problem);
   }
   return t;
 }

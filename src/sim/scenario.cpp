@@ -39,7 +39,56 @@ void Rethrow(const std::string& key, F&& f) {
 
 std::string Text(double value) { return FormatNumber(value); }
 
+// The row @p key of @p table against its value in @p owner, reported as @p scenario_key.
+template <class Owner>
+void RequireRow(const ParamTable<Owner>& table, const char* key, const Owner& owner,
+                const std::string& scenario_key) {
+  if (const auto issue = ParamProblem(ParamRow(table, key), owner)) {
+    throw ScenarioError(scenario_key + issue->entry, issue->problem);
+  }
+}
+
+template <class Owner, class Preset>
+void RequireParams(const ParamTable<Owner, Preset>& table, const Owner& owner, const std::string& prefix) {
+  if (const auto bad = FirstInvalidParam(table, owner, prefix)) throw ScenarioError(bad->first, bad->second);
+}
+
 }  // namespace
+
+const ParamTable<OutputParams>& OutputParamTable() {
+  using O = OutputParams;
+  static const ParamTable<O> table = {
+      {"log_every", &O::log_every, "steps", ParamRange::Integers(1, 1e9), "one timeseries row every this many steps"},
+  };
+  return table;
+}
+
+const ParamTable<VehicleSpec>& VehicleParamTable() {
+  using V = VehicleSpec;
+  // clang-format off
+  static const ParamTable<V> table = {
+    {"id", &V::id, "", ParamRange::Integers(1, RunLimits::kMaxVehicles), "1..N in order"},
+    // 1000 km: far beyond any radio link; positions stay exact to 1e-10 m in a double.
+    {"initial_position_ne_m", &V::initial_position_ne_m, "m", ParamRange::Closed(-1e6, 1e6), "p(0), [north, east]"},
+  };
+  // clang-format on
+  return table;
+}
+
+const ParamTable<Scenario>& ScenarioParamTable() {
+  using S = Scenario;
+  // clang-format off
+  static const ParamTable<S> table = {
+    {"name", &S::name, "", ParamRange::Any(), "the run's name (the default output folder runs/<name>)"},
+    {"description", &S::description, "", ParamRange::Any(), "free text: what the scenario shows"},
+    // 1e10 s (317 years) and 10 s: beyond them no run of this simulator means anything; the step
+    // count is bounded again by RunLimits::kMaxSteps.
+    {"duration_s", &S::duration_s, "s", ParamRange::LeftOpen(0.0, 1e10), "simulated time (>= dt_s)"},
+    {"dt_s", &S::dt_s, "s", ParamRange::LeftOpen(0.0, 10.0), "the outer loop's step"},
+  };
+  // clang-format on
+  return table;
+}
 
 long Scenario::step_count() const { return std::lround(duration_s / dt_s); }
 
@@ -60,9 +109,10 @@ Graph Scenario::MakeGraph() const {
 
 void Scenario::Validate() const {
   Require(!name.empty(), "name", "must not be empty");
-  Require(std::isfinite(dt_s) && dt_s > 0.0, "dt_s", "must be a finite number > 0");
+  RequireRow(ScenarioParamTable(), "dt_s", *this, "dt_s");
   Require(std::isfinite(duration_s) && duration_s >= dt_s, "duration_s",
           "must be a finite number >= dt_s (" + Text(dt_s) + "), got " + Text(duration_s));
+  RequireRow(ScenarioParamTable(), "duration_s", *this, "duration_s");
   Require(duration_s / dt_s <= static_cast<double>(RunLimits::kMaxSteps), "duration_s",
           "duration_s / dt_s = " + Text(duration_s) + " / " + Text(dt_s) + " asks for " +
               Text(duration_s / dt_s) + " steps; the limit (RunLimits::kMaxSteps) is " +
@@ -77,10 +127,15 @@ void Scenario::Validate() const {
     Require(v.id == static_cast<int>(i) + 1, key + ".id",
             "ids must be 1..N in order; expected " + std::to_string(i + 1) + ", got " +
                 std::to_string(v.id));
-    Require(v.initial_position_ne_m.allFinite(), key + ".initial_position_ne_m", "must be finite");
-    // A constant bias is written bias_ne_mps; the other profiles are a `bias:` mapping.
-    Rethrow(key + (v.bias.kind == BiasProfile::Kind::kConstant ? ".bias_ne_mps" : ".bias"),
-            [&] { v.bias.Validate(); });
+    RequireParams(VehicleParamTable(), v, key);
+    // A constant bias is written bias_ne_mps; the other profiles are a `bias:` mapping. Both
+    // follow the bias profile's table.
+    if (v.bias.kind == BiasProfile::Kind::kConstant) {
+      RequireRow(BiasProfileParamTable(), "initial_ne_mps", v.bias, key + ".bias_ne_mps");
+    } else {
+      RequireParams(BiasProfileParamTable(), v.bias, key + ".bias");
+    }
+    Rethrow(key + ".bias", [&] { v.bias.Validate(); });
   }
   const int n = static_cast<int>(vehicles.size());
   for (size_t j = 0; j < edges.size(); ++j) {
@@ -101,12 +156,12 @@ void Scenario::Validate() const {
           "has " + std::to_string(displacements_ne_m.rows()) + " displacements but graph.edges has " +
               std::to_string(edges.size()) + " edges");
   Rethrow("formation.displacements_ne_m", [&] { Formation(graph, displacements_ne_m); });
-  Rethrow("controller.gain", [&] { team.controller.Validate(); });
+  Rethrow("controller", [&] { team.controller.Validate(); });
   Rethrow("estimator", [&] { team.estimator.Validate(); });
   Rethrow("engagement", [&] { team.engagement.Validate(); });
-  Rethrow("measurement.noise_std_m", [&] { measurement.Validate(); });
-  Rethrow("lagged.velocity_time_constant_s", [&] { lagged.Validate(); });
-  Require(output.log_every >= 1, "output.log_every", "must be >= 1");
+  Rethrow("measurement", [&] { measurement.Validate(); });
+  Rethrow("lagged", [&] { lagged.Validate(); });
+  RequireParams(OutputParamTable(), output, "output");
   // Timeseries size (timeseries_recorder.hpp): t_s, 7 columns per vehicle, V, the logged pairs,
   // 5 more per vehicle, and per edge for teams of up to 10 (plants may add a few per vehicle).
   const long m = static_cast<long>(edges.size());
@@ -122,23 +177,20 @@ void Scenario::Validate() const {
               std::to_string(RunLimits::kMaxLogCells) + " cells (raise output.log_every)");
   // Every dynamic key against its table row (the timestep's relation to dt_s matters on the
   // dynamic plant only: ValidateForPlant).
-  if (const auto bad = FirstInvalidParam(DynamicParamTable(), dynamic, "dynamic")) {
-    throw ScenarioError(bad->first, bad->second);
-  }
-  if (const auto bad = FirstInvalidParam(SafetyParamTable(), safety, "safety")) {
-    throw ScenarioError(bad->first, bad->second);
-  }
+  RequireParams(DynamicParamTable(), dynamic, "dynamic");
+  RequireParams(SafetyParamTable(), safety, "safety");
   // The default radius follows the airframe (known to the app layer, which checks it again with
   // the lag margin: ResolveSafety); a given one is checked here, with its line.
   if (safety.radius_m) {
-    Require(*safety.radius_m < safety.sensing_radius_m, "safety.sensing_radius_m",
-            "must exceed safety.radius_m (" + Text(*safety.radius_m) + "), got " +
-                Text(safety.sensing_radius_m));
+    SafetyParams filter;
+    filter.sensing_radius_m = safety.sensing_radius_m;
+    if (const auto problem = filter.SensingRadiusProblem(
+            *safety.radius_m, "safety.radius_m (" + Text(*safety.radius_m) + ")")) {
+      throw ScenarioError("safety.sensing_radius_m", *problem);
+    }
   }
   if (network) {
-    if (const auto bad = FirstInvalidParam(NetworkParamTable(), *network, "network")) {
-      throw ScenarioError(bad->first, bad->second);
-    }
+    RequireParams(NetworkParamTable(), *network, "network");
     if (const auto problem = network->RangeHysteresisProblem()) {
       throw ScenarioError("network.range_hysteresis_m", *problem);
     }

@@ -186,8 +186,8 @@ std::vector<BadInput> Cases() {
        "vehicles[2].initial_position_ne_m[0]", "must be a finite number");
 
   // --- Durations, steps and gains.
-  file("dt_zero", Edit("dt_s: 0.01", "dt_s: 0"), "dt_s: ^0", "dt_s", "must be a finite number > 0");
-  file("dt_negative", Edit("dt_s: 0.01", "dt_s: -0.01"), "-0.01", "dt_s", "must be a finite number > 0");
+  file("dt_zero", Edit("dt_s: 0.01", "dt_s: 0"), "dt_s: ^0", "dt_s", "must be in (0, 10], got 0");
+  file("dt_negative", Edit("dt_s: 0.01", "dt_s: -0.01"), "-0.01", "dt_s", "must be in (0, 10], got -0.01");
   file("duration_negative", Edit("duration_s: 2", "duration_s: -2"), "-2", "duration_s",
        "must be a finite number >= dt_s");
   file("duration_zero", Edit("duration_s: 2", "duration_s: 0"), "duration_s: ^0", "duration_s",
@@ -199,7 +199,7 @@ std::vector<BadInput> Cases() {
   file("fuse_every_zero", Edit("fuse_every: 10", "fuse_every: 0"), "fuse_every: ^0",
        "estimator.fuse_every", "must be in 1..1000000");
   file("gain_negative", Edit("gain: 0.015", "gain: -0.015"), "-0.015", "controller.gain",
-       "must be a finite number >= 0");
+       "must be in [0, 100], got -0.015");
 
   // --- The team and its graph.
   file("empty_vehicle_list",
@@ -297,7 +297,7 @@ std::vector<BadInput> Cases() {
   cli("set_invalid_yaml", {"--set", "controller.gain=[1"}, "--set controller.gain=[1",
       "value is not valid YAML", "");
   cli("set_negative_gain", {"--set", "controller.gain=-1"}, "--set controller.gain=-1",
-      "controller.gain", "must be a finite number >= 0");
+      "controller.gain", "must be in [0, 100], got -1");
   cli("set_nan", {"--set", "dt_s=.nan"}, "--set dt_s=.nan", "dt_s", "must be a finite number");
   cli("set_wrong_type", {"--set", "graph.edges=oops"}, "--set graph.edges=oops", "graph.edges",
       "expected a list, got a scalar");

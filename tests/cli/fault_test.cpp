@@ -76,13 +76,15 @@ TEST_P(DivergenceTest, EndsDivergedWithStatusThreeAndCompleteOutputs) {
 INSTANTIATE_TEST_SUITE_P(
     Kinematic, DivergenceTest,
     ::testing::Values(
-        // Accepted by validation (finite, >= 0), but the first engaged command overflows: the
-        // simulation stops before the plant ever sees it.
-        Divergence{"overflowing_gain", {"controller.gain=1e308"}, "non-finite velocity command"},
-        // Commands stay finite; the plant's position overflows on its first step.
+        // Values within the physical bounds whose discrete-time consensus is unstable: the edge
+        // errors grow by |1 - k dt lambda| per step (k dt lambda = 100 x 1 x 3 = 300 on the
+        // report's path graph, lambda_max(L) = 3), so the command overflows before the plant's
+        // position does.
+        Divergence{"overflowing_gain", {"controller.gain=100", "dt_s=1"}, "non-finite velocity command"},
+        // With dt_s = 10 and k = 50 (a factor of 1500 per step) the last finite command, times
+        // dt_s, overflows the position: the plant's own check fires.
         Divergence{"overflowing_position",
-                   {"dt_s=1", "duration_s=100", "vehicles[0].initial_position_ne_m=[1e308, 0]",
-                    "vehicles[0].bias_ne_mps=[1e308, 0]"},
+                   {"controller.gain=50", "dt_s=10", "duration_s=5000"},
                    "non-finite position"}),
     [](const ::testing::TestParamInfo<Divergence>& info) { return info.param.name; });
 

@@ -261,11 +261,12 @@ TEST(SweepTest, ListPrintsOneCommandPerRunThatCollectReads) {
 // their status, and the study goes on.
 TEST(SweepTest, InvalidAndDivergingRunsAreRowsWithTheirStatus) {
   const TempDir dir("sweep-fail");
-  // k lambda_max(L) dt = 1000 * 3 * 0.01 = 30 > 2: the discrete consensus loop is unstable.
+  // k lambda_max(L) dt = 100 * 3 * 0.01 = 3 > 2: the discrete consensus loop is unstable (the
+  // errors double each step), with a gain inside controller.gain's range.
   WriteText(dir / "study.yaml",
             "plants: [kinematic]\n"
             "set: {duration_s: 30, engagement.min_time_s: 0}\n"
-            "grid: {controller.gain: [0.015, -1, 1000]}\n");
+            "grid: {controller.gain: [0.015, -1, 100]}\n");
   const ProcessResult r =
       Formsim({"sweep", dir / "study.yaml", "--out", dir / "out", "--no-plots"});
   ASSERT_EQ(r.exit_status, 0) << r.err;
@@ -446,8 +447,8 @@ TEST(SweepTest, BadStudyFilesGetLocatedErrorsAndWriteNothing) {
   const TempDir dir("sweep-bad");
   const BadStudyCase cases[] = {
       {"plants: [kinematic]\nset:\n  controller.gain: -1\n",
-       "study.yaml:3:3: set.controller.gain: --set controller.gain=-1: controller.gain: must be a "
-       "finite number >= 0, got -1"},
+       "study.yaml:3:3: set.controller.gain: --set controller.gain=-1: controller.gain: must be in "
+       "[0, 100], got -1"},
       {"plants: [kinematic]\ngrid:\n  controller.gian: [1, 2]\n",
        "study.yaml:3:3: grid.controller.gian: no value works: --set controller.gian=1:"},
       {"plants: [kinematic]\nrandom:\n  count: 2\n  seed: 1\n  keys:\n"

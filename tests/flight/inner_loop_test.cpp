@@ -6,7 +6,6 @@
 #include <string>
 
 #include "formsim/core/format.hpp"
-#include "formsim/sim/dynamic_params.hpp"
 
 namespace formsim {
 namespace {
@@ -26,28 +25,27 @@ TEST(InnerLoopTest, PresetsAndTheirTimeConstants) {
   }
 }
 
-TEST(InnerLoopTest, ValidateNamesTheScenarioKey) {
+TEST(InnerLoopTest, ValidateNamesTheField) {
   InnerLoopParams p;
   p.velocity_time_constant_s = 0.0;
   EXPECT_THROW(p.Validate(), std::invalid_argument);
   try {
     p.Validate();
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("dynamic.velocity_time_constant_s:", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("inner loop velocity_time_constant_s: must be in (0, 100], got 0", 0), 0u) << e.what();
   }
   p = InnerLoopParams();
   p.max_tilt_deg = 90.0;
   EXPECT_THROW(p.Validate(), std::invalid_argument);
 }
 
-// Every number of InnerLoopParams is a field some dynamic.* row overrides (the table is how
-// Validate reaches it), so the loop covers them all; the one bool is checked by hand.
+// Every number of InnerLoopParams is a row of its field table (the table is how Validate reaches
+// it), so the loop covers them all; the one bool is checked by hand.
 TEST(InnerLoopTest, DefaultsAreTheReportPresetFieldByField) {
   InnerLoopParams defaults;
   InnerLoopParams report = InnerLoopPreset("report");
-  for (const auto& row : DynamicParamTable()) {
-    if (!row.preset_field) continue;
-    EXPECT_EQ(row.preset_field(defaults), row.preset_field(report)) << "dynamic." << row.key;
+  for (const InnerLoopField& f : InnerLoopFieldTable()) {
+    EXPECT_EQ(f.field(defaults), f.field(report)) << f.name;
   }
   EXPECT_EQ(defaults.drag_compensation, report.drag_compensation);
   EXPECT_EQ(defaults.gravity_estimate.enabled, report.gravity_estimate.enabled);
@@ -70,25 +68,24 @@ TEST(InnerLoopTest, ReportAttitudeGainsAreTheReferenceGainsOverItsInertia) {
   EXPECT_NEAR(g.yaw_rate_gain_per_s, 10.0 / 13.0, 1e-15);
 }
 
-// Validate applies the range of each override row to the field it overrides: just outside is
-// refused naming the key, the end itself when closed is accepted.
+// Validate applies the range of each row to its field: just outside is refused naming the field,
+// the end itself when closed is accepted.
 TEST(InnerLoopTest, ValidateUsesTheRangeOfEveryOverridingKey) {
-  for (const auto& row : DynamicParamTable()) {
-    if (!row.preset_field) continue;
-    const std::string key = std::string("dynamic.") + row.key;
+  for (const InnerLoopField& row : InnerLoopFieldTable()) {
+    const std::string key = std::string("inner loop ") + row.name;
     for (const double end : {row.range.lo, row.range.hi}) {
       if (!std::isfinite(end)) continue;
       const bool open = end == row.range.lo ? row.range.lo_open : row.range.hi_open;
       const double outside = end == row.range.lo ? std::nextafter(end, -1e300)
                                                  : std::nextafter(end, 1e300);
       InnerLoopParams p = InnerLoopPreset("tuned");
-      row.preset_field(p) = end;
+      row.field(p) = end;
       if (open) {
         EXPECT_THROW(p.Validate(), std::invalid_argument) << key << " = " << end;
       } else {
         EXPECT_NO_THROW(p.Validate()) << key << " = " << end;
       }
-      row.preset_field(p) = outside;
+      row.field(p) = outside;
       try {
         p.Validate();
         ADD_FAILURE() << key << " = " << outside << " accepted";

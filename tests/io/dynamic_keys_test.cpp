@@ -45,14 +45,9 @@ std::string ErrorOf(const std::string& text, const std::vector<std::string>& ove
   return "(no error)";
 }
 
-template <class T>
-constexpr bool kIsInteger =
-    std::is_same_v<T, std::uint64_t> || std::is_same_v<T, std::optional<std::uint64_t>>;
-
-
 bool IsInteger(const Row& row) {
-  return std::visit([](auto m) { return kIsInteger<std::decay_t<decltype(DynamicParams{}.*m)>>; },
-                    row.member);
+  return std::holds_alternative<std::uint64_t DynamicParams::*>(row.member) ||
+         std::holds_alternative<std::optional<std::uint64_t> DynamicParams::*>(row.member);
 }
 bool IsNumber(const Row& row) {
   return std::holds_alternative<double DynamicParams::*>(row.member) ||

@@ -141,7 +141,7 @@ TEST(ScenarioLoaderTest, OverridesAcceptDottedIndices) {
 TEST(ScenarioLoaderTest, ErrorsNameFileLineColumnAndKey) {
   std::string text = kReportYaml;
   text.replace(text.find("gain: 0.015"), 11, "gain: -1");
-  EXPECT_EQ(ErrorOf(text).rfind("s.yaml:12:20: controller.gain: must be a finite number >= 0, got -1", 0), 0u) << ErrorOf(text);
+  EXPECT_EQ(ErrorOf(text).rfind("s.yaml:12:20: controller.gain: must be in [0, 100], got -1", 0), 0u) << ErrorOf(text);
 
   text = kReportYaml;
   text.replace(text.find("fuse_every"), 10, "fuse_evry");
@@ -196,8 +196,8 @@ TEST(ScenarioLoaderTest, PhysicsTimestepRuleHoldsOnTheDynamicPlantOnly) {
   EXPECT_NO_THROW(LoadBuiltInScenario({"dt_s=0.004"}, OnPlant("dynamic")));
   // The timestep itself must be positive whatever the plant.
   EXPECT_EQ(ErrorOf(kReportYaml, {"dynamic.physics_timestep_s=0"}),
-            "--set dynamic.physics_timestep_s=0: dynamic.physics_timestep_s: must be a finite "
-            "number > 0, got 0");
+            "--set dynamic.physics_timestep_s=0: dynamic.physics_timestep_s: must be in (0, 1], "
+            "got 0");
 }
 
 TEST(ScenarioLoaderTest, UnknownAirframeIsLocatedWhenTheAirframesAreKnown) {
@@ -348,7 +348,7 @@ TEST(ScenarioLoaderNetworkTest, BadValuesNameFileLineColumnAndKey) {
     return text.replace(text.find(from), from.size(), to);
   };
   const std::string at = "s.yaml:" + std::to_string(kNetworkLine + 1);
-  EXPECT_EQ(ErrorOf(edited("delay_s: 0.123", "delay_s: -1")).rfind(at + ":12: network.delay_s: must be a finite number >= 0, got -1", 0), 0u)
+  EXPECT_EQ(ErrorOf(edited("delay_s: 0.123", "delay_s: -1")).rfind(at + ":12: network.delay_s: must be in [0, 3600], got -1", 0), 0u)
       << ErrorOf(edited("delay_s: 0.123", "delay_s: -1"));
   const std::string at2 = "s.yaml:" + std::to_string(kNetworkLine + 2);
   EXPECT_EQ(ErrorOf(edited("neighbours", "both")).rfind(at2 + ":21: network.delay_applies_to: must be one of relative, neighbours", 0), 0u)
@@ -357,7 +357,7 @@ TEST(ScenarioLoaderNetworkTest, BadValuesNameFileLineColumnAndKey) {
   EXPECT_EQ(ErrorOf(edited("0.25", "1")).rfind(at3 + ":21: network.loss_probability: must be in [0, 1), got 1", 0), 0u)
       << ErrorOf(edited("0.25", "1"));
   const std::string at4 = "s.yaml:" + std::to_string(kNetworkLine + 4);
-  EXPECT_EQ(ErrorOf(edited("range_m: 8", "range_m: 0")).rfind(at4 + ":12: network.range_m: must be a finite number > 0, got 0", 0), 0u)
+  EXPECT_EQ(ErrorOf(edited("range_m: 8", "range_m: 0")).rfind(at4 + ":12: network.range_m: must be in (0, 1e+06], got 0", 0), 0u)
       << ErrorOf(edited("range_m: 8", "range_m: 0"));
   EXPECT_EQ(ErrorOf(edited("seed: 42", "sed: 42")).rfind("s.yaml:" + std::to_string(kNetworkLine + 5) + ":3: network.sed: unknown key (did you mean 'seed'?)", 0), 0u)
       << ErrorOf(edited("seed: 42", "sed: 42"));

@@ -1,6 +1,6 @@
 // The generic parameter table on a toy family, and the dynamic table's own invariants.
 
-#include "formsim/sim/param_table.hpp"
+#include "formsim/core/param_table.hpp"
 
 #include <gtest/gtest.h>
 

@@ -9,6 +9,7 @@
 
 #include <Eigen/Dense>
 
+#include "formsim/core/param_table.hpp"
 #include "formsim/core/types.hpp"
 
 namespace formsim {
@@ -32,9 +33,14 @@ struct BiasFilterParams {
   /// bias variance only shrinks; > 0 lets the filter follow a drifting bias (at the cost of noise).
   double bias_process_noise_psd = 0.0;
 
-  /// @throws std::invalid_argument naming the parameter (as its scenario key) when out of range.
+  /// @throws std::invalid_argument naming the parameter (as its scenario key) when out of range
+  ///         (BiasFilterParamTable()) or when initial_covariance_diag has the wrong size.
   void Validate() const;
 };
+
+/// The keys of the scenario's `estimator:` block that fill BiasFilterParams: each member's unit,
+/// range and doc (the block's `compensate` is TeamParamTable()'s).
+const ParamTable<BiasFilterParams>& BiasFilterParamTable();
 
 /// Outcome of one measurement fusion.
 struct FusionResult {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <random>
 
+#include "formsim/core/param_table.hpp"
 #include "formsim/core/types.hpp"
 
 namespace formsim {
@@ -22,9 +23,15 @@ struct BiasProfile {
   double random_walk_std_mps_per_sqrt_s = 0.0;   ///< kRandomWalk: increment std per sqrt(s)
   std::uint64_t seed = 1;                        ///< kRandomWalk: generator seed
 
-  /// @throws std::invalid_argument naming the parameter when out of range.
+  /// @throws std::invalid_argument naming the parameter ("bias.period_s") when out of range
+  ///         (BiasProfileParamTable()).
   void Validate() const;
 };
+
+/// The keys of a vehicle's `bias:` mapping: each member's unit, range and doc. Every bias number
+/// is bounded by 50 (m/s, m/s^2, m/s per sqrt(s)): ten times a fast rotorcraft's cruise speed, so
+/// that a mistyped exponent is refused instead of flown.
+const ParamTable<BiasProfile>& BiasProfileParamTable();
 
 /// Samples a BiasProfile along a run. Deterministic for a given profile (random walks are seeded).
 class BiasProcess {

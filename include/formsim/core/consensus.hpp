@@ -2,6 +2,7 @@
 /// @file
 /// Displacement-based consensus controller, report eqs. 16, 18, 19 and 25.
 
+#include "formsim/core/param_table.hpp"
 #include "formsim/core/formation.hpp"
 #include "formsim/core/graph.hpp"
 #include "formsim/core/types.hpp"
@@ -12,9 +13,13 @@ namespace formsim {
 struct ConsensusParams {
   double gain_per_s = 0.015;  ///< k in u = -k B e (1/s), >= 0; the report's Table I value.
 
-  /// @throws std::invalid_argument naming the parameter when out of range.
+  /// @throws std::invalid_argument naming the parameter (as its scenario key) when out of range
+  ///         (ConsensusParamTable()).
   void Validate() const;
 };
+
+/// The keys of the scenario's `controller:` block: each member's unit, range and doc.
+const ParamTable<ConsensusParams>& ConsensusParamTable();
 
 /// u = -k B (B^T p - delta), computed per axis (eq. 25) on the edge list in O(N + M).
 /// Each vehicle uses its own row of u; since all vehicles share the same positions, computing the

@@ -4,6 +4,7 @@
 
 #include <optional>
 
+#include "formsim/core/param_table.hpp"
 #include "formsim/core/types.hpp"
 
 namespace formsim {
@@ -16,6 +17,10 @@ struct EngagementParams {
   /// @throws std::invalid_argument naming the parameter when out of range.
   void Validate() const;
 };
+
+/// The keys of the scenario's `engagement:` block: each member's unit, range and doc.
+const ParamTable<EngagementParams>& EngagementParamTable();
+
 
 /// Per-vehicle, latched engagement: formation control switches on at the first time
 /// t >= min_time_s at which the bias estimate's rate of change is below the threshold, and stays on.

@@ -44,12 +44,12 @@
 #include <vector>
 
 #include "formsim/core/graph.hpp"
+#include "formsim/core/param_table.hpp"
 #include "formsim/core/types.hpp"
 
 namespace formsim {
 
-/// The `network:` block of a scenario. Ranges are checked by Validate (and by the scenario's
-/// parameter table, sim/network_params.hpp, which names the same ranges).
+/// The `network:` block of a scenario. Ranges are in NetworkParamTable(), checked by Validate.
 struct NetworkParams {
   double delay_s = 0.0;                        ///< transport delay of every link, s (>= 0)
   std::string delay_applies_to = "relative";   ///< "relative" or "neighbours" (file comment)
@@ -70,6 +70,11 @@ struct NetworkParams {
   /// The delay in whole steps of @p dt_s: round(delay_s / dt_s).
   long DelaySteps(double dt_s) const;
 };
+
+/// The keys of the scenario's `network:` block, in the order the resolved scenario writes them:
+/// each member's unit, range and doc. Reading and writing the block, `--set network.KEY=...`,
+/// the allowed-key list, Scenario::Validate and NetworkParams::Validate loop over this table.
+const ParamTable<NetworkParams>& NetworkParamTable();
 
 /// The network of one team (see the file comment). Model: graph, delay, probabilities, fixed at
 /// construction; state: the delay line, the held messages, the generator and the statistics.

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <random>
 
+#include "formsim/core/param_table.hpp"
 #include "formsim/core/types.hpp"
 
 namespace formsim {
@@ -17,6 +18,10 @@ struct PositionSensorParams {
   /// @throws std::invalid_argument naming the parameter when out of range.
   void Validate() const;
 };
+
+/// The keys of the scenario's `measurement:` block: each member's unit, range and doc.
+const ParamTable<PositionSensorParams>& PositionSensorParamTable();
+
 
 /// Measures a team's positions: y = p + n, n ~ N(0, std^2 I) per vehicle and axis, drawn from one
 /// seeded generator in vehicle order (so a run is reproducible bit for bit).

@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "formsim/core/param_table.hpp"
 #include "formsim/core/types.hpp"
 
 namespace formsim {
@@ -36,9 +37,20 @@ struct SafetyParams {
   /// and a pair farther than 2r cannot reach r in one step unless dt |v_i - v_j| > r.
   int max_neighbours = 32;
 
-  /// @throws std::invalid_argument naming the member and its value when out of range.
+  /// @throws std::invalid_argument naming the member and its value when out of range
+  ///         (SafetyFilterParamTable()) or when sensing_radius_m is not above radius_m.
   void Validate() const;
+  /// What is wrong with sensing_radius_m against the barrier radius @p barrier_radius_m (it must
+  /// exceed it), as the text after the key "safety.sensing_radius_m"; none when nothing is.
+  /// @p radius_text says what the radius is made of ("safety.radius_m (0.76)"). Validate(), the
+  /// scenario's check and the app's resolution share it.
+  std::optional<std::string> SensingRadiusProblem(double barrier_radius_m,
+                                                  const std::string& radius_text) const;
 };
+
+/// The ranges of SafetyParams' members, keyed by the scenario's `safety:` names (the scenario's
+/// own table, sim/safety_params.hpp, takes its ranges from these rows).
+const ParamTable<SafetyParams>& SafetyFilterParamTable();
 
 /// One half-plane a^T v <= b on a 2-D velocity (m/s): a is dimensionless or any unit, b in a's
 /// unit times m/s.

@@ -33,6 +33,9 @@ struct TeamSafetyParams {
   double max_disturbance_mps = 0.1;
 };
 
+/// The ranges of TeamSafetyParams' disturbance bound, keyed by the scenario's `safety:` names.
+const ParamTable<TeamSafetyParams>& TeamSafetyParamTable();
+
 /// Parameters of the outer layer shared by all vehicles of a team.
 struct TeamParams {
   ConsensusParams controller;
@@ -44,6 +47,10 @@ struct TeamParams {
   /// commands are bit-identical to a team without it).
   std::optional<TeamSafetyParams> safety;
 };
+
+/// The scenario key TeamParams holds itself: `compensate`, under the `estimator:` block (whose
+/// other keys are BiasFilterParamTable()'s).
+const ParamTable<TeamParams>& TeamParamTable();
 
 /// A formation command that replaces the consensus law in step 3 of FormationTeam (issue 16: a
 /// user's own law, e.g. from Python). Called once per outer step with

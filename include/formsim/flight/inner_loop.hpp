@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "formsim/core/param_table.hpp"
 #include "formsim/flight/airframe.hpp"
 #include "formsim/flight/attitude_controller.hpp"
 #include "formsim/flight/mixer.hpp"
@@ -67,11 +68,26 @@ struct InnerLoopParams {
     double altitude_gain_per_s3 = 5e-3;   ///< k_ge, 1/s^3 (>= 0)
   } gravity_estimate;
 
-  /// Checks every gain against the range of the key that overrides it (DynamicParamTable()).
-  /// @throws std::invalid_argument whose message starts with the scenario key
-  ///         ("dynamic.velocity_time_constant_s: must be a finite number > 0, got 0").
+  /// Checks every tunable field against its range (InnerLoopFieldTable()).
+  /// @throws std::invalid_argument whose message starts with "inner loop " and the field's name
+  ///         ("inner loop velocity_time_constant_s: must be in (0, 100], got 0").
   void Validate() const;
 };
+
+/// One tunable number of InnerLoopParams: its name, where it lives, its unit and its range. The
+/// scenario's dynamic.* keys that override a field take its range and its place from this row.
+struct InnerLoopField {
+  const char* name;                     ///< "max_tilt_deg"
+  double& (*field)(InnerLoopParams&);   ///< FieldOf<&InnerLoopParams::max_tilt_deg>
+  const char* unit;                     ///< "deg"
+  ParamRange range;
+};
+
+/// Every tunable number of InnerLoopParams, with its range.
+const std::vector<InnerLoopField>& InnerLoopFieldTable();
+
+/// The row of InnerLoopFieldTable() named @p name. @throws std::out_of_range if none is.
+const InnerLoopField& InnerLoopFieldNamed(const std::string& name);
 
 /// Preset names, in the order listed in messages: "report", "tuned".
 std::vector<std::string> InnerLoopPresetNames();

@@ -5,15 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "formsim/sim/lagged_params.hpp"
 #include "formsim/sim/plant.hpp"
 
 namespace formsim {
-
-/// Parameters of the lagged plant.
-struct LaggedParams {
-  double velocity_time_constant_s = 10.0;  ///< tau of v_dot = (v_ref - v) / tau, s (> 0)
-  void Validate() const;
-};
 
 /// The kinematic model with a first-order velocity response, v_dot = (v_ref - v) / tau, the
 /// simplest model of the inertia the report blames (section III). Integrated exactly for a

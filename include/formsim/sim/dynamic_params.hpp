@@ -4,17 +4,18 @@
 ///
 /// `airframe` picks models/airframes/<name>.yaml; `inner_loop` picks a gain preset ("report" or
 /// "tuned", flight/inner_loop.hpp); each gain key, when present, overrides that preset's value.
-/// Every key is one row of DynamicParamTable(): its member, unit, range and doc. The table drives
-/// reading and writing the block (io/dynamic_keys.hpp), Scenario::Validate, applying the overrides
-/// (InnerLoopParamsFor) and InnerLoopParams::Validate, which checks the merged gains with the same
-/// ranges. The airframe and preset names are checked against the files and presets found (by the
+/// Every key is one row of DynamicParamTable(): its member, unit, range and doc. A gain key takes
+/// its unit, range and field from the inner loop's own table (InnerLoopFieldTable(),
+/// flight/inner_loop.hpp), so that Scenario::Validate and InnerLoopParams::Validate check the same
+/// ranges. The table drives reading and writing the block (io/dynamic_keys.hpp), Scenario::Validate
+/// and applying the overrides (InnerLoopParamsFor). The airframe and preset names are checked against the files and presets found (by the
 /// scenario loader, with the line, when it is given their names: ScenarioContext).
 
 #include <cstdint>
 #include <optional>
 #include <string>
 
-#include "formsim/sim/param_table.hpp"
+#include "formsim/core/param_table.hpp"
 
 namespace formsim {
 

@@ -12,21 +12,23 @@
 #include <optional>
 
 #include "formsim/core/team.hpp"
-#include "formsim/sim/param_table.hpp"
+#include "formsim/core/param_table.hpp"
 
 namespace formsim {
 
-/// The `safety:` block. Defaults are the in-class initialisers; ranges are in the table.
+/// The `safety:` block. Defaults are those of the core's structs (SafetyParams,
+/// TeamSafetyParams), ranges those of their tables; the radius alone differs: it defaults to the
+/// airframe's span + 0.1 m.
 struct SafetyKeys {
-  bool enabled = false;                 ///< off: no filter is built, runs are bit-identical
-  std::optional<double> radius_m;       ///< r, m; empty: dynamic.airframe's span + 0.1 m
-  double gain_per_s = 1.0;              ///< gamma in dh/dt >= -gamma h, 1/s
-  double sensing_radius_m = 5.0;        ///< neighbours within this centre distance, m (> radius)
+  bool enabled = SafetyParams{}.enabled;  ///< off: no filter is built, runs are bit-identical
+  std::optional<double> radius_m;         ///< r, m; empty: dynamic.airframe's span + 0.1 m
+  double gain_per_s = SafetyParams{}.gain_per_s;              ///< gamma in dh/dt >= -gamma h, 1/s
+  double sensing_radius_m = SafetyParams{}.sensing_radius_m;  ///< neighbours within, m (> radius)
   std::optional<double> max_speed_mps;  ///< |v| limit on the filtered velocity, m/s; empty: none
   /// k in w_i = min(k sigma_i, max_disturbance_mps): sigma_i is the bias filter's standard
   /// deviation of the bias error (largest axis), w_i the disturbance bound the barrier absorbs.
-  double disturbance_sigmas = 3.0;
-  double max_disturbance_mps = 0.1;     ///< cap on w_i, m/s (0: the estimate is trusted)
+  double disturbance_sigmas = TeamSafetyParams{}.disturbance_sigmas;
+  double max_disturbance_mps = TeamSafetyParams{}.max_disturbance_mps;  ///< cap on w_i, m/s (0: trusted)
 };
 
 /// The keys of the `safety:` block, in the order the resolved scenario writes them.

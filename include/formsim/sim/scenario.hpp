@@ -13,10 +13,11 @@
 #include "formsim/core/bias_profile.hpp"
 #include "formsim/core/position_sensor.hpp"
 #include "formsim/core/team.hpp"
-#include "formsim/plants/lagged_plant.hpp"
+#include "formsim/core/network.hpp"
+#include "formsim/core/param_table.hpp"
 #include "formsim/sim/dynamic_params.hpp"
+#include "formsim/sim/lagged_params.hpp"
 #include "formsim/sim/safety_params.hpp"
-#include "formsim/sim/network_params.hpp"
 
 namespace formsim {
 
@@ -44,8 +45,15 @@ struct VehicleSpec {
 
 /// What a run writes.
 struct OutputParams {
-  int log_every = 10;  ///< one timeseries row every this many steps (>= 1)
+  int log_every = 10;  ///< one timeseries row every this many steps
 };
+
+/// The keys of the `output:` block.
+const ParamTable<OutputParams>& OutputParamTable();
+
+/// The keys of a vehicle of a `vehicles:` list that VehicleSpec holds itself (`bias_ne_mps`
+/// and `bias` are BiasProfileParamTable()'s).
+const ParamTable<VehicleSpec>& VehicleParamTable();
 
 /// Upper bounds on what one run may ask for, checked before any work starts.
 struct RunLimits {
@@ -95,6 +103,9 @@ struct Scenario {
   /// @throws ScenarioError naming dynamic.physics_timestep_s, with dt_s in the problem.
   void ValidateForPlant(const std::string& plant_name) const;
 };
+
+/// The scenario's top-level scalar keys (name, description, duration_s, dt_s).
+const ParamTable<Scenario>& ScenarioParamTable();
 
 /// The report's scenario (section III, Table I, eqs. 14, 26, 27): the built-in default.
 Scenario ReportScenario();
