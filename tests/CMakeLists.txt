@@ -63,7 +63,7 @@ add_dependencies(sim_test cpu_count_probe)
 formsim_add_test(io_test
   SOURCES io/scenario_loader_test.cpp io/dynamic_keys_test.cpp io/safety_keys_test.cpp io/outputs_test.cpp
           io/child_process_test.cpp io/airframe_loader_test.cpp io/study_loader_test.cpp
-          io/step_allocations_test.cpp
+          io/step_allocations_test.cpp io/scenario_tables_test.cpp
   LIBS formsim_io)
 
 formsim_add_test(cli_test
@@ -225,3 +225,8 @@ option(FORMSIM_SOAK_CI "Run the soak tests (soak.formsim, soak.in_process) in ct
 if(NOT FORMSIM_SOAK_CI)
   set_tests_properties(soak.formsim soak.in_process PROPERTIES DISABLED TRUE)
 endif()
+# The scenario-key reference page is the program's own output (formsim keys --markdown).
+add_test(NAME docs.scenario_keys
+  COMMAND ${CMAKE_COMMAND} -DFORMSIM=$<TARGET_FILE:formsim>
+          -DDOC=${PROJECT_SOURCE_DIR}/docs/scenario-keys.md
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_scenario_keys.cmake)

@@ -103,13 +103,15 @@ std::string ScenarioKeysText() {
 
 namespace {
 
-// A table cell: '|' escaped, empty as a dash.
+// A table cell: '|', '<' and '>' escaped (a forge would read "<name>" as a tag), empty as a dash.
 std::string Cell(const std::string& text) {
   if (text.empty()) return "-";
   std::string out;
   for (const char c : text) {
-    if (c == '|') out += '\\';
-    out += c;
+    if (c == '|') out += "\\|";
+    else if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else out += c;
   }
   return out;
 }

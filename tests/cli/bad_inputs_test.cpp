@@ -255,6 +255,21 @@ std::vector<BadInput> Cases() {
        Edit("log_every: 10", "log_every: 1", Edit("duration_s: 2", "duration_s: 1.0e6")),
        "log_every: ^1", "output.log_every", "the limit (RunLimits::kMaxLogCells) is 200000000 cells");
 
+  // --- Absurd values: well-formed, finite, and outside the key's physical range.
+  file("absurd_bias", Edit("bias_ne_mps: [0.1, 0.1]\n  - id: 2", "bias_ne_mps: [1.0e300, 0.1]\n  - id: 2"),
+       "1.0e300", "vehicles[0].bias_ne_mps[0]", "must be in [-50, 50], got 1e+300");
+  file("absurd_position", Edit("[1.0, 1.2]", "[1.0e7, 1.2]"), "1.0e7",
+       "vehicles[0].initial_position_ne_m[0]", "must be in [-1e+06, 1e+06], got 1e+07");
+  file("absurd_gain", Edit("gain: 0.015", "gain: 1.0e6"), "1.0e6", "controller.gain",
+       "must be in [0, 100], got 1e+06");
+  file("absurd_dt", Edit("dt_s: 0.01", "dt_s: 3600"), "3600", "dt_s", "must be in (0, 10], got 3600");
+  file("absurd_measurement_covariance",
+       Edit("measurement_covariance_diag: [1.0e-4, 1.0e-4]", "measurement_covariance_diag: [1.0e30, 1.0e-4]"),
+       "[1.0e30", "estimator.measurement_covariance_diag",
+       "is not positive definite and bounded (every entry must be in (0, 1e+06]), got [1e+30, 1e-04]");
+  file("absurd_engagement_time", Edit("min_time_s: 10", "min_time_s: 1.0e12"), "1.0e12",
+       "engagement.min_time_s", "must be in [0, 1e+09], got 1e+12");
+
   // --- Names and rules that need more than the file: the airframes installed, the plant.
   const std::string airframe = Edit("output:", "dynamic:\n  airframe: jumbo-jet\noutput:");
   const std::string airframe_problem =
@@ -315,6 +330,11 @@ std::vector<BadInput> Cases() {
       "--set vehicles={count: 10000000, initial_positions: {grid_spacing_m: 1}, biases: "
       "{constant_ne_mps: [0.1, 0.1]}}",
       "vehicles.count", "exceed the limit of 10000 vehicles per run");
+  cli("set_absurd_bias", {"--set", "vehicles[0].bias_ne_mps=[1e300,0]"},
+      "--set vehicles[0].bias_ne_mps=[1e300,0]", "vehicles[0].bias_ne_mps[0]",
+      "must be in [-50, 50], got 1e+300");
+  cli("set_absurd_noise", {"--set", "measurement.noise_std_m=1e9"}, "--set measurement.noise_std_m=1e9",
+      "measurement.noise_std_m", "must be in [0, 10000], got 1e+09");
   cli("set_trillion_steps", {"--set", "duration_s=1e10"}, "--set duration_s=1e10", "duration_s",
       "the limit (RunLimits::kMaxSteps) is 100000000 steps per run");
   cli("set_dt_below_the_physics_timestep", {"--plant", "dynamic", "--set", "dt_s=0.001"},
