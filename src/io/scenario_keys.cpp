@@ -61,6 +61,10 @@ std::vector<ScenarioKeyFamily> ScenarioKeyReference() {
   out.push_back(vehicles);
   out.push_back(Family("vehicles[].bias", "A bias that changes along the run: a mapping with its kind and the numbers that kind uses.", BiasProfileParamTable()));
 
+  ScenarioKeyFamily generators{"generators", "Generators a scenario may give instead of lists (`vehicles: {count, initial_positions, biases}`, `formation: {shape: regular_polygon, side_m, rotation_deg}`), and the entries of the formation's lists.", {}};
+  Append(generators.keys, "", GeneratorParamTable());
+  for (ScenarioKeyDoc& k : generators.keys) k.default_text = "";  // given with their generator
+  out.push_back(generators);
   out.push_back(Family("controller", "The consensus law (report eq. 25).", ConsensusParamTable()));
   ScenarioKeyFamily estimator{"estimator", "The bias Kalman filter (report eqs. 2-13) and its use.", {}};
   Append(estimator.keys, "estimator", BiasFilterParamTable());

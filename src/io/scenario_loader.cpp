@@ -153,6 +153,19 @@ void ApplyOverride(YAML::Node& root, const std::string& option, YamlReader& read
 // ---------------------------------------------------------------------------------------------
 // Sections
 
+// A generator's number (or a list's entry) against its row of GeneratorParamTable().
+void CheckGenerated(YamlReader& r, const YAML::Node& node, const std::string& key, const char* row,
+                    double value) {
+  const ParamRange& range = ParamRow(GeneratorParamTable(), row).range;
+  if (!range.Contains(value)) r.Fail(node, key, range.Rule() + ", got " + FormatNumber(value));
+}
+
+// Both entries of a pair read at @p node.
+void CheckGeneratedPair(YamlReader& r, const YAML::Node& node, const std::string& key, const char* row,
+                        const Vector2d& v) {
+  for (int i = 0; i < 2; ++i) CheckGenerated(r, node[i], IndexKey(key, i), row, v(i));
+}
+
 BiasProfile ReadBiasProfile(YamlReader& r, const YAML::Node& node, const std::string& key) {
   BiasProfile b;
   ReadParams(r, node, key, BiasProfileParamTable(), b);
@@ -213,6 +226,8 @@ std::vector<VehicleSpec> ReadVehicleGenerator(YamlReader& r, const YAML::Node& n
     r.ExpectSeq(box, "vehicles.initial_positions.random_box_ne_m", 2, 2);
     const Vector2d lo = r.Vec2(box[0], "vehicles.initial_positions.random_box_ne_m[0]");
     const Vector2d hi = r.Vec2(box[1], "vehicles.initial_positions.random_box_ne_m[1]");
+    CheckGeneratedPair(r, box[0], "vehicles.initial_positions.random_box_ne_m[0]", "vehicles.initial_positions.random_box_ne_m", lo);
+    CheckGeneratedPair(r, box[1], "vehicles.initial_positions.random_box_ne_m[1]", "vehicles.initial_positions.random_box_ne_m", hi);
     if (!(lo.array() < hi.array()).all()) {
       r.Fail(box, "vehicles.initial_positions.random_box_ne_m",
              "the first corner must be south-west of the second");
@@ -221,7 +236,7 @@ std::vector<VehicleSpec> ReadVehicleGenerator(YamlReader& r, const YAML::Node& n
     positions = RandomBoxPositions(team, lo, hi, static_cast<std::uint64_t>(seed));
   } else if (const YAML::Node g = pos["grid_spacing_m"]) {
     const double s = r.Double(g, "vehicles.initial_positions.grid_spacing_m");
-    if (s <= 0.0) r.Fail(g, "vehicles.initial_positions.grid_spacing_m", "must be > 0");
+    CheckGenerated(r, g, "vehicles.initial_positions.grid_spacing_m", "vehicles.initial_positions.grid_spacing_m", s);
     positions = GridPositions(team, s);
   } else {
     r.Fail(pos, "vehicles.initial_positions", "give random_box_ne_m or grid_spacing_m");
@@ -232,13 +247,16 @@ std::vector<VehicleSpec> ReadVehicleGenerator(YamlReader& r, const YAML::Node& n
   r.ExpectMap(b, "vehicles.biases", {"random_uniform_ne_mps", "seed", "constant_ne_mps"});
   if (const YAML::Node u = b["random_uniform_ne_mps"]) {
     const std::vector<double> range = r.Doubles(u, "vehicles.biases.random_uniform_ne_mps", 2);
+    CheckGeneratedPair(r, u, "vehicles.biases.random_uniform_ne_mps", "vehicles.biases.random_uniform_ne_mps, constant_ne_mps", Vector2d(range[0], range[1]));
     if (!(range[0] < range[1])) {
       r.Fail(u, "vehicles.biases.random_uniform_ne_mps", "expected [low, high] with low < high");
     }
     const long seed = b["seed"] ? r.Int(b["seed"], "vehicles.biases.seed") : 2;
     biases = RandomUniformBiases(team, range[0], range[1], static_cast<std::uint64_t>(seed));
   } else if (const YAML::Node c = b["constant_ne_mps"]) {
-    biases = ConstantBiases(team, r.Vec2(c, "vehicles.biases.constant_ne_mps"));
+    const Vector2d constant = r.Vec2(c, "vehicles.biases.constant_ne_mps");
+    CheckGeneratedPair(r, c, "vehicles.biases.constant_ne_mps", "vehicles.biases.random_uniform_ne_mps, constant_ne_mps", constant);
+    biases = ConstantBiases(team, constant);
   } else {
     r.Fail(b, "vehicles.biases", "give random_uniform_ne_mps or constant_ne_mps");
   }
@@ -308,8 +326,10 @@ TeamMatrix ReadFormation(YamlReader& r, const YAML::Node& node,
     const size_t m = r.ExpectSeq(d, "formation.displacements_ne_m");
     TeamMatrix delta(static_cast<int>(m), 2);
     for (size_t j = 0; j < m; ++j) {
-      delta.row(static_cast<int>(j)) =
-          r.Vec2(d[j], IndexKey("formation.displacements_ne_m", j)).transpose();
+      const std::string key = IndexKey("formation.displacements_ne_m", j);
+      const Vector2d v = r.Vec2(d[j], key);
+      CheckGeneratedPair(r, d[j], key, "formation.displacements_ne_m, positions_ne_m", v);
+      delta.row(static_cast<int>(j)) = v.transpose();
     }
     return delta;
   }
@@ -322,8 +342,10 @@ TeamMatrix ReadFormation(YamlReader& r, const YAML::Node& node,
                                                 " vehicles");
     }
     for (size_t i = 0; i < count; ++i) {
-      positions.row(static_cast<int>(i)) =
-          r.Vec2(p[i], IndexKey("formation.positions_ne_m", i)).transpose();
+      const std::string key = IndexKey("formation.positions_ne_m", i);
+      const Vector2d v = r.Vec2(p[i], key);
+      CheckGeneratedPair(r, p[i], key, "formation.displacements_ne_m, positions_ne_m", v);
+      positions.row(static_cast<int>(i)) = v.transpose();
     }
   } else {
     const std::string shape = r.String(node["shape"], "formation.shape");
@@ -332,9 +354,10 @@ TeamMatrix ReadFormation(YamlReader& r, const YAML::Node& node,
     }
     if (!node["side_m"]) r.Fail(node, "formation.side_m", "missing");
     const double side = r.Double(node["side_m"], "formation.side_m");
-    if (side <= 0.0) r.Fail(node["side_m"], "formation.side_m", "must be > 0");
+    CheckGenerated(r, node["side_m"], "formation.side_m", "formation.side_m", side);
     const double rotation =
         node["rotation_deg"] ? r.Double(node["rotation_deg"], "formation.rotation_deg") : 0.0;
+    if (node["rotation_deg"]) CheckGenerated(r, node["rotation_deg"], "formation.rotation_deg", "formation.rotation_deg", rotation);
     positions = RegularPolygonPositions(n, side, rotation);
   }
   TeamMatrix delta(static_cast<int>(edges.size()), 2);

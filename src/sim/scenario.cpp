@@ -75,6 +75,25 @@ const ParamTable<VehicleSpec>& VehicleParamTable() {
   return table;
 }
 
+const ParamTable<GeneratorKeys>& GeneratorParamTable() {
+  using G = GeneratorKeys;
+  const ParamRange position = ParamRow(VehicleParamTable(), "initial_position_ne_m").range;
+  const ParamRange bias = ParamRow(BiasProfileParamTable(), "initial_ne_mps").range;
+  // clang-format off
+  static const ParamTable<G> table = {
+    // 1e4 m: a 100 x 100 grid then spans the positions' range.
+    {"vehicles.initial_positions.grid_spacing_m", &G::grid_spacing_m, "m", ParamRange::LeftOpen(0.0, 1e4), "spacing of the square grid"},
+    {"vehicles.initial_positions.random_box_ne_m", &G::random_box_corner_ne_m, "m", position, "each corner of the box, [[s, w], [n, e]]"},
+    {"vehicles.biases.random_uniform_ne_mps, constant_ne_mps", &G::bias_ne_mps, "m/s", bias, "[low, high] of the uniform draw; the constant bias"},
+    {"formation.side_m", &G::side_m, "m", ParamRange::LeftOpen(0.0, 1e6), "side of the regular polygon"},
+    {"formation.rotation_deg", &G::rotation_deg, "deg", ParamRange::Closed(-360.0, 360.0), "rotation of the regular polygon"},
+    // Twice the positions' range: the difference of two positions.
+    {"formation.displacements_ne_m, positions_ne_m", &G::displacement_ne_m, "m", ParamRange::Closed(-2e6, 2e6), "each entry of the formation's displacements or positions"},
+  };
+  // clang-format on
+  return table;
+}
+
 const ParamTable<Scenario>& ScenarioParamTable() {
   using S = Scenario;
   // clang-format off

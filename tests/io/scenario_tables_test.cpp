@@ -227,6 +227,32 @@ TEST(ScenarioTablesTest, TheHighEndOfDurationIsItsRow) {
       << ErrorOf(text);
 }
 
+// The generators' numbers are checked against their rows as they are read, at their place.
+TEST(ScenarioTablesTest, GeneratorNumbersAreRefusedOutsideTheirRows) {
+  const std::string base = R"(name: generated
+vehicles: {count: 4, initial_positions: {grid_spacing_m: 2}, biases: {constant_ne_mps: [0.1, 0.1]}}
+graph: {type: cycle}
+formation: {shape: regular_polygon, side_m: 2}
+)";
+  const auto edited = [&](const std::string& from, const std::string& to) {
+    std::string text = base;
+    return text.replace(text.find(from), from.size(), to);
+  };
+  EXPECT_EQ(ErrorOf(base), "(no error)");
+  for (const auto& row : GeneratorParamTable()) EXPECT_FALSE(ParamProblem(row, GeneratorKeys{})) << row.key;
+  const auto expect = [&](const std::string& text, const std::string& needle, const std::string& message) {
+    EXPECT_EQ(ErrorOf(text), "s.yaml:" + At(text, needle) + ": " + message);
+  };
+  expect(edited("grid_spacing_m: 2", "grid_spacing_m: 1.0e5"), "1.0e5",
+         "vehicles.initial_positions.grid_spacing_m: must be in (0, 10000], got 1e+05");
+  expect(edited("constant_ne_mps: [0.1, 0.1]", "constant_ne_mps: [0.1, 1.0e300]"), "1.0e300",
+         "vehicles.biases.constant_ne_mps[1]: must be in [-50, 50], got 1e+300");
+  expect(edited("side_m: 2", "side_m: 0"), "0}",
+         "formation.side_m: must be in (0, 1e+06], got 0");
+  expect(edited("{grid_spacing_m: 2}", "{random_box_ne_m: [[0, 0], [1.0e7, 1]]}"), "1.0e7",
+         "vehicles.initial_positions.random_box_ne_m[1][0]: must be in [-1e+06, 1e+06], got 1e+07");
+}
+
 // The value of issue 29's report: a bias of 1e300 m/s is refused, with its range, from --set.
 TEST(ScenarioTablesTest, AnAbsurdBiasIsRefusedWithItsRange) {
   try {

@@ -104,6 +104,24 @@ struct Scenario {
   void ValidateForPlant(const std::string& plant_name) const;
 };
 
+/// The numbers of the generators a scenario may give instead of lists (`vehicles: {count,
+/// initial_positions, biases}`, `formation: {shape, side_m, rotation_deg}`), and of the lists
+/// they stand for; the loader checks each value it reads against these rows. Defaults are unused
+/// (every generator key is given when its generator is).
+struct GeneratorKeys {
+  double grid_spacing_m = 1.0;
+  Vector2d random_box_corner_ne_m = Vector2d::Zero();
+  Vector2d bias_ne_mps = Vector2d::Zero();
+  double side_m = 1.0;
+  double rotation_deg = 0.0;
+  Vector2d displacement_ne_m = Vector2d::Zero();
+};
+
+/// The rows of GeneratorKeys: vehicles.initial_positions.grid_spacing_m, the corners of
+/// random_box_ne_m, the biases' random_uniform_ne_mps and constant_ne_mps, formation.side_m,
+/// formation.rotation_deg, and each entry of formation.displacements_ne_m and positions_ne_m.
+const ParamTable<GeneratorKeys>& GeneratorParamTable();
+
 /// The scenario's top-level scalar keys (name, description, duration_s, dt_s).
 const ParamTable<Scenario>& ScenarioParamTable();
 
