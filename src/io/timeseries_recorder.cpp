@@ -35,10 +35,12 @@ class BlockText {
     std::uint64_t bits;
     std::memcpy(&bits, &value, sizeof(bits));
     if (c.size != 0 && c.bits == bits) {
-      // The row before (which may be shorter than the copy when it has few columns).
+      // The row before (which may be shorter than the copy when it has few columns). Its text
+      // ends in '\n' when it was that row's last cell: the delimiter is this row's own.
       std::memmove(cursor_, start_ + c.offset, kCopy);
       c.offset = static_cast<std::uint32_t>(cursor_ - start_);
       cursor_ += c.size;
+      cursor_[-1] = ',';
       return;
     }
     TimeseriesRecorder::RowSeen::Entry& e =
@@ -65,6 +67,12 @@ class BlockText {
   void Text(const char* text, size_t size) {
     std::memcpy(cursor_, text, size);
     cursor_ += size;
+  }
+  /// An empty cell (an optional number that is absent): its ',' alone. It keeps its column, so
+  /// that a column's cached text is the same cell's in every row.
+  void Empty() {
+    ++column_;
+    *cursor_++ = ',';
   }
   /// Replaces the row's last ',' by '\n'.
   void EndRow() { cursor_[-1] = '\n'; }
@@ -452,7 +460,7 @@ void TimeseriesRecorder::Format(const Block& b, Formatter& f, Text& text) const 
           if (b[k] != 0.0) {
             out.Number(b[k + 1]);
           } else {
-            out.Text(",", 1);
+            out.Empty();
           }
           k += 2;
           break;
@@ -468,7 +476,7 @@ void TimeseriesRecorder::Format(const Block& b, Formatter& f, Text& text) const 
           out.Text(b[k + 1] != 0.0 ? "1," : "0,", 2);
           break;
         case TailKind::kEmpty:
-          out.Text(",", 1);
+          out.Empty();
           break;
       }
     }
