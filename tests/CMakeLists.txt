@@ -113,7 +113,7 @@ add_dependencies(reliability_cli_test formsim)
 # Reliability through the app layer: output properties over generated teams, and runs forced
 # to diverge on every plant.
 formsim_add_test(reliability_app_test
-  SOURCES app/run_outputs_property_test.cpp
+  SOURCES app/run_outputs_property_test.cpp app/divergence_test.cpp
   LIBS formsim_app)
 
 # The filter's covariance over a million steps (issue 6 point 5).

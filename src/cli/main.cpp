@@ -234,6 +234,11 @@ int main(int argc, char** argv) {
                 << " s";
       if (!o.message.empty()) std::cerr << " (" << o.message << ")";
       std::cerr << "\n";
+      if (const auto& d = o.divergence) {
+        std::cerr << "formsim: diverged at step " << d->step << ", t = " << d->t_s << " s";
+        if (d->vehicle) std::cerr << ", vehicle " << *d->vehicle + 1;
+        std::cerr << ": " << d->quantity << "; summary.json has \"divergence\"\n";
+      }
       std::cout << result.out_dir << "\n";
       const int status = formsim::ExitStatus(o, g_signal);
       return status == 0 && result.warning ? 1 : status;

@@ -41,6 +41,18 @@ nlohmann::json MakeSummary(const Simulation& sim, const RunOutcome& outcome,
   j["status"] = ToString(outcome.status);
   if (!outcome.message.empty()) j["message"] = outcome.message;
   if (outcome.vehicle) j["diverged_vehicle"] = *outcome.vehicle + 1;
+  if (const auto& d = outcome.divergence) {
+    // Only for a diverged run: a healthy run's summary keeps its keys.
+    j["divergence"] = {{"step", d->step},
+                       {"time_s", d->t_s},
+                       {"vehicle", d->vehicle ? nlohmann::json(*d->vehicle + 1) : nlohmann::json(nullptr)},
+                       {"quantity", d->quantity},
+                       {"value", std::isfinite(d->value) ? nlohmann::json(d->value) : nlohmann::json(nullptr)},
+                       {"bound", std::isfinite(d->bound) ? nlohmann::json(d->bound) : nlohmann::json(nullptr)}};
+  }
+  // Per vehicle, only when a vehicle saturated: a run that never did keeps its keys.
+  const bool saturated = std::any_of(outcome.saturated_time_s.begin(), outcome.saturated_time_s.end(),
+                                     [](double t) { return t > 0.0; });
   j["plant"] = plant.name();
   j["scenario"] = s.name;
   j["sim_time_s"] = outcome.sim_time_s;
@@ -65,6 +77,7 @@ nlohmann::json MakeSummary(const Simulation& sim, const RunOutcome& outcome,
     v["bias_error_at_engage_ne_mps"] = engage_error ? Pair(*engage_error) : nlohmann::json(nullptr);
     v["bias_error_at_engage_ratio"] = OrNull(stats.bias_error_at_engage_ratio(i));
     v["peak_bias_error_after_engage_mps"] = OrNull(stats.peak_bias_error_after_engage_mps(i));
+    if (saturated) v["saturated_time_s"] = outcome.saturated_time_s[static_cast<size_t>(i)];
     vehicles.push_back(v);
   }
   j["vehicles"] = vehicles;

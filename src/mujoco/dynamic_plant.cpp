@@ -49,6 +49,7 @@ DynamicPlant::DynamicPlant(const DynamicPlantConfig& config,
                                 std::to_string(period_s));
   }
   InnerLoopParams loop_params = config.inner_loop;
+  tan_max_tilt_ = std::tan(loop_params.max_tilt_deg * M_PI / 180.0);
   if (!config.aerodynamic_drag) loop_params.drag_compensation = false;  // nothing to compensate
   shards_.reserve(static_cast<size_t>(shard_count));
   for (int k = 0; k < shard_count; ++k) {
@@ -68,6 +69,7 @@ DynamicPlant::DynamicPlant(const DynamicPlantConfig& config,
     const double hover_thrust_n = config.airframe.mass_kg * team.gravity_mps2() / 4.0;
     shard.loops.reserve(static_cast<size_t>(count));
     shard.airborne.assign(static_cast<size_t>(count), start_airborne);
+    shard.saturated.assign(static_cast<size_t>(count), 0);
     for (int j = 0; j < count; ++j) {
       shard.loops.emplace_back(config.airframe, loop_params, team.gravity_mps2());
       shard.loops.back().Reset(team.state(j).p_W_m.z(), start_airborne);
@@ -107,6 +109,7 @@ void DynamicPlant::StepShard(Shard& shard, const TeamMatrix& v_ref_ne_mps, long 
   InnerLoopSetpoint setpoint;
   setpoint.altitude_m = config_.takeoff_altitude_m;
   const double h = team.timestep_s();
+  std::fill(shard.saturated.begin(), shard.saturated.end(), 0);
   for (long k = 0; k < substeps; ++k) {
     // The inner loop runs every control_every_ physics steps and its commands are held between
     // (a flight controller's rate); drag is physics, applied at every step.
@@ -119,6 +122,13 @@ void DynamicPlant::StepShard(Shard& shard, const TeamMatrix& v_ref_ne_mps, long 
         const InnerLoopOutput out =
             loop.Update(state, setpoint, h * static_cast<double>(control_every_));
         shard.airborne[static_cast<size_t>(j)] = loop.lifted_off();
+        // At the tilt limit the loop scaled the horizontal thrust to exactly F_z tan(max tilt)
+        // (the relative margin only absorbs the rounding of that scaling).
+        const Eigen::Vector3d F = out.a_des_W_mps2 + Eigen::Vector3d(0.0, 0.0, team.gravity_mps2());
+        const bool at_tilt_limit =
+            F.head<2>().squaredNorm() >= (1.0 - 1e-9) * (F.z() * tan_max_tilt_) * (F.z() * tan_max_tilt_) &&
+            F.head<2>().squaredNorm() > 0.0;
+        if (at_tilt_limit || out.mix.saturated) shard.saturated[static_cast<size_t>(j)] = 1;
         Eigen::Vector4d thrusts_n = out.rotor_thrusts_n;
         if (config_.ideal_attitude) {
           // The body takes the desired attitude now; the collective is what the loop asked for

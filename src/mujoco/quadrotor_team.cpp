@@ -181,7 +181,8 @@ std::optional<PlantFault> QuadrotorTeam::CheckHealth(const std::vector<bool>& ai
   const double t = data_->time;
   const std::string warnings = NewMujocoWarnings(*data_, warnings_at_start_.data());
   if (!warnings.empty()) {
-    return PlantFault{"MuJoCo warning at t = " + TimeText(t) + " s: " + warnings, std::nullopt};
+    return PlantFault{"MuJoCo warning at t = " + TimeText(t) + " s: " + warnings, std::nullopt,
+                      "MuJoCo warning"};
   }
   for (int i = 0; i < vehicle_count(); ++i) {
     const Vehicle& v = vehicles_[static_cast<size_t>(i)];
@@ -191,7 +192,15 @@ std::optional<PlantFault> QuadrotorTeam::CheckHealth(const std::vector<bool>& ai
     const int team_index = first_vehicle_index_ + i;
     const std::string who = "vehicle " + std::to_string(team_index + 1);
     if (!finite) {
-      return PlantFault{who + ": non-finite state at t = " + TimeText(t) + " s", team_index};
+      return PlantFault{who + ": non-finite state at t = " + TimeText(t) + " s", team_index,
+                        "state"};
+    }
+    const mjtNum* v_W = data_->qvel + v.qvel;
+    const double speed2 = v_W[0] * v_W[0] + v_W[1] * v_W[1] + v_W[2] * v_W[2];
+    if (speed2 > HealthBounds::kSpeed_mps * HealthBounds::kSpeed_mps) {
+      return PlantFault{who + ": speed " + TimeText(std::sqrt(speed2)) + " m/s beyond the bound " +
+                            TimeText(HealthBounds::kSpeed_mps) + " m/s at t = " + TimeText(t) + " s",
+                        team_index, "velocity", std::sqrt(speed2), HealthBounds::kSpeed_mps};
     }
     // R_WB(2, 2) = 1 - 2 (x^2 + y^2) / |q|^2, the cosine of the tilt, straight from the quaternion.
     const mjtNum* q = data_->qpos + v.qpos + 3;
@@ -201,7 +210,7 @@ std::optional<PlantFault> QuadrotorTeam::CheckHealth(const std::vector<bool>& ai
       const double tilt_deg = std::acos(std::max(-1.0, cos_tilt)) * 180.0 / M_PI;
       return PlantFault{
           who + " flipped (tilt " + TimeText(tilt_deg) + " deg) at t = " + TimeText(t) + " s",
-          team_index};
+          team_index, "tilt", tilt_deg, 90.0};
     }
   }
   for (int c = 0; c < data_->ncon; ++c) {
@@ -215,7 +224,7 @@ std::optional<PlantFault> QuadrotorTeam::CheckHealth(const std::vector<bool>& ai
       const int team_index = first_vehicle_index_ + i;
       return PlantFault{"vehicle " + std::to_string(team_index + 1) +
                             " hit the ground after take-off at t = " + TimeText(t) + " s",
-                        team_index};
+                        team_index, "ground contact"};
     }
   }
   return std::nullopt;

@@ -30,7 +30,7 @@ std::optional<PlantFault> KinematicPlant::Step(const TeamMatrix& v_ref_ne_mps, d
     p[k] += dt_s * v[k];
     finite += p[k] - p[k];
   }
-  if (finite != 0.0) return PlantFault{"non-finite position", std::nullopt};
+  if (finite != 0.0) return PlantFault{"non-finite position", std::nullopt, "position"};
   return std::nullopt;
 }
 

@@ -22,7 +22,7 @@ std::optional<PlantFault> LaggedPlant::Step(const TeamMatrix& v_ref_ne_mps, doub
   dv = v_ne_mps_ - v_ref_ne_mps;
   p_ne_m_ += dt_s * v_ref_ne_mps + tau * (1.0 - a) * dv;
   v_ne_mps_ = v_ref_ne_mps + a * dv;
-  if (!p_ne_m_.allFinite()) return PlantFault{"non-finite position", std::nullopt};
+  if (!p_ne_m_.allFinite()) return PlantFault{"non-finite position", std::nullopt, "position"};
   return std::nullopt;
 }
 

@@ -1,7 +1,10 @@
 #include "formsim/sim/simulation.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
+
 
 namespace formsim {
 
@@ -24,6 +27,40 @@ FormationTeam MakeTeam(const Scenario& scenario) {
     team.SetNetwork(Network(team.controller().graph(), *scenario.network, scenario.dt_s));
   }
   return team;
+}
+
+namespace {
+// A time or a value in a message, to 10 significant digits ("126.1", not 126.10000000000001).
+std::string Short(double x) {
+  std::ostringstream s;
+  s.precision(10);
+  s << x;
+  return s.str();
+}
+}  // namespace
+
+std::optional<Divergence> CheckVehicleHealth(int vehicle, long step, double t_s,
+                                             const Vector2d& p_ne_m, const Vector2d& v_ref_ne_mps,
+                                             const Vector2d& bias_estimate_ne_mps,
+                                             double covariance_max_abs) {
+  using B = HealthBounds;
+  // !(x <= bound) also catches NaN; squared norms spare the square roots of healthy steps.
+  const auto beyond = [](double norm2, double bound) { return !(norm2 <= bound * bound); };
+  std::optional<Divergence> d;
+  const auto broke = [&](const char* quantity, double value, double bound) {
+    d = Divergence{step, t_s, vehicle, quantity, value, bound};
+  };
+  if (beyond(p_ne_m.squaredNorm(), B::kPosition_m)) {
+    broke("position", std::hypot(p_ne_m.x(), p_ne_m.y()), B::kPosition_m);
+  } else if (beyond(v_ref_ne_mps.squaredNorm(), B::kSpeed_mps)) {
+    broke("velocity command", std::hypot(v_ref_ne_mps.x(), v_ref_ne_mps.y()), B::kSpeed_mps);
+  } else if (beyond(bias_estimate_ne_mps.squaredNorm(), B::kBiasEstimate_mps)) {
+    broke("bias estimate", std::hypot(bias_estimate_ne_mps.x(), bias_estimate_ne_mps.y()),
+          B::kBiasEstimate_mps);
+  } else if (!(covariance_max_abs <= B::kCovariance)) {
+    broke("covariance", covariance_max_abs, B::kCovariance);
+  }
+  return d;
 }
 
 namespace {
@@ -60,6 +97,9 @@ void Simulation::Start() {
   measured_.resize(n, 2);
   v_ref_.resize(n, 2);
   outcome_ = RunOutcome{};
+  outcome_.saturated_time_s.assign(static_cast<size_t>(n), 0.0);
+  saturated_steps_.assign(static_cast<size_t>(n), 0);
+  saturated_streak_steps_.assign(static_cast<size_t>(n), 0);
   ended_ = false;
   k_ = 0;
   ObserveStep();
@@ -93,16 +133,76 @@ void Simulation::ObserveStep() {
   for (StepObserver* o : observers_) o->OnStep(view_now);
   outcome_.steps = k;
   outcome_.sim_time_s = t;
-  // A non-finite command (an overflowing gain, say) must never reach a plant. Observers have
-  // seen it, so the outputs end with the row that shows it.
+  // A non-finite or runaway command (an overflowing gain, say) must never reach a plant, nor go
+  // on from a runaway position, estimate or covariance. Observers have seen the step, so the
+  // outputs end with the row that shows it.
   if (finite != 0.0) {
     int bad = 0;
     while (bad + 1 < n && v_ref_.row(bad).allFinite()) ++bad;
-    outcome_.status = RunStatus::kDiverged;
-    outcome_.message = "non-finite velocity command at t = " + std::to_string(t) + " s";
-    outcome_.vehicle = bad;
-    ended_ = true;
+    Diverge(Divergence{k, t, bad, "velocity command", std::hypot(v_ref_(bad, 0), v_ref_(bad, 1)),
+                       HealthBounds::kSpeed_mps},
+            "non-finite velocity command at t = " + std::to_string(t) + " s");
+    return;
   }
+  const TeamMatrix& p = plant_->positions_ne_m();
+  const TeamMatrix& bhat = team_.bias_estimates_ne_mps();
+  for (int i = 0; i < n; ++i) {
+    if (auto d = CheckVehicleHealth(i, k, t, p.row(i).transpose(), v_ref_.row(i).transpose(),
+                                    bhat.row(i).transpose(), team_.filter(i).covariance_max_abs())) {
+      Diverge(*d, "");
+      return;
+    }
+  }
+}
+
+void Simulation::Diverge(Divergence d, std::string message) {
+  if (message.empty()) {
+    message = (d.vehicle ? "vehicle " + std::to_string(*d.vehicle + 1) + ": " : std::string()) +
+              d.quantity;
+    if (std::isfinite(d.bound)) {
+      message += (std::isfinite(d.value) ? " " + Short(d.value) : std::string(" non-finite")) +
+                 " beyond the bound " + Short(d.bound);
+    }
+    message += " at t = " + Short(d.t_s) + " s (step " + std::to_string(d.step) + ")";
+  }
+  outcome_.status = RunStatus::kDiverged;
+  outcome_.message = std::move(message);
+  outcome_.vehicle = d.vehicle;
+  outcome_.divergence = std::move(d);
+  ended_ = true;
+}
+
+std::optional<std::pair<Divergence, std::string>> Simulation::CountSaturation(double dt_s) {
+  // v_ref_ still holds the command the plant step just flew.
+  const int n = plant_->vehicle_count();
+  constexpr double kSpeed2 = HealthBounds::kSaturationSpeed_mps * HealthBounds::kSaturationSpeed_mps;
+  std::optional<std::pair<Divergence, std::string>> too_long;
+  for (int i = 0; i < n; ++i) {
+    const double speed2 = v_ref_.row(i).squaredNorm();
+    const bool saturated = speed2 > kSpeed2 || plant_->saturated(i);
+    long& streak_steps = saturated_streak_steps_[static_cast<size_t>(i)];
+    if (!saturated) {
+      streak_steps = 0;
+      continue;
+    }
+    ++streak_steps;
+    const long total = ++saturated_steps_[static_cast<size_t>(i)];
+    outcome_.saturated_time_s[static_cast<size_t>(i)] = static_cast<double>(total) * dt_s;
+    const double streak = static_cast<double>(streak_steps) * dt_s;
+    if (streak > HealthBounds::kMaxSaturatedTime_s && !too_long) {
+      const double t = static_cast<double>(k_) * dt_s;
+      Divergence d{k_, t, i, "saturation", streak, HealthBounds::kMaxSaturatedTime_s};
+      too_long.emplace(d, "vehicle " + std::to_string(i + 1) + ": saturated (" +
+                     (speed2 > kSpeed2 ? "command beyond " +
+                                             Short(HealthBounds::kSaturationSpeed_mps) +
+                                             " m/s"
+                                       : std::string("at the plant's limits")) +
+                     ") for " + Short(streak) + " s, beyond the bound " +
+                     Short(HealthBounds::kMaxSaturatedTime_s) + " s, at t = " +
+                     Short(t) + " s (step " + std::to_string(k_) + ")");
+    }
+  }
+  return too_long;
 }
 
 long Simulation::Advance(long max_steps, const std::atomic<bool>* stop) {
@@ -118,18 +218,21 @@ long Simulation::Advance(long max_steps, const std::atomic<bool>* stop) {
     team_.Predict(dt);
     ++taken;
     if (std::optional<PlantFault> fault = plant_->Step(v_ref_, dt)) {
-      outcome_.status = RunStatus::kDiverged;
-      outcome_.message = fault->message;
-      outcome_.vehicle = fault->vehicle;
       // The plant is now at t + dt: the last instant observers see (OnFinish) is that one.
       ++k_;
       outcome_.steps = k_;
       outcome_.sim_time_s = static_cast<double>(k_) * dt;
-      ended_ = true;
+      Diverge(Divergence{k_, outcome_.sim_time_s, fault->vehicle, fault->quantity, fault->value,
+                         fault->bound},
+              fault->message);
       break;
     }
     ++k_;
+    // Over the step just flown (v_ref_ is still its command); the run ends once observers have
+    // seen the step it reached.
+    std::optional<std::pair<Divergence, std::string>> saturated = CountSaturation(dt);
     ObserveStep();
+    if (saturated && !ended_) Diverge(std::move(saturated->first), std::move(saturated->second));
   }
   // The last step reached is the end of the run, whether or not another Advance() asks for more.
   if (!ended_ && k_ == K) ended_ = true;

@@ -59,6 +59,15 @@ TEST_P(DivergenceTest, EndsDivergedWithStatusThreeAndCompleteOutputs) {
   ASSERT_TRUE(fs::exists(out + "/summary.json"));
   const nlohmann::json summary = nlohmann::json::parse(ReadText(out + "/summary.json"));
   EXPECT_EQ(summary["status"], "diverged");
+  // The step, the time, the vehicle and the quantity, in the summary and on stderr.
+  ASSERT_TRUE(summary.contains("divergence")) << summary.dump();
+  const nlohmann::json& d = summary["divergence"];
+  EXPECT_EQ(d["time_s"].get<double>(), summary["sim_time_s"].get<double>());
+  EXPECT_EQ(d["vehicle"], summary["diverged_vehicle"]);
+  EXPECT_NE(r.err.find("diverged at step " + std::to_string(d["step"].get<long>())),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(d["quantity"].get<std::string>()), std::string::npos) << r.err;
   EXPECT_NE(summary["message"].get<std::string>().find(GetParam().message), std::string::npos)
       << summary["message"];
   const double sim_time_s = summary["sim_time_s"].get<double>();
@@ -78,14 +87,20 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         // Values within the physical bounds whose discrete-time consensus is unstable: the edge
         // errors grow by |1 - k dt lambda| per step (k dt lambda = 100 x 1 x 3 = 300 on the
-        // report's path graph, lambda_max(L) = 3), so the command overflows before the plant's
-        // position does.
-        Divergence{"overflowing_gain", {"controller.gain=100", "dt_s=1"}, "non-finite velocity command"},
-        // With dt_s = 10 and k = 50 (a factor of 1500 per step) the last finite command, times
-        // dt_s, overflows the position: the plant's own check fires.
-        Divergence{"overflowing_position",
-                   {"controller.gain=50", "dt_s=10", "duration_s=5000"},
-                   "non-finite position"}),
+        // report's path graph, lambda_max(L) = 3), so the command runs past its bound.
+        Divergence{"runaway_gain", {"controller.gain=100", "dt_s=1"}, "COMMAND_MESSAGE"},
+        // Commands stay finite and within bounds; vehicle 1, 0.745 m inside the position bound
+        // of 1e6 m, drifts beyond it at its uncompensated bias (0.75 s).
+        Divergence{"runaway_position",
+                   {"vehicles[0].initial_position_ne_m=[999999.255, 0]",
+                    "vehicles[0].bias_ne_mps=[1, 0]", "estimator.compensate=false"},
+                   "vehicle 1: position 1000000.005 beyond the bound 1000000 at t = 0.75 s (step 75)"},
+        // A command beyond the saturation speed (|b| = 56.6 m/s, uncompensated, engaging at
+        // 20 s) for longer than 10 s.
+        Divergence{"saturated_command",
+                   {"vehicles[0].bias_ne_mps=[40, 40]", "estimator.compensate=false",
+                    "engagement.min_time_s=20"},
+                   "vehicle 1: saturated (command beyond 50 m/s) for 10.01 s"}),
     [](const ::testing::TestParamInfo<Divergence>& info) { return info.param.name; });
 
 // A measurement covariance far below the rounding of the position variance (1e-300 next to 1)

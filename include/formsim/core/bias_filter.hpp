@@ -167,6 +167,9 @@ class BiasFilter {
   double Nees(const Vector2d& true_position_ne_m, const Vector2d& true_bias_ne_mps) const;
   /// Dimension of the state (3 or 4): the expected value of the NEES.
   int state_dim() const;
+  /// The largest |P_ab| of the state covariance (m^2, m^2/s, (m/s)^2 entries): its largest
+  /// variance while P is positive semi-definite; NaN if an entry is NaN.
+  double covariance_max_abs() const;
 
  private:
   friend class BiasFilterBank;

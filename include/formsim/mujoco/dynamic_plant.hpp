@@ -100,6 +100,13 @@ class DynamicPlant final : public Plant {
   /// @throws std::invalid_argument if dt_s is not a whole multiple of the physics timestep.
   std::optional<PlantFault> Step(const TeamMatrix& v_ref_ne_mps, double dt_s) override;
   std::optional<double> airframe_span_m() const override { return config_.airframe.span_m(); }
+  /// Whether vehicle @p i's inner loop, at one of its updates in the last Step(), asked for the
+  /// tilt limit (InnerLoopParams::max_tilt_deg: the horizontal thrust cut back) or its mixer had
+  /// to give (MixerOutput::saturated: a rotor at its thrust limit).
+  bool saturated(int i) const override {
+    const Shard& shard = *shards_[static_cast<size_t>(i / vehicles_per_shard_)];
+    return shard.saturated[static_cast<size_t>(i % vehicles_per_shard_)] != 0;
+  }
   /// With vehicle_collisions: the pairs MuJoCo has in contact (QuadrotorTeam::
   /// AppendVehicleContacts), sampled once per Step(), at its last physics step; else nullopt.
   std::optional<std::vector<std::pair<int, int>>> vehicle_contacts() const override;
@@ -137,6 +144,7 @@ class DynamicPlant final : public Plant {
     QuadrotorTeam team;
     std::vector<InnerLoop> loops;
     std::vector<bool> airborne;
+    std::vector<unsigned char> saturated;  ///< per vehicle, over the last Step()
     std::optional<PlantFault> fault;
     long fault_substep = 0;  ///< the physics step within Step() after which `fault` was found
     long physics_steps = 0;  ///< physics steps taken so far (the inner loop's clock)
@@ -148,6 +156,7 @@ class DynamicPlant final : public Plant {
 
   DynamicPlantConfig config_;
   long control_every_ = 1;  ///< physics steps per inner-loop update
+  double tan_max_tilt_ = 0.0;  ///< tan(max_tilt_deg) of the inner loop, for saturated()
   int vehicle_count_ = 0;
   int vehicles_per_shard_ = 0;  ///< vehicles in every shard but perhaps the last
   std::vector<std::unique_ptr<Shard>> shards_;

@@ -2,6 +2,7 @@
 /// @file
 /// The interface every plant (kinematic, lagged, MuJoCo quadrotors) offers the outer layer.
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -13,10 +14,29 @@
 
 namespace formsim {
 
+/// Where a run's state stops being physical (docs/reliability.md, "Divergence and saturation").
+/// A bound is on a vehicle's Euclidean norm of the two horizontal components; a value that is
+/// not finite is beyond every bound.
+struct HealthBounds {
+  static constexpr double kPosition_m = 1e6;        ///< |p_i|, true position
+  static constexpr double kSpeed_mps = 1e3;         ///< |v_ref_i| (the actuator's input), |v_i|
+  static constexpr double kBiasEstimate_mps = 1e3;  ///< |b_hat_i|
+  /// Largest |P_ab| of a vehicle's filter covariance (SI units: m^2, m^2/s, (m/s)^2).
+  static constexpr double kCovariance = 1e12;
+  /// |v_ref_i| above this saturates the vehicle on every plant (the largest bias a scenario may
+  /// give is 50 m/s); the dynamic plant also saturates at its tilt or rotor limits.
+  static constexpr double kSaturationSpeed_mps = 50.0;
+  /// A vehicle saturated without a break for longer than this ends the run as diverged.
+  static constexpr double kMaxSaturatedTime_s = 10.0;
+};
+
 /// What a plant reports after a step: nothing (healthy) or why it can no longer be trusted.
 struct PlantFault {
   std::string message;          ///< e.g. "vehicle 2 flipped (tilt 95 deg)"
   std::optional<int> vehicle;   ///< 0-based vehicle index, when one vehicle is to blame
+  std::string quantity = "plant state";  ///< what broke: "position", "velocity", "tilt", ...
+  double value = std::numeric_limits<double>::quiet_NaN();  ///< its value, when it has one
+  double bound = std::numeric_limits<double>::quiet_NaN();  ///< the bound it broke, if any
 };
 
 /// A vehicle's full pose, for drawing: position and attitude in the MuJoCo world W, which is ENU
@@ -46,6 +66,11 @@ class Plant {
 
   /// Advances the plant by dt_s holding v_ref (N x 2, m/s); returns a fault if the physics broke.
   virtual std::optional<PlantFault> Step(const TeamMatrix& v_ref_ne_mps, double dt_s) = 0;
+
+  /// Whether vehicle @p vehicle was held back by its own limits during the last Step() (the
+  /// dynamic plant: its inner loop at the tilt limit or its rotors at their thrust limits). The
+  /// planar plants have none: false.
+  virtual bool saturated(int /*vehicle*/) const { return false; }
 
   /// Rotor-tip to rotor-tip diameter of the airframe (m), for plants that have one: closer than
   /// this, two vehicles would touch.

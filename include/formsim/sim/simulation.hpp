@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "formsim/core/bias_profile.hpp"
@@ -21,6 +22,27 @@ namespace formsim {
 enum class RunStatus { kCompleted, kInterrupted, kDiverged };
 const char* ToString(RunStatus status);
 
+/// What made a run diverge: at which step and instant, which vehicle (when one is to blame),
+/// which quantity ("position", "velocity command", "bias estimate", "covariance", "saturation",
+/// or the plant's own, e.g. "MuJoCo warning"), its value and the bound it broke (NaN when the
+/// quantity has none, e.g. a MuJoCo warning).
+struct Divergence {
+  long step = 0;
+  double t_s = 0.0;
+  std::optional<int> vehicle;  ///< 0-based
+  std::string quantity;
+  double value = 0.0;
+  double bound = 0.0;
+};
+
+/// The first bound of HealthBounds that vehicle @p vehicle breaks, checked in the order
+/// position, velocity command, bias estimate, covariance; nullopt when it breaks none. @p step and
+/// @p t_s are copied into the result.
+std::optional<Divergence> CheckVehicleHealth(int vehicle, long step, double t_s,
+                                             const Vector2d& p_ne_m, const Vector2d& v_ref_ne_mps,
+                                             const Vector2d& bias_estimate_ne_mps,
+                                             double covariance_max_abs);
+
 struct RunOutcome {
   RunStatus status = RunStatus::kCompleted;
   long steps = 0;             ///< plant steps taken
@@ -28,6 +50,9 @@ struct RunOutcome {
   double wall_time_s = 0.0;   ///< wall-clock time of the simulation loop
   std::string message;        ///< why a run diverged or was interrupted
   std::optional<int> vehicle; ///< 0-based, the vehicle blamed for a divergence
+  std::optional<Divergence> divergence;  ///< set when status is kDiverged
+  /// Per vehicle, the time its command or plant was saturated (HealthBounds), s.
+  std::vector<double> saturated_time_s;
 };
 
 /// Everything an observer may look at after one outer step (state at time t, commands that will
@@ -71,8 +96,9 @@ class Simulation {
   void SetFormationLaw(FormationLaw law) { team_.SetFormationLaw(std::move(law)); }
 
   /// Runs to the end, until *stop becomes true (checked at every step boundary: kInterrupted), or
-  /// until a command is non-finite or the plant reports a fault such as a non-finite state
-  /// (kDiverged). OnFinish sees the instant the run reached, RunOutcome::sim_time_s: after a
+  /// until a vehicle breaks a bound of HealthBounds (a non-finite or runaway position, command,
+  /// bias estimate or covariance; a saturation held too long), or the plant reports a fault such
+  /// as a non-finite state or a MuJoCo warning (kDiverged, with RunOutcome::divergence). OnFinish sees the instant the run reached, RunOutcome::sim_time_s: after a
   /// plant fault that is the faulty state at t + dt.
   RunOutcome Run(const std::atomic<bool>* stop = nullptr);
 
@@ -106,8 +132,13 @@ class Simulation {
   const FormationTeam& team() const { return team_; }
 
  private:
-  /// The first half of step k_: biases, measurement, command, observers, the finiteness check.
+  /// The first half of step k_: biases, measurement, command, observers, the health checks.
   void ObserveStep();
+  /// Ends the run as diverged with @p d (its message too).
+  void Diverge(Divergence d, std::string message);
+  /// Saturation over the plant step just taken (to k_) counts; @returns the divergence (and its
+  /// message) of the first vehicle saturated for longer than HealthBounds::kMaxSaturatedTime_s.
+  std::optional<std::pair<Divergence, std::string>> CountSaturation(double dt_s);
 
   Scenario scenario_;
   std::unique_ptr<Plant> plant_;
@@ -122,6 +153,8 @@ class Simulation {
   TeamMatrix measured_;
   TeamMatrix v_ref_;
   RunOutcome outcome_;
+  std::vector<long> saturated_steps_;         ///< per vehicle, steps saturated in all
+  std::vector<long> saturated_streak_steps_;  ///< per vehicle, the saturation going on now
   std::chrono::steady_clock::time_point start_time_{};
 };
 
