@@ -106,7 +106,7 @@ add_test(NAME architecture.layers
 # Reliability (issue 6): the real formsim binary against bad inputs, interruptions and faults.
 formsim_add_test(reliability_cli_test
   SOURCES cli/bad_inputs_test.cpp cli/run_outputs_test.cpp cli/interrupt_test.cpp
-          cli/fault_test.cpp
+          cli/fault_test.cpp cli/disk_full_test.cpp
   LIBS formsim_io)
 add_dependencies(reliability_cli_test formsim)
 

@@ -123,6 +123,8 @@ std::optional<nlohmann::json> FlyRun(const Study& study, const Base& base, const
     for (const char* name : {"scenario.resolved.yaml", "summary.json", "timeseries.csv"}) {
       fs::remove(dir / name, ec);
     }
+  } catch (const WriteError&) {
+    throw;  // a full disk is not the run's result: no result.json, and the sweep fails
   } catch (const std::exception& e) {
     if (stop != nullptr && stop->load()) return std::nullopt;
     result["status"] = "failed";
@@ -341,7 +343,7 @@ int Sweep(const SweepRequest& request, const std::atomic<bool>* stop, std::ostre
   });
   progress.Finish();
 
-  if (!first_error.empty()) throw std::runtime_error("result not written: " + first_error);
+  if (!first_error.empty()) throw WriteError("result not written: " + first_error);
   const bool stopped = (stop != nullptr && stop->load()) || interrupted.load() > 0;
   err << "formsim sweep: " << progress.done() << " runs flown (" << progress.failed()
       << " not completed), " << skipped << " already done, " << runs.size() << " in the study"

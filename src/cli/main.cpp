@@ -1,5 +1,6 @@
 // formsim command-line program: parses options, turns them into requests for the app layer, maps
-// errors to exit statuses (2: bad input, nothing written; 3: diverged; 130/143: interrupted).
+// errors to exit statuses (2: bad input, nothing written; 3: diverged; 130/143: interrupted;
+// 1: any other failure, a full disk among them).
 
 #include <unistd.h>
 
@@ -78,6 +79,10 @@ int Fail(int status, const std::string& message) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) would kill the program by SIGXFSZ at the write beyond it,
+  // leaving no message and its "*.partial" files; ignored, the write fails with EFBIG instead
+  // and the run ends with a message naming the file, as on a full disk (exit status 1).
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "formsim: formation control of rotorcraft with biased velocity commands.\n"
       "Runs the report's scenario (or any scenario file) on a kinematic, lagged or MuJoCo plant."};

@@ -32,14 +32,33 @@ AtomicFile::~AtomicFile() {
   }
 }
 
+bool AtomicFile::Write(const char* data, std::size_t size) {
+  errno = 0;
+  out_.write(data, static_cast<std::streamsize>(size));
+  if (!out_ && error_.empty()) error_ = FailureMessage(errno);
+  return static_cast<bool>(out_);
+}
+
+std::string AtomicFile::FailureMessage(int error_number) const {
+  // The stream keeps no errno: the system's reason is that of the failed write(2) just made.
+  return path_ + ": write failed (" +
+         (error_number != 0 ? std::string(std::strerror(error_number)) : "I/O error") + ")";
+}
+
 void AtomicFile::Commit() {
+  errno = 0;
   out_.flush();
+  const int flush_errno = errno;
   const bool write_ok = static_cast<bool>(out_);
+  errno = 0;
   out_.close();
+  const int close_errno = errno;
   if (!write_ok || out_.fail()) {
+    std::string why = error_;
+    if (why.empty()) why = FailureMessage(flush_errno != 0 ? flush_errno : close_errno);
     std::remove(partial_path_.c_str());
     committed_ = true;
-    throw std::runtime_error(path_ + ": write failed (disk full or I/O error)");
+    throw WriteError(why);
   }
   if (std::rename(partial_path_.c_str(), path_.c_str()) != 0) {
     const std::string why = std::strerror(errno);

@@ -407,7 +407,7 @@ void TimeseriesRecorder::WriterLoop() {
     if (consumed_ < produced_ && states_[consumed_ % kBlocks] == BlockState::kFormatted) {
       const Text& text = texts_[consumed_ % kBlocks];
       Unlocked(lock, error_, [&] {
-        file_.stream().write(text.data.get(), static_cast<std::streamsize>(text.size));
+        if (!file_.Write(text.data.get(), text.size)) throw WriteError(file_.error());
       });
       states_[consumed_ % kBlocks] = BlockState::kFilling;
       ++consumed_;
@@ -423,12 +423,15 @@ void TimeseriesRecorder::WriterLoop() {
 void TimeseriesRecorder::HandOver() {
   if (!writer_.joinable()) {
     Format(*current_, writer_formatter_, texts_[0]);
-    file_.stream().write(texts_[0].data.get(), static_cast<std::streamsize>(texts_[0].size));
     current_->clear();
+    // A full disk ends the run here, not at its end.
+    if (!file_.Write(texts_[0].data.get(), texts_[0].size)) throw WriteError(file_.error());
     return;
   }
   {
     std::unique_lock<std::mutex> lock(mutex_);
+    // The writer's error (a full disk, say) ends the run at the next block, not at its end.
+    if (error_) std::rethrow_exception(error_);
     states_[produced_ % kBlocks] = BlockState::kFilled;
     ++produced_;
     wake_writer_.notify_one();

@@ -3,12 +3,21 @@
 /// Output files that appear complete or not at all.
 
 #include <fstream>
+#include <stdexcept>
 #include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace formsim {
+
+/// A file that could not be written (a full disk, a file-size limit, an I/O error): its message
+/// names the file and the system's reason. Not the run's fault: a study does not record it as the
+/// run's result.
+class WriteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// The name an AtomicFile is written under before its rename.
 enum class PartialName {
@@ -39,8 +48,15 @@ class AtomicFile {
   std::ostream& stream() { return out_; }
   const std::string& path() const { return path_; }
 
-  /// Flushes, closes and renames. @throws std::runtime_error naming the file on any write error
-  /// (a full disk, say); the partial file is then removed.
+  /// Writes @p size bytes through stream(). @returns false on a write error, whose reason (the
+  /// system's, e.g. "No space left on device", "File too large") is kept for error().
+  bool Write(const char* data, std::size_t size);
+  /// "<path>: write failed (<reason>)" once a Write() has failed; empty before.
+  const std::string& error() const { return error_; }
+
+  /// Flushes, closes and renames. @throws WriteError naming the file and the system's
+  /// reason on any write error (a full disk, a file-size limit); the partial file is then
+  /// removed.
   void Commit();
 
  private:
@@ -49,6 +65,9 @@ class AtomicFile {
   std::vector<char> buffer_;  // before out_: it must outlive the stream
   std::ofstream out_;
   bool committed_ = false;
+  std::string error_;
+
+  std::string FailureMessage(int error_number) const;
 };
 
 /// Writes @p content to @p path through an AtomicFile (its temporary name as @p partial says).

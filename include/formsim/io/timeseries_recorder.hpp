@@ -49,6 +49,8 @@ class TimeseriesRecorder final : public StepObserver {
   TimeseriesRecorder(const TimeseriesRecorder&) = delete;
   TimeseriesRecorder& operator=(const TimeseriesRecorder&) = delete;
 
+  /// @throws std::runtime_error naming the file once a write has failed (a full disk, a
+  ///         file-size limit), at the first block handed over after it.
   void OnStep(const StepView& view) override;
   void OnFinish(const StepView& last, const RunOutcome& outcome) override;
 
