@@ -435,21 +435,6 @@ void BiasFilterBank::Nees(const TeamMatrix& true_positions_ne_m,
       filters_[0].filter_);
 }
 
-double BiasFilter::covariance_max_abs() const {
-  return std::visit(
-      [](const auto& f) {
-        double largest = 0.0;
-        // x > largest is false for NaN: a NaN entry is carried by the sum instead.
-        double nan = 0.0;
-        for (Eigen::Index k = 0; k < f.covariance().size(); ++k) {
-          const double a = std::abs(f.covariance().data()[k]);
-          largest = a > largest ? a : largest;
-          nan += a - a;
-        }
-        return largest + nan;
-      },
-      filter_);
-}
 int BiasFilter::state_dim() const {
   return std::visit([](const auto& f) { return std::decay_t<decltype(f)>::kStateDim; }, filter_);
 }

@@ -182,6 +182,10 @@ std::optional<PlantFault> DynamicPlant::Step(const TeamMatrix& v_ref_ne_mps, dou
   } else {
     for (int k = 0; k < shard_count(); ++k) step_shard(k);
   }
+  any_saturated_ = false;
+  for (const auto& shard : shards_) {
+    for (const unsigned char s : shard->saturated) any_saturated_ = any_saturated_ || s != 0;
+  }
   const Shard* first_fault = nullptr;
   for (const auto& shard : shards_) {
     if (shard->fault && (!first_fault || shard->fault_substep < first_fault->fault_substep)) {

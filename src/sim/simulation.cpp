@@ -1,5 +1,6 @@
 #include "formsim/sim/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -42,7 +43,7 @@ std::string Short(double x) {
 std::optional<Divergence> CheckVehicleHealth(int vehicle, long step, double t_s,
                                              const Vector2d& p_ne_m, const Vector2d& v_ref_ne_mps,
                                              const Vector2d& bias_estimate_ne_mps,
-                                             double covariance_max_abs) {
+                                             double covariance_trace) {
   using B = HealthBounds;
   // !(x <= bound) also catches NaN; squared norms spare the square roots of healthy steps.
   const auto beyond = [](double norm2, double bound) { return !(norm2 <= bound * bound); };
@@ -57,8 +58,8 @@ std::optional<Divergence> CheckVehicleHealth(int vehicle, long step, double t_s,
   } else if (beyond(bias_estimate_ne_mps.squaredNorm(), B::kBiasEstimate_mps)) {
     broke("bias estimate", std::hypot(bias_estimate_ne_mps.x(), bias_estimate_ne_mps.y()),
           B::kBiasEstimate_mps);
-  } else if (!(covariance_max_abs <= B::kCovariance)) {
-    broke("covariance", covariance_max_abs, B::kCovariance);
+  } else if (!(covariance_trace <= B::kCovariance)) {
+    broke("covariance", covariance_trace, B::kCovariance);
   }
   return d;
 }
@@ -100,6 +101,8 @@ void Simulation::Start() {
   outcome_.saturated_time_s.assign(static_cast<size_t>(n), 0.0);
   saturated_steps_.assign(static_cast<size_t>(n), 0);
   saturated_streak_steps_.assign(static_cast<size_t>(n), 0);
+  any_streak_ = false;
+  command_saturated_ = false;
   ended_ = false;
   k_ = 0;
   ObserveStep();
@@ -120,38 +123,60 @@ void Simulation::ObserveStep() {
     b[i + n] = process.value_ne_mps()(1);
   }
   sensor_.Measure(plant_->positions_ne_m(), measured_);
-  // v_ref = u + b, and whether every entry is finite in the same pass (x - x is 0 for a finite
-  // x, NaN for inf and NaN).
+  // v_ref = u + b.
   const double* u = team_.Command(k, t, measured_).data();
   double* v = v_ref_.data();
-  double finite = 0.0;
-  for (int c = 0; c < 2 * n; ++c) {
-    v[c] = u[c] + b[c];
-    finite += v[c] - v[c];
-  }
+  for (int c = 0; c < 2 * n; ++c) v[c] = u[c] + b[c];
   const StepView view_now = view();
   for (StepObserver* o : observers_) o->OnStep(view_now);
   outcome_.steps = k;
   outcome_.sim_time_s = t;
-  // A non-finite or runaway command (an overflowing gain, say) must never reach a plant, nor go
-  // on from a runaway position, estimate or covariance. Observers have seen the step, so the
-  // outputs end with the row that shows it.
-  if (finite != 0.0) {
-    int bad = 0;
-    while (bad + 1 < n && v_ref_.row(bad).allFinite()) ++bad;
-    Diverge(Divergence{k, t, bad, "velocity command", std::hypot(v_ref_(bad, 0), v_ref_(bad, 1)),
-                       HealthBounds::kSpeed_mps},
-            "non-finite velocity command at t = " + std::to_string(t) + " s");
-    return;
+  // A non-finite or runaway command (an overflowing gain, say) must never reach a plant, nor a
+  // run go on from a runaway position, estimate or covariance. Observers have seen the step, so
+  // the outputs end with the row that shows it. One pass of comparisons, without branches, over
+  // the team (a comparison with NaN is false: non-finite values fail it); CheckVehicleHealth
+  // finds the vehicle and the quantity only when something failed.
+  using B = HealthBounds;
+  constexpr double kP2 = B::kPosition_m * B::kPosition_m;
+  constexpr double kV2 = B::kSpeed_mps * B::kSpeed_mps;
+  constexpr double kB2 = B::kBiasEstimate_mps * B::kBiasEstimate_mps;
+  constexpr double kSat2 = B::kSaturationSpeed_mps * B::kSaturationSpeed_mps;
+  const double* p = plant_->positions_ne_m().data();
+  const double* bhat = team_.bias_estimates_ne_mps().data();
+  // Sums of squares over the team: each bounds every vehicle's own, so when the sums are within
+  // the bounds every vehicle is (and a NaN or inf makes its sum fail); only when one is not does
+  // CheckVehicleHealth look at each vehicle.
+  double p2 = 0.0, v2 = 0.0, b2 = 0.0;
+  for (int c = 0; c < 2 * n; ++c) {
+    p2 += p[c] * p[c];
+    v2 += v[c] * v[c];
+    b2 += bhat[c] * bhat[c];
   }
-  const TeamMatrix& p = plant_->positions_ne_m();
-  const TeamMatrix& bhat = team_.bias_estimates_ne_mps();
-  for (int i = 0; i < n; ++i) {
-    if (auto d = CheckVehicleHealth(i, k, t, p.row(i).transpose(), v_ref_.row(i).transpose(),
-                                    bhat.row(i).transpose(), team_.filter(i).covariance_max_abs())) {
-      Diverge(*d, "");
-      return;
+  // The filters that share the lead's P (usually all) have its bits: one check covers them.
+  const BiasFilterBank& filters = team_.filters();
+  double trace = filters[0].covariance_trace();
+  for (int i = 1; i < n; ++i) {
+    if (!filters.shares_lead(static_cast<size_t>(i))) {
+      trace = std::max(trace, filters[static_cast<size_t>(i)].covariance_trace());
     }
+  }
+  const bool healthy = (p2 <= kP2) & (v2 <= kV2) & (b2 <= kB2) & (trace <= B::kCovariance);
+  // Some |v_ref_i| may exceed the saturation speed: CountSaturation looks at each.
+  const bool command_saturated = !(v2 <= kSat2);
+  command_saturated_ = command_saturated;
+  if (healthy) return;
+  for (int i = 0; i < n; ++i) {
+    std::optional<Divergence> d = CheckVehicleHealth(
+        i, k, t, Vector2d(p[i], p[i + n]), Vector2d(v[i], v[i + n]),
+        Vector2d(bhat[i], bhat[i + n]), team_.filter(i).covariance_trace());
+    if (!d) continue;
+    const bool non_finite_command = d->quantity == "velocity command" && !std::isfinite(d->value);
+    Diverge(std::move(*d), non_finite_command
+                               ? "non-finite velocity command at t = " + Short(t) +
+                                     " s (vehicle " + std::to_string(i + 1) + ", step " +
+                                     std::to_string(k) + ")"
+                               : std::string());
+    return;
   }
 }
 
@@ -173,7 +198,15 @@ void Simulation::Diverge(Divergence d, std::string message) {
 }
 
 std::optional<std::pair<Divergence, std::string>> Simulation::CountSaturation(double dt_s) {
-  // v_ref_ still holds the command the plant step just flew.
+  // command_saturated_ is that of the command the plant step just flew. Most steps of most runs
+  // saturate nothing: then only the streaks, if any, end.
+  if (!command_saturated_ && !plant_->any_saturated()) {
+    if (any_streak_) {
+      std::fill(saturated_streak_steps_.begin(), saturated_streak_steps_.end(), 0L);
+      any_streak_ = false;
+    }
+    return std::nullopt;
+  }
   const int n = plant_->vehicle_count();
   constexpr double kSpeed2 = HealthBounds::kSaturationSpeed_mps * HealthBounds::kSaturationSpeed_mps;
   std::optional<std::pair<Divergence, std::string>> too_long;
@@ -185,6 +218,7 @@ std::optional<std::pair<Divergence, std::string>> Simulation::CountSaturation(do
       streak_steps = 0;
       continue;
     }
+    any_streak_ = true;
     ++streak_steps;
     const long total = ++saturated_steps_[static_cast<size_t>(i)];
     outcome_.saturated_time_s[static_cast<size_t>(i)] = static_cast<double>(total) * dt_s;
@@ -230,9 +264,14 @@ long Simulation::Advance(long max_steps, const std::atomic<bool>* stop) {
     ++k_;
     // Over the step just flown (v_ref_ is still its command); the run ends once observers have
     // seen the step it reached.
-    std::optional<std::pair<Divergence, std::string>> saturated = CountSaturation(dt);
-    ObserveStep();
-    if (saturated && !ended_) Diverge(std::move(saturated->first), std::move(saturated->second));
+    // Most steps of most runs saturate nothing and end no saturation: then nothing to count.
+    if (command_saturated_ || any_streak_ || plant_->any_saturated()) {
+      std::optional<std::pair<Divergence, std::string>> saturated = CountSaturation(dt);
+      ObserveStep();
+      if (saturated && !ended_) Diverge(std::move(saturated->first), std::move(saturated->second));
+    } else {
+      ObserveStep();
+    }
   }
   // The last step reached is the end of the run, whether or not another Advance() asks for more.
   if (!ended_ && k_ == K) ended_ = true;

@@ -167,9 +167,12 @@ class BiasFilter {
   double Nees(const Vector2d& true_position_ne_m, const Vector2d& true_bias_ne_mps) const;
   /// Dimension of the state (3 or 4): the expected value of the NEES.
   int state_dim() const;
-  /// The largest |P_ab| of the state covariance (m^2, m^2/s, (m/s)^2 entries): its largest
-  /// variance while P is positive semi-definite; NaN if an entry is NaN.
-  double covariance_max_abs() const;
+  /// The trace of the state covariance P (its variances summed; m^2 and (m/s)^2 as they come);
+  /// NaN or inf once one of them is.
+  double covariance_trace() const {
+    if (const auto* shared = std::get_if<0>(&filter_)) return shared->covariance().trace();
+    return std::get_if<1>(&filter_)->covariance().trace();
+  }
 
  private:
   friend class BiasFilterBank;
@@ -209,6 +212,9 @@ class BiasFilterBank {
   /// How many filters (the lead included) use the lead's P now; size() while every fusion has
   /// gone the same way in a team of one model and P(0).
   int sharing_count() const;
+  /// Whether filter @p i (>= 1) uses the lead's P now, bit for bit (then its P needs no check of
+  /// its own).
+  bool shares_lead(size_t i) const { return shares_lead_[i] != 0; }
 
  private:
   void FindSharing();

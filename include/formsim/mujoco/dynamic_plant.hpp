@@ -107,6 +107,7 @@ class DynamicPlant final : public Plant {
     const Shard& shard = *shards_[static_cast<size_t>(i / vehicles_per_shard_)];
     return shard.saturated[static_cast<size_t>(i % vehicles_per_shard_)] != 0;
   }
+  bool any_saturated() const override { return any_saturated_; }
   /// With vehicle_collisions: the pairs MuJoCo has in contact (QuadrotorTeam::
   /// AppendVehicleContacts), sampled once per Step(), at its last physics step; else nullopt.
   std::optional<std::vector<std::pair<int, int>>> vehicle_contacts() const override;
@@ -163,6 +164,7 @@ class DynamicPlant final : public Plant {
   std::unique_ptr<WorkerPool> pool_;  ///< empty: the shards step on the caller's thread
   TeamMatrix p_ne_m_;
   std::optional<PlantFault> fault_;
+  bool any_saturated_ = false;  ///< saturated(i) for some i, over the last Step()
 };
 
 /// The scene of the team a DynamicPlant with @p config builds at @p p0_ne_m (N x 2): free bodies,

@@ -21,7 +21,9 @@ struct HealthBounds {
   static constexpr double kPosition_m = 1e6;        ///< |p_i|, true position
   static constexpr double kSpeed_mps = 1e3;         ///< |v_ref_i| (the actuator's input), |v_i|
   static constexpr double kBiasEstimate_mps = 1e3;  ///< |b_hat_i|
-  /// Largest |P_ab| of a vehicle's filter covariance (SI units: m^2, m^2/s, (m/s)^2).
+  /// The trace of a vehicle's filter covariance P (its variances summed, m^2 and (m/s)^2). P
+  /// evolves without the data, so an off-diagonal entry turns non-finite only with a variance in
+  /// the next prediction.
   static constexpr double kCovariance = 1e12;
   /// |v_ref_i| above this saturates the vehicle on every plant (the largest bias a scenario may
   /// give is 50 m/s); the dynamic plant also saturates at its tilt or rotor limits.
@@ -71,6 +73,8 @@ class Plant {
   /// dynamic plant: its inner loop at the tilt limit or its rotors at their thrust limits). The
   /// planar plants have none: false.
   virtual bool saturated(int /*vehicle*/) const { return false; }
+  /// Whether saturated(i) holds for some vehicle (one call a step, where most steps have none).
+  virtual bool any_saturated() const { return false; }
 
   /// Rotor-tip to rotor-tip diameter of the airframe (m), for plants that have one: closer than
   /// this, two vehicles would touch.

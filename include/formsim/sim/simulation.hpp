@@ -36,12 +36,13 @@ struct Divergence {
 };
 
 /// The first bound of HealthBounds that vehicle @p vehicle breaks, checked in the order
-/// position, velocity command, bias estimate, covariance; nullopt when it breaks none. @p step and
-/// @p t_s are copied into the result.
+/// position, velocity command, bias estimate, covariance (@p covariance_trace: the trace of its
+/// filter's P, BiasFilter::covariance_trace()); nullopt when it breaks none. @p step and @p t_s
+/// are copied into the result.
 std::optional<Divergence> CheckVehicleHealth(int vehicle, long step, double t_s,
                                              const Vector2d& p_ne_m, const Vector2d& v_ref_ne_mps,
                                              const Vector2d& bias_estimate_ne_mps,
-                                             double covariance_max_abs);
+                                             double covariance_trace);
 
 struct RunOutcome {
   RunStatus status = RunStatus::kCompleted;
@@ -155,6 +156,10 @@ class Simulation {
   RunOutcome outcome_;
   std::vector<long> saturated_steps_;         ///< per vehicle, steps saturated in all
   std::vector<long> saturated_streak_steps_;  ///< per vehicle, the saturation going on now
+  bool any_streak_ = false;         ///< some saturated_streak_steps_ entry is not 0
+  /// Some |v_ref_i| may exceed kSaturationSpeed_mps (the team's sum of squares does), for the
+  /// next step.
+  bool command_saturated_ = false;
   std::chrono::steady_clock::time_point start_time_{};
 };
 
