@@ -87,8 +87,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         // Values within the physical bounds whose discrete-time consensus is unstable: the edge
         // errors grow by |1 - k dt lambda| per step (k dt lambda = 100 x 1 x 3 = 300 on the
-        // report's path graph, lambda_max(L) = 3), so the command runs past its bound.
-        Divergence{"runaway_gain", {"controller.gain=100", "dt_s=1"}, "COMMAND_MESSAGE"},
+        // report's path graph, lambda_max(L) = 3), so the command runs past its bound of
+        // 1000 m/s within a few steps of engaging.
+        Divergence{"runaway_gain", {"controller.gain=100", "dt_s=1"}, "beyond the bound 1000 at t"},
         // Commands stay finite and within bounds; vehicle 1, 0.745 m inside the position bound
         // of 1e6 m, drifts beyond it at its uncompensated bias (0.75 s).
         Divergence{"runaway_position",
