@@ -222,12 +222,8 @@ add_test(NAME soak.in_process
                  --runner $<TARGET_FILE:soak_run> --plants kinematic,lagged
                  --count 300 --seed 2 --jobs 2 --timeout 120)
 set_tests_properties(soak.formsim soak.in_process PROPERTIES TIMEOUT 600)
-# DISABLED (ctest lists them as not run, never as passed) while the program has two defects both
-# find within their first 300 scenarios: timeseries.csv splits rows of some teams (5, 10, 15, 20
-# and 30 vehicles seen), and an Euler-unstable run (p runs past 1e6 m) ends "completed"
-# (docs/reliability.md, "Soak"). Run them with -DFORMSIM_SOAK_CI=ON, then
-# `ctest -R '^soak' --output-on-failure`.
-option(FORMSIM_SOAK_CI "Run the soak tests (soak.formsim, soak.in_process) in ctest" OFF)
+# -DFORMSIM_SOAK_CI=OFF leaves them out (ctest then lists them as not run, never as passed).
+option(FORMSIM_SOAK_CI "Run the soak tests (soak.formsim, soak.in_process) in ctest" ON)
 if(NOT FORMSIM_SOAK_CI)
   set_tests_properties(soak.formsim soak.in_process PROPERTIES DISABLED TRUE)
 endif()
