@@ -37,7 +37,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(PNG REQUIRED)
 
-# Start-up of the formsim process (issue 15: the report's kinematic run in 15 ms or less as a
+# Start-up of the formsim process (the report's kinematic run in 15 ms or less as a
 # whole process). With libstdc++, yaml-cpp, libpng and zlib as shared objects, the dynamic loader
 # resolves about 2 M instructions of symbols before main: `formsim --help` took 2.2 ms against
 # 1.2 ms with them static (hyperfine -N -r 60, one invocation). With FORMSIM_STATIC_DEPS, a target
@@ -70,7 +70,7 @@ target_link_libraries(formsim_png INTERFACE
 target_include_directories(formsim_yaml_cpp INTERFACE
   "$<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>")
 target_include_directories(formsim_png INTERFACE ${PNG_INCLUDE_DIRS})
-# Link-time optimisation of the formsim program (issue 15). The libraries the run's loop lives
+# Link-time optimisation of the formsim program. The libraries the run's loop lives
 # in (formsim_core, formsim_sim, formsim_io) are compiled with GCC's -flto and -ffat-lto-objects:
 # the formsim program is linked with -flto, which inlines across them (the team's calls into the
 # filters and supervisors, say), while tests, benchmarks and the Python module link their usual
@@ -92,7 +92,7 @@ find_package(Threads REQUIRED)
 find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 
-# The Python API (issue 16), on by default when pybind11 is found for Debian's python3 (never a
+# The Python API, on by default when pybind11 is found for Debian's python3 (never a
 # python3 earlier on PATH: that may be another interpreter, without numpy).
 set(FORMSIM_PYTHON_EXECUTABLE "/usr/bin/python3" CACHE FILEPATH "The Python the formsim module is built for")
 set(Python3_EXECUTABLE "${FORMSIM_PYTHON_EXECUTABLE}")

@@ -1,10 +1,10 @@
-// Cost of the dynamic plant (issue 3): bare mj_step of the compiled team, the plant's Step with the
-// inner loops, and a whole run of the report's scenario on the dynamic plant; and (issue 7) the
+// Cost of the dynamic plant: bare mj_step of the compiled team, the plant's Step with the
+// inner loops, and a whole run of the report's scenario on the dynamic plant; and the
 // cost per vehicle-step of teams of 3 to 3000 vehicles, in shards or as one model.
 //
 //   build/bench/dynamic_bench --benchmark_min_time=2
 //   build/bench/dynamic_bench --benchmark_filter='Ring|Shard' --benchmark_min_time=1
-//   build/bench/dynamic_bench --benchmark_filter=RunShare      (issue 13; about 20 s of CPU)
+//   build/bench/dynamic_bench --benchmark_filter=RunShare      (about 20 s of CPU)
 //
 // Counters: "physics_steps/s" for (a) and (b), so they compare directly; "realtime_factor" is
 // simulated seconds per wall-clock second. The overhead of the controller over bare physics is
@@ -103,7 +103,7 @@ BENCHMARK_CAPTURE(BM_ReportScenarioRun, tuned, "tuned")
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 
-// (f) Issue 13: the whole `formsim run --plant dynamic --no-plots` of the report's scenario
+// (f) The whole `formsim run --plant dynamic --no-plots` of the report's scenario
 // (RunScenario, as the CLI calls it: the plant, the outer layer, timeseries.csv, summary.json and
 // scenario.resolved.yaml written to a temp folder) against a bare mj_step loop over the same
 // simulated time of its exported model (export-model's XML) with contacts disabled: the physics

@@ -1,4 +1,4 @@
-// Cost of the kinematic plant per vehicle-step (issue 7): the whole Simulation loop (sensor, bias
+// Cost of the kinematic plant per vehicle-step: the whole Simulation loop (sensor, bias
 // processes, filters, engagement, consensus, plant) with RunStatistics observing it as a run
 // does (minimum separation and the airframe contacts below report-quad's 0.66 m span, in one
 // sort-and-sweep; NEES and NIS), for 3, 30, 300 and 3000 vehicles on a ring; once

@@ -1,4 +1,4 @@
-"""What a Python formation_law costs per outer step (issue 16), on the report's scenario
+"""What a Python formation_law costs per outer step, on the report's scenario
 (3 vehicles, 40001 outer steps, kinematic plant):
 
   PYTHONPATH=build/python /usr/bin/python3 bench/python_law_overhead.py [REPETITIONS]

@@ -1,4 +1,4 @@
-// Cost of the safety filter (issue 14) per vehicle-step, against the consensus command it filters,
+// Cost of the safety filter per vehicle-step, against the consensus command it filters,
 // for 30, 300 and 3000 vehicles laid out as scenarios/ring-3000.yaml starts its team: a square
 // grid of 2 m spacing (GridPositions) with up to 0.25 m of offset per vehicle, so a vehicle senses
 // about 20 neighbours within the default sensing radius of 5 m.

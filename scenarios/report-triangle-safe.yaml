@@ -1,4 +1,4 @@
-# The report's scenario (report-triangle.yaml) with the safety filter on (issue 14) and airframes
+# The report's scenario (report-triangle.yaml) with the safety filter on and airframes
 # that collide (dynamic.vehicle_collisions): flown as the report flew it, on the dynamic plant its
 # pair 2-3 passes 0.039 m apart and, with collisions on, the airframes touch. With the filter the
 # radius is the airframe's span + 0.1 m = 0.76 m; on the dynamic plant's `report` preset

@@ -4,7 +4,7 @@
 # 0.1 m/s for every vehicle, the closed form below predicts no distortion at all (L^+ 1 = 0: a
 # common bias only carries the formation along), so here each vehicle has its own bias.
 #
-# What it shows, and the closed form it must match (issue 7, point 5). With p_dot = u + b:
+# What it shows, and the closed form it must match. With p_dot = u + b:
 #  - the centroid moves at the mean bias, whatever the controller does (1^T B = 0):
 #      mean b = (0.1, 0.09667) m/s;  measured over t = 100..600 s: (0.1, 0.09667) m/s
 #    (kinematic, to 1e-12), (0.1001, 0.0964) m/s on the dynamic plant;

@@ -1,4 +1,4 @@
-# ring-3000.yaml with the safety filter on (issue 14): three thousand vehicles on a 55 x 55 grid
+# ring-3000.yaml with the safety filter on: three thousand vehicles on a 55 x 55 grid
 # of 2 m spacing, random biases in [-0.1, 0.1] m/s, the cycle graph and a 3000-gon of side 2 m.
 #
 # What it is for: timing the filter at scale. Every vehicle sees its grid neighbours within the

@@ -1,7 +1,7 @@
 # Eight vehicles on a circle of radius 3 m trade places with the one opposite: every straight path
 # goes through the centre, so without a safety filter all eight meet there at once. The complete
 # graph carries the antipodal displacements (formation.positions_ne_m: vehicle i's target is
-# minus its start), so the consensus itself drives the swap; the safety filter (issue 14) keeps
+# minus its start), so the consensus itself drives the swap; the safety filter keeps
 # every pair at least safety.radius_m apart (default: the airframe's span + 0.1 m = 0.76 m) and
 # its right-hand rule turns the symmetric jam in the centre into a roundabout.
 # Small distinct biases (0.05 m/s or less) are estimated for 10 s before the vehicles engage.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Whole-process benchmark of the report's kinematic run (issue 15, "fast enough for studies"):
+# Whole-process benchmark of the report's kinematic run:
 #   formsim run --no-plots --out DIR --force  [--plant P] [--set ...]
 # timed N times as a whole process (start-up, loop, CSV, summary), interleaved with a baseline
 # binary when one is given, so that both see the same machine load. Prints, per binary, the
@@ -12,12 +12,12 @@
 # build/bench-baseline/<commit>/ and reused. --baseline-ms MS says how long the baseline took at the
 # moment of a reference measurement; the candidate's time at that moment's speed, MS / ratio, is
 # then printed too. This machine's speed drifts by 2x within minutes, so a time is only comparable
-# with one taken in the same window; issue 15's "about 30 ms" was the tree before it (a10f904):
+# with one taken in the same window:
 #
 #   scripts/bench-run.sh [--runs N] [--baseline BIN | --baseline-rev REV [--baseline-ms MS]]
 #                        [--callgrind] [--binary BIN] [-- formsim args]
 #   scripts/bench-run.sh --runs 200 --baseline ../main/build/src/cli/formsim --callgrind
-#   scripts/bench-run.sh --runs 100 --baseline-rev a10f904 --baseline-ms 30
+#   scripts/bench-run.sh --runs 100 --baseline-rev HEAD~10 --baseline-ms 30
 #
 # Default binary: build/src/cli/formsim. The outputs go to a temporary folder that is removed.
 set -euo pipefail

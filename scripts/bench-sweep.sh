@@ -1,5 +1,5 @@
 #!/bin/bash
-# Benchmark (not a test) of issue 15's study speed: 200 kinematic runs of the report's scenario
+# Benchmark (not a test) of a study's speed: 200 kinematic runs of the report's scenario
 # as one `formsim sweep --jobs 2` against 200 serial `formsim run --no-plots` processes, in
 # alternating rounds (serial, sweep, serial, sweep, ...) so that a machine whose speed drifts
 # treats both alike. Prints each round's wall times and the ratio serial / sweep.

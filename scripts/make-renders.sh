@@ -11,7 +11,7 @@
 #   renders/report-dynamic.gif         the same, 480 px wide, 8 frames per second
 #   renders/compare-bias-estimates.png the bias estimates on the kinematic, lagged and dynamic
 #                                      plants (formsim compare), 1500x900
-#   renders/report-triangle-safe-final.png       the safety filter's report scenario (issue 14) on
+#   renders/report-triangle-safe-final.png       the safety filter's report scenario on
 #                                      the dynamic plant, last frame, kinematic ghosts, 1280x720
 #   renders/report-triangle-safe-separation.png  its separation.png (the radius dotted)
 #   renders/swap-8-dynamic-45s.png     swap-8 on the dynamic plant at 45 s, amber rings on the

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates renders/studies/: the figures of the three shipped studies (studies/*.yaml), flown by
-# the built formsim with `formsim sweep` (issue 15), and their tables.
+# the built formsim with `formsim sweep`, and their tables.
 #
 #   scripts/make-study-figures.sh [path/to/formsim]      (default: build/src/cli/formsim)
 #

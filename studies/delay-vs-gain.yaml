@@ -1,4 +1,4 @@
-# Delay x gain (issue 17): where does the consensus law stop converging under a transport delay?
+# Delay x gain: where does the consensus law stop converging under a transport delay?
 # The hexagon of scenarios/delayed-ring.yaml (a 6-cycle, lambda_max(L) = 4) on the kinematic plant
 # with the `relative` delay model, over gains k and delays tau. The closed form (Olfati-Saber and
 # Murray, IEEE TAC 2004) puts the boundary at tau* = pi / (2 k lambda_max) = pi / (8 k);

@@ -1,4 +1,4 @@
-# Monte-Carlo of random biases and position noise (issue 15): how often does the report's
+# Monte-Carlo of random biases and position noise: how often does the report's
 # engagement rule (|d b_hat/dt| < 1e-4 m/s^2 after 10 s) engage a vehicle whose estimate is still
 # off by more than 10% (|b_hat - b| > 0.1 |b| at engagement, a false trigger)? Every vehicle gets
 # its own bias, uniform in [-0.2, 0.2] m/s per axis, so the per-axis filter estimates it; the

@@ -1,4 +1,4 @@
-# Gain x velocity lag (issue 15): over which consensus gains and velocity time constants does the
+# Gain x velocity lag: over which consensus gains and velocity time constants does the
 # report's engagement rule fire too early, how far do the estimates swing after engagement, and how
 # long does the formation take to converge? The report's triangle on the kinematic plant (no lag)
 # and on the lagged plant (first-order velocity response with time constant tau).

@@ -103,7 +103,7 @@ add_test(NAME architecture.layers
          COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/architecture/layers_test.py
                  ${PROJECT_SOURCE_DIR})
 
-# Reliability (issue 6): the real formsim binary against bad inputs, interruptions and faults.
+# Reliability: the real formsim binary against bad inputs, interruptions and faults.
 formsim_add_test(reliability_cli_test
   SOURCES cli/bad_inputs_test.cpp cli/run_outputs_test.cpp cli/interrupt_test.cpp
           cli/fault_test.cpp cli/disk_full_test.cpp
@@ -116,7 +116,7 @@ formsim_add_test(reliability_app_test
   SOURCES app/run_outputs_property_test.cpp app/divergence_test.cpp
   LIBS formsim_app)
 
-# The filter's covariance over a million steps (issue 6 point 5).
+# The filter's covariance over a million steps.
 formsim_add_test(filter_health_test
   SOURCES core/bias_filter_health_test.cpp
   LIBS formsim_core)
@@ -126,7 +126,7 @@ formsim_add_test(fuzz_regression_test
   SOURCES fuzz/regressions_test.cpp
   LIBS formsim_io)
 
-# Off-screen rendering and video (issue 4): real OSMesa, MuJoCo, ffmpeg and ffprobe, no mocks.
+# Off-screen rendering and video: real OSMesa, MuJoCo, ffmpeg and ffprobe, no mocks.
 # llvmpipe starts one thread per core: two here, which the 2-core CI machine can take.
 formsim_add_test(render_test
   SOURCES render/team_renderer_test.cpp render/video_cli_test.cpp render/bitmap_font_test.cpp
@@ -135,8 +135,8 @@ formsim_add_test(render_test
   LIBS formsim_render)
 add_dependencies(render_test formsim)
 
-# The scenario library (issue 7): every file in scenarios/ on the kinematic plant, four on the
-# dynamic plant (the 3000-vehicle ring for 0.2 s); the safety filter's files (issue 14) on the
+# The scenario library: every file in scenarios/ on the kinematic plant, four on the
+# dynamic plant (the 3000-vehicle ring for 0.2 s); the safety filter's files on the
 # kinematic, lagged and dynamic plants (about 8 s of CPU for the two MuJoCo runs).
 formsim_add_test(scenario_library_test
   SOURCES app/scenario_library_test.cpp app/safety_scenarios_test.cpp app/network_run_test.cpp
@@ -149,7 +149,7 @@ foreach(module cli figure summary study separation)
            COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/scripts/formsim_plots/${module}_test.py)
 endforeach()
 
-# The Python API (issue 16): the pytest suite in tests/python and the examples in
+# The Python API: the pytest suite in tests/python and the examples in
 # examples/python, run by Debian's interpreter against the module in <build>/python.
 if(FORMSIM_BUILD_PYTHON)
   set(_formsim_py_env
@@ -172,7 +172,7 @@ if(FORMSIM_BUILD_PYTHON)
   endforeach()
 endif()
 
-# Studies on the cluster tools (issue 15): formsim sweep as a 3-task job array on a real
+# Studies on the cluster tools: formsim sweep as a 3-task job array on a real
 # single-node Slurm started on localhost, and on GNU parallel, each equal to a local sweep.
 # 77: skipped, with the reason (no root for the daemons, a package missing); .ci/run sets
 # FORMSIM_REQUIRE_SLURM=1, which makes a skip a failure. The script's own wait (120 s) ends

@@ -127,7 +127,7 @@ def load_summary(path):
                                      nullable=True, required=False),
     }
 
-    # The safety filter's radius (issue 14), when the run had the filter on.
+    # The safety filter's radius, when the run had the filter on.
     out["safety_radius_m"] = None
     safety = s.get(data, "safety", "safety", "dict", required=False)
     if safety is not None and s.get(safety, "enabled", "safety.enabled", "bool", required=False):
@@ -179,7 +179,7 @@ def load_summary(path):
         targets[pair] = float(value)
     out["targets"] = targets
 
-    # Only runs with a `network:` block have it (issue 17).
+    # Only runs with a `network:` block have it.
     out["network"] = None
     network = s.get(data, "network", "network", "dict", required=False)
     if network is not None:

@@ -1,4 +1,4 @@
-"""network.png (runs with a `network:` block only, issue 17): the links up against time, and the
+"""network.png (runs with a `network:` block only): the links up against time, and the
 algebraic connectivity lambda_2 of the graph of up links beside that of the whole graph; the
 title gives the delay, the loss, the messages lost and the time the team was split."""
 

@@ -82,14 +82,14 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
   }
   controller_.EdgeErrors(measured_positions_ne_m, edge_errors_);
   if (network_) {
-    // Network stage (issue 17): what each endpoint knows of its edges, then the law on that.
+    // Network stage: what each endpoint knows of its edges, then the law on that.
     network_->Step(measured_positions_ne_m, controller_.formation().displacements_ne_m());
     u_formation_ = controller_.CommandFromEndpointErrors(network_->head_errors_ne_m(),
                                                          network_->tail_errors_ne_m());
   } else {
     controller_.CommandFromErrors(edge_errors_, u_formation_);
   }
-  if (law_) {  // a replaceable formation law (issue 16): replaces the consensus command only
+  if (law_) {  // a replaceable formation law: replaces the consensus command only
     engaged_.resize(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) engaged_[static_cast<size_t>(i)] = supervisors_[static_cast<size_t>(i)].engaged();
     law_(step_index, t_s, measured_positions_ne_m, engaged_, u_formation_);
@@ -102,7 +102,7 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
   for (int i = 0; i < n; ++i) {
     if (!supervisors_[static_cast<size_t>(i)].engaged()) uf[i] = uf[i + n] = 0.0;
   }
-  // Safety stage (issue 14): v_nom = u_formation -> v_safe.
+  // Safety stage: v_nom = u_formation -> v_safe.
   if (safety_) ApplySafety(measured_positions_ne_m);
   // u_sent = v - b_hat (compensating) or v, coefficient by coefficient.
   const double* v = safety_ ? v_safe_.data() : uf;
@@ -117,7 +117,7 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
   return u_sent_;
 }
 
-// Safety stage (issue 14; README, "Safety filter"). The vehicle expects to fly u_formation once
+// Safety stage (README, "Safety filter"). The vehicle expects to fly u_formation once
 // its bias is compensated; it actually flies that plus the estimate's error b - b_hat, whose
 // bound is k sigma (capped). Uncompensated, it flies the command plus b itself: |b_hat| + k sigma.
 void FormationTeam::ApplySafety(const TeamMatrix& measured_positions_ne_m) {

@@ -130,7 +130,7 @@ nlohmann::json MakeSummary(const Simulation& sim, const RunOutcome& outcome,
     j["graph"]["algebraic_connectivity"] = lambda2;
     j["predicted_decay_rate_per_s"] = s.team.controller.gain_per_s * lambda2;
   }
-  // The safety stage (issue 14): what it was asked to keep and how often it acted.
+  // The safety stage: what it was asked to keep and how often it acted.
   nlohmann::json safety = {{"enabled", false}};
   if (const auto& sp = s.team.safety) {
     const RunStatistics::SafetyTotals& t = stats.safety();

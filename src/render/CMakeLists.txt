@@ -1,4 +1,4 @@
-# Off-screen rendering and video (issue 4): OSMesa + MuJoCo's renderer, overlays, PNG frames and
+# Off-screen rendering and video: OSMesa + MuJoCo's renderer, overlays, PNG frames and
 # MP4 through the ffmpeg program. libOSMesa is opened at run time (offscreen.hpp explains why);
 # only its header is needed here.
 add_library(formsim_render

@@ -120,7 +120,7 @@ TEST(CompareTest, TheVideoShowsTheDynamicRunWithKinematicGhosts) {
 namespace formsim {
 namespace {
 
-// Issue 5's check on the report's scenario (the dynamic plant engages later, and its estimate
+// The comparison's check on the report's scenario (the dynamic plant engages later, and its estimate
 // strays further after engagement) is mujoco_test's ReportScenarioTest, which flies the 400 s
 // dynamic run once for all its checks; here, the comparison's plumbing on the dynamic plant is
 // TheVideoShowsTheDynamicRunWithKinematicGhosts (10 s).
@@ -131,7 +131,7 @@ namespace {
 namespace formsim {
 namespace {
 
-// Issue 13: --ablate flies the dynamic plant once per physical cause removed, each through its
+// --ablate flies the dynamic plant once per physical cause removed, each through its
 // own dynamic.* keys, and writes the budget to comparison.json and comparison.md. 60 s is past
 // every variant's engagement on the report's scenario.
 TEST(CompareTest, AblateWritesTheInertiaBudget) {

@@ -1,4 +1,4 @@
-// The network block (issue 17) through the whole run: scenarios/delayed-ring.yaml on the three
+// The network block through the whole run: scenarios/delayed-ring.yaml on the three
 // plants, the summary and timeseries outputs, and the no-network path left alone.
 #include <gtest/gtest.h>
 

@@ -705,7 +705,7 @@ TEST_F(PlotComparisonTest, RejectsLabelsThatCannotBePassedOn) {
   EXPECT_THROW(PlotComparison(temp_.path().string(), {{"", "x"}}), std::invalid_argument);
 }
 
-// A run with a network block (issue 17) gets network.png besides the six, from the real binary:
+// A run with a network block gets network.png besides the six, from the real binary:
 // scenarios/hexagon-cycle.yaml with a range below the hexagon's side, so links go down (the
 // figures then draw them faded).
 TEST(PlotNetworkRunTest, ARunWithANetworkGetsTheNetworkFigure) {

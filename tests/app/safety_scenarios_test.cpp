@@ -1,4 +1,4 @@
-// The safety filter in closed loop (issue 14, "Done when"): the scenario library's safe files and
+// The safety filter in closed loop: the scenario library's safe files and
 // the report's scenario with safety on, flown as `formsim run` flies them (ScenarioForPlant), on
 // the kinematic, lagged and MuJoCo plants. Every run's closest pass is taken at every outer step
 // from the true positions (RunStatistics, the summary's min_separation_m and airframe_contacts).
@@ -65,7 +65,7 @@ TEST(SafetyScenarioTest, ReportScenarioKeepsItsClosestPassAboveTheRadius) {
   ASSERT_EQ(r.outcome.status, RunStatus::kCompleted);
   EXPECT_DOUBLE_EQ(r.safety.radius_m, 0.7);
   EXPECT_GT(r.min_separation_m, 0.7);
-  EXPECT_LT(r.largest_edge_error_m, 0.05);  // the library's "converged" (issue 7)
+  EXPECT_LT(r.largest_edge_error_m, 0.05);  // the library's "converged"
 }
 
 // swap-8 on the kinematic plant: every pair at least the radius apart to 2.5%, and the swap

@@ -1,11 +1,11 @@
-// The scenario library, scenarios/*.yaml (issue 7, point 4). Every file in the folder is found by
+// The scenario library, scenarios/*.yaml. Every file in the folder is found by
 // listing it, so a new file is covered without touching this test: it must start with a comment
 // block, load, validate and complete on the kinematic plant. The files listed in Expectations()
 // must also do what their comments promise: converge (true edge errors below 5 cm at the end, bias
 // estimates within a stated tolerance of the true biases), or, without compensation, drift and
 // distort exactly as the closed form says. The triangle, the hexagon and the ring converge on the
 // dynamic plant too (real MuJoCo physics, about 20 s of CPU together), and the 3000-vehicle ring
-// builds and lifts off there. A file with the safety filter on (issue 14) must also keep every
+// builds and lifts off there. A file with the safety filter on must also keep every
 // pair at least 97.5% of its radius apart, at every step, on the kinematic plant.
 #include <gtest/gtest.h>
 
@@ -38,7 +38,7 @@ using formsim::testing::MatricesNear;
 
 const fs::path kLibraryDir = fs::path(FORMSIM_SOURCE_DIR) / "scenarios";
 
-/// Edge errors must end below this on every plant where a file converges (issue 7: 5 cm).
+/// Edge errors must end below this on every plant where a file converges (5 cm).
 constexpr double kConvergedEdgeError_m = 0.05;
 
 /// What a file of the library must show.
@@ -73,7 +73,7 @@ const std::map<std::string, Expectation>& Expectations() {
       {"report-triangle-uncompensated", {K::kUncompensated}},
       // 12 s: past the engagement at 10 s, so the consensus of all 3000 vehicles runs too.
       {"ring-3000", {K::kRuns, 0.0, {"duration_s=12", "output.log_every=1000"}}},
-      // Safety filter on (issue 14). Noise-free, per-axis biases: observed 4.0e-10 m/s.
+      // Safety filter on. Noise-free, per-axis biases: observed 4.0e-10 m/s.
       {"swap-8", {K::kConverges, 1e-8}},
       // Observed 1.3e-10 m/s (the kinematic plant: no lag, no margin).
       {"report-triangle-safe", {K::kConverges, 1e-8}},
@@ -183,7 +183,7 @@ TEST_P(ScenarioLibraryTest, LoadsRunsAndShowsWhatItsCommentSays) {
   ASSERT_EQ(f.outcome.steps, s.step_count());
 
   if (s.safety.enabled) {
-    // Issue 14: at least the radius to 2.5% (the discrete-time barrier keeps h >= 0 up to the
+    // At least the radius to 2.5% (the discrete-time barrier keeps h >= 0 up to the
     // solver's tolerance; observed: swap-8 0.7612 and report-triangle-safe 0.7607 m for 0.76 m).
     ASSERT_TRUE(f.safety.has_value());
     EXPECT_GE(f.min_separation_m, 0.975 * f.safety->radius_m) << "closest pass below the radius";

@@ -1,4 +1,4 @@
-// Table-driven bad-input test of the real `formsim` binary (issue 6 point 1, issue 2 point 5):
+// Table-driven bad-input test of the real `formsim` binary:
 // every malformed scenario or command line must give exit status 2, exactly one line on stderr
 // that starts with the place of the problem ("file:LINE:COL: key: " or "--set K=V: key: " or
 // "--out DIR: "), nothing on stdout, and no output folder.

@@ -96,7 +96,7 @@ TEST(CliTest, BuiltInScenarioFliesAsItsYaml) {
   }
 }
 
-// Safety off (issue 14): a safety block that is not enabled changes no byte of the run's
+// Safety off: a safety block that is not enabled changes no byte of the run's
 // timeseries or resolved scenario, and the summary only by its wall time; on, the timeseries gains
 // one safety_active_i column per vehicle, last, and the summary its safety numbers. The resolved
 // copy of a safe run repeats it exactly. Kinematic and lagged plants, 60 s of the report scenario

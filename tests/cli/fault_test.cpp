@@ -1,4 +1,4 @@
-// Faults (issue 6 point 4) and numerical health in the outputs (point 5), on the real binary:
+// Faults and numerical health in the outputs, on the real binary:
 // a run whose state stops being finite ends with status "diverged", exit status 3, and every
 // output up to that point, complete; fusions the filters reject are counted in summary.json.
 

@@ -1,4 +1,4 @@
-// Interruption (issue 6 point 3): a real SIGINT or SIGTERM sent to a real `formsim run` in the
+// Interruption: a real SIGINT or SIGTERM sent to a real `formsim run` in the
 // middle of a long run. The run must stop at a step boundary, keep a timeseries.csv that parses
 // to its last row, write summary.json (last) with status "interrupted" and the time reached, and
 // exit with 128 + the signal number. (The MP4 part waits for the video feature.)

@@ -1,4 +1,4 @@
-// No half-written results (issue 6 point 2), checked on the real binary: inotify records every
+// No half-written results, checked on the real binary: inotify records every
 // file event in the run folder while `formsim run` writes it. Every output must be created as
 // "<name>.partial" and only renamed to <name>; summary.json must be the last name to appear;
 // an existing run is never overwritten without --force.

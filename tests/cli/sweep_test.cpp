@@ -1,4 +1,4 @@
-// `formsim sweep` (issue 15) as a user and a cluster run it: the real binary, real files.
+// `formsim sweep` as a user and a cluster run it: the real binary, real files.
 
 #include <signal.h>
 #include <stdlib.h>

@@ -1,4 +1,4 @@
-// Numerical health of the bias filter (issue 6 point 5): over a million steps of the report's
+// Numerical health of the bias filter: over a million steps of the report's
 // loop (prediction every step, fusion every 10th, the report's covariances), the covariance
 // stays positive definite and equal to an independent long-double recursion (Joseph form of
 // eq. 13), no fusion is rejected, the bias estimate stays right, and the bias variance follows

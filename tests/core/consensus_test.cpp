@@ -111,8 +111,8 @@ TEST(ConsensusTest, EdgeErrorDecaysAtKTimesAlgebraicConnectivityForEveryFamily) 
 }
 
 // Without compensation p_dot = u + b with a constant b (N x 2): 1^T B = 0 gives a centroid velocity
-// of exactly mean(b), and e_dot = -k B^T B e + B^T b settles at e* = (1/k) B^T L^+ b (issue 7,
-// point 5). The Euler recursion e <- e + dt (-k B^T B e + B^T b) has the same fixed point, so the
+// of exactly mean(b), and e_dot = -k B^T B e + B^T b settles at e* = (1/k) B^T L^+ b. The
+// Euler recursion e <- e + dt (-k B^T B e + B^T b) has the same fixed point, so the
 // only residual is the transient, exp(-k lambda_2 T) ~ exp(-30) of the start.
 TEST(ConsensusTest, UncompensatedBiasGivesTheClosedFormDriftAndShapeErrorForEveryFamily) {
   const double k = 1.0, dt = 0.05;  // k lambda_max dt <= 0.6 < 2 (complete graph of 12: 12)

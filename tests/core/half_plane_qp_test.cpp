@@ -1,4 +1,4 @@
-// The safety filter's QP (issue 14): min |v - v_nom|^2 s.t. a_k^T v <= b_k in 2-D, against an
+// The safety filter's QP: min |v - v_nom|^2 s.t. a_k^T v <= b_k in 2-D, against an
 // independently written brute force on thousands of random instances, feasible and infeasible,
 // with and without the speed disc.
 //

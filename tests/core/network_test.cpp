@@ -1,4 +1,4 @@
-// The network model (core/network.hpp, issue 17) in a pure core loop: single integrators
+// The network model (core/network.hpp) in a pure core loop: single integrators
 // x(k+1) = x(k) + dt u(k), u from ConsensusController::CommandFromEndpointErrors on the network's
 // per-endpoint edge errors (the kinematic plant without bias).
 //

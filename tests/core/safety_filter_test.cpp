@@ -1,4 +1,4 @@
-// The decentralised barrier filter (issue 14) in pure single-integrator loops p += dt v written
+// The decentralised barrier filter in pure single-integrator loops p += dt v written
 // here: the rows in closed form, forward invariance on random teams with bounded disturbances,
 // the head-on pair's exponential barrier, the antipodal swap of 8 through the centre (deadlock
 // and its tie-break), and the grid's neighbours against all pairs.
@@ -266,7 +266,7 @@ TEST(SafetyFilterTest, RandomTeamsNeverComeCloserThanTheRadius) {
 // Eight vehicles on a circle of 4 m swap with the one opposite: go-to-goal 0.5 (goal - p) limited
 // to 0.5 m/s. Pure projection: the ring shrinks to an octagon of side ~r and stalls; with the
 // right-hand rule it turns as a roundabout and every vehicle reaches its goal, never closer than
-// the radius (issue 14: to 2.5%; the derivation above gives r - 1e-9).
+// the radius (to 2.5%; the derivation above gives r - 1e-9).
 struct SwapOutcome {
   double min_distance_m = kInf;
   double worst_goal_error_m = 0.0;

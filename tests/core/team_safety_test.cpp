@@ -1,4 +1,4 @@
-// FormationTeam's safety stage (issue 14; team.hpp, step 4): where it sits (after the formation
+// FormationTeam's safety stage (team.hpp, step 4): where it sits (after the formation
 // law, before bias compensation), what it acts on (the lead points y + tau v_model), the bias
 // error bounds it is given, and that it works before engagement. The filter itself is tested in
 // safety_filter_test.cpp.

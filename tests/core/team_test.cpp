@@ -154,7 +154,7 @@ TEST(FormationTeamTest, OnTheStepOfEngagementTheCommandUsesThisStepsEstimate) {
   FAIL() << "vehicle 1 never engaged";
 }
 
-// A FormationLaw (issue 16) replaces step 3's consensus command only: it sees the step, t, the
+// A FormationLaw replaces step 3's consensus command only: it sees the step, t, the
 // measured positions and the engagement flags; vehicles not engaged still get zero, and bias
 // compensation (step 4) still applies. The vehicles engage at different steps (fixture), so
 // both rules are checked on one vehicle engaged and the other not.

@@ -1,4 +1,4 @@
-// libFuzzer target over the scenario parser and validator (issue 6 point 6). Built with
+// libFuzzer target over the scenario parser and validator. Built with
 // -DFORMSIM_BUILD_FUZZ=ON (clang only); scripts/ci-extra.sh runs it for a bounded time on a
 // seed corpus made from scenarios/*.yaml. See tests/fuzz/README.md.
 

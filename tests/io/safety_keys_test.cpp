@@ -1,4 +1,4 @@
-// The safety: block (issue 14) against its table (SafetyParamTable()): every row loads from the
+// The safety: block against its table (SafetyParamTable()): every row loads from the
 // file and from --set, round-trips through the resolved scenario, is refused out of range or
 // misspelt with file:line:col and key; the cross-check of the radii names its key and line too.
 // The loops run over the table, so a new row is tested without a new line here.

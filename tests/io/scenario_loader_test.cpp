@@ -302,7 +302,7 @@ TEST(ScenarioLoaderTest, TimeVaryingBiasesRoundTrip) {
 namespace formsim {
 namespace {
 
-// The network: block (issue 17): every key of its table is read and validated with the file's
+// The network: block: every key of its table is read and validated with the file's
 // line and column; the resolved copy writes the delay actually flown (whole steps of dt_s) and
 // says so; no block, no network and no network key in the resolved copy.
 const std::string kNetworkYaml = std::string(kReportYaml) + R"(network:

@@ -253,7 +253,7 @@ formation: {shape: regular_polygon, side_m: 2}
          "vehicles.initial_positions.random_box_ne_m[1][0]: must be in [-1e+06, 1e+06], got 1e+07");
 }
 
-// The value of issue 29's report: a bias of 1e300 m/s is refused, with its range, from --set.
+// An absurd value: a bias of 1e300 m/s is refused, with its range, from --set.
 TEST(ScenarioTablesTest, AnAbsurdBiasIsRefusedWithItsRange) {
   try {
     LoadScenarioText(kFixture, "s.yaml", {"vehicles[0].bias_ne_mps=[1e300,0]"});

@@ -1,4 +1,4 @@
-// A run's steps allocate nothing once under way (issue 15, "allocation-free steps"). Every heap
+// A run's steps allocate nothing once under way. Every heap
 // allocation of the thread that steps the run is counted at malloc, where both operator new (libstdc++) and
 // Eigen's dynamic matrices (std::malloc) end up:
 // - in a normal build, by interposing malloc/calloc/realloc, forwarding to glibc's own;

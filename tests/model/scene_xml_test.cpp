@@ -109,7 +109,7 @@ bool CanCollide(const mjModel& m, int geom) {
   return (m.geom_contype[geom] | m.geom_conaffinity[geom]) != 0;
 }
 
-// Issue 13: visual geoms never collide, and each airframe collides through at most two primitives
+// Visual geoms never collide, and each airframe collides through at most two primitives
 // (ground contact always, the envelope only with vehicle collisions), for every airframe.
 TEST_F(SceneXmlTest, EachAirframeCollidesThroughAtMostTwoGeomsAndVisualGeomsNever) {
   for (const std::string& name : AirframeNames(ModelsDir())) {

@@ -52,7 +52,7 @@ std::string Lower(std::string s) {
   return s;
 }
 
-// Issue 13: the exported report scene passes MuJoCo's own mujoco-testxml (Debian's
+// The exported report scene passes MuJoCo's own mujoco-testxml (Debian's
 // libmujoco-samples): it loads the file, saves it with mj_saveLastXML to _tempfile_.xml in the
 // working folder, loads that again and prints the largest difference between the two models. It
 // exits 0 even when loading fails (it prints the error instead), so the test reads what it prints:

@@ -1,4 +1,4 @@
-// Physics of the MuJoCo plant against closed forms (issue 13): quadratic drag, the thrust of a
+// Physics of the MuJoCo plant against closed forms: quadratic drag, the thrust of a
 // hover, and the order of the integrator.
 #include <gtest/gtest.h>
 

@@ -157,7 +157,7 @@ TEST_F(ReportScenarioTest, TakeOffClimbsLikeTheReportsProgram) {
 
 // The report's timeline (section III, Fig. 5): the derivative of the estimate goes through zero
 // "right before t = 50 s", and the formation engages then; after engagement the estimates move
-// away from the truth in different directions for different vehicles. Issue 13 asks for the
+// away from the truth in different directions for different vehicles. The test asks for the
 // peak estimate between 0.103 and 0.13 m/s (the report's program: 0.106 at 45 s).
 TEST_F(ReportScenarioTest, ReportPresetEngagesJustBeforeFiftySecondsAndEstimatesPartBothWays) {
   const RunRecord& report = Run("report");
@@ -191,7 +191,7 @@ TEST_F(ReportScenarioTest, EveryVehicleEngagesLaterThanOnTheKinematicPlant) {
       EXPECT_GT(*dynamic.engage_time_s[static_cast<size_t>(i)],
                 *kinematic.engage_time_s[static_cast<size_t>(i)])
           << plant << " vehicle " << i + 1;
-      // The comparison's claim (issue 5), once held by a 400 s run of its own in compare_test:
+      // The comparison's claim:
       // the report loop's 10 s velocity lag delays engagement by far more than 20 s.
       if (std::string(plant) == "report") {
         EXPECT_GT(*dynamic.engage_time_s[static_cast<size_t>(i)] -

@@ -1,4 +1,4 @@
-// The dynamic plant split into shards (issue 7: any number of vehicles on both plants): shards fly
+// The dynamic plant split into shards (any number of vehicles on both plants): shards fly
 // as one model of the whole team would, the thread count changes no bit, a team of 1200 builds and
 // flies in bounded memory, faults name the team's vehicle, and with vehicle collisions the team
 // stays one model with its limit.

@@ -352,7 +352,7 @@ TEST(TeamRendererTest, APairInContactIsRingedInRed) {
   }
 }
 
-// A link that is down (issue 17, network out of range) is drawn faded and grey: around the
+// A link that is down (network out of range) is drawn faded and grey: around the
 // middle of edge 1 the frame with the link up shows the edge's error colour (saturated), the one
 // with it down does not, and the rest of the picture is the same.
 TEST(TeamRendererTest, ALinkThatIsDownIsDrawnFadedAndGrey) {

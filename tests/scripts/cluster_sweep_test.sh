@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # formsim sweep on the two cluster tools people use for it, each checked against a local sweep
-# of the same study (issue 15):
+# of the same study:
 #
 #   cluster_sweep_test.sh slurm    FORMSIM SOURCE_DIR WORK_DIR
 #     starts a single-node Slurm on localhost (scripts/slurm/localhost-cluster.sh), submits the

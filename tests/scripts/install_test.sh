@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# `cmake --install` gives a formsim that works without its source tree (issue 16's leftover:
-# installed copies read models/ and the plot scripts from the tree they were built from):
+# `cmake --install` gives a formsim that works without its source tree (the
+# installed copies read models/ and the plot scripts from the installed share/formsim):
 #
 #   install_test.sh BUILD_DIR SOURCE_DIR PYTHON_INSTALL_DIR|-
 #

@@ -23,7 +23,7 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Video of a run (issue 4): `formsim run --video/--frames/--still ...`. See render/ and
+/// Video of a run: `formsim run --video/--frames/--still ...`. See render/ and
 /// app/video.hpp.
 struct VideoRequest {
   std::optional<std::string> video_path;  ///< --video FILE.mp4 (H.264 through ffmpeg)

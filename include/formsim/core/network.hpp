@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The radio network between the vehicles (issue 17): transport delay, lost messages and
+/// The radio network between the vehicles: transport delay, lost messages and
 /// range-limited links, placed between the measured positions and the consensus law.
 ///
 /// Every vehicle j broadcasts its measured position p_j(t) at every outer step; over the directed

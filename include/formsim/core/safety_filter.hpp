@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Decentralised collision-avoidance safety filter (issue 14): a barrier certificate for single
+/// Decentralised collision-avoidance safety filter: a barrier certificate for single
 /// integrators after Wang, Ames and Egerstedt, "Safety barrier certificates for collisions-free
 /// multirobot systems", IEEE T-RO 2017, solved per vehicle by a small exact 2-D QP.
 ///

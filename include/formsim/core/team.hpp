@@ -14,7 +14,7 @@
 
 namespace formsim {
 
-/// The team's safety stage (issue 14), as the app layer resolved it for the plant flown
+/// The team's safety stage, as the app layer resolved it for the plant flown
 /// (sim/safety_params.hpp, ResolveSafety). README, "Safety filter", derives the choices.
 struct TeamSafetyParams {
   /// The barrier filter; filter.radius_m is the barrier radius r_q on the lead points, radius_m +
@@ -52,7 +52,7 @@ struct TeamParams {
 /// other keys are BiasFilterParamTable()'s).
 const ParamTable<TeamParams>& TeamParamTable();
 
-/// A formation command that replaces the consensus law in step 3 of FormationTeam (issue 16: a
+/// A formation command that replaces the consensus law in step 3 of FormationTeam (a
 /// user's own law, e.g. from Python). Called once per outer step with
 ///  - @p step_index and @p t_s (s) of the step,
 ///  - @p measured_positions_ne_m, N x 2 (m, North/East), the positions the team measured at t,
@@ -80,7 +80,7 @@ using FormationLaw = std::function<void(long step_index, double t_s,
 ///     edge_errors_ne_m() stays B^T y - delta, the true formation error of the measured
 ///     positions (what outputs report). A FormationLaw sees the measured positions y, not the
 ///     network's (it replaces the networked consensus command too);
-///  4. safety stage (only with params.safety, issue 14): v_nom = u_formation is the velocity the
+///  4. safety stage (only with params.safety): v_nom = u_formation is the velocity the
 ///     vehicle expects to fly once compensated; v_safe = SafetyFilter(q, v_nom, w) with the lead
 ///     points q = y + tau v_model and the bias error bounds w (TeamSafetyParams); v_safe takes
 ///     u_formation's place below (u_formation itself stays the law's output). Before
@@ -98,7 +98,7 @@ class FormationTeam {
 
   /// Puts @p network between the measured positions and the law (step 3 of the class comment).
   /// Its graph must be the controller's. Call before Reset(). Without one, the perfect network:
-  /// today's arithmetic, to the bit.
+  /// the consensus arithmetic with no delay and no loss, to the bit.
   /// @throws std::invalid_argument if the graphs differ in size.
   void SetNetwork(Network network);
   /// The network, if any.
@@ -168,7 +168,7 @@ class FormationTeam {
   bool fused_this_step_ = false;
   FormationLaw law_;            ///< empty: the consensus law
   std::vector<bool> engaged_;   ///< the law's input, kept to avoid an allocation per step
-  // Safety stage (issue 14): built only with params_.safety.
+  // Safety stage: built only with params_.safety.
   std::optional<SafetyFilter> safety_;
   TeamMatrix v_safe_;                ///< the filtered u_formation
   TeamMatrix v_model_ne_mps_;        ///< the flown velocity through the lag model

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Study files (YAML): a parameter sweep and Monte-Carlo over scenario keys (issue 15), and its
+/// Study files (YAML): a parameter sweep and Monte-Carlo over scenario keys, and its
 /// expansion into runs.
 ///
 /// A study names a scenario (or the built-in report scenario), the plants, fixed `--set`

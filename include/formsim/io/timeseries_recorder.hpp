@@ -31,7 +31,7 @@ std::vector<std::string> TimeseriesColumnNames(const Scenario& scenario, const P
 /// engaged_i`; `V`; `d_i_j` for LoggedPairs(); per vehicle: `vref_north_i, vref_east_i,
 /// bias_rate_i` (empty until known), `b_north_i, b_east_i` (true bias); per edge j (teams of up to
 /// 10): `enorm_j`; then the plant's ExtraColumnNames(); then, only when the scenario's team has a
-/// safety stage (issue 14), per vehicle `safety_active_i` (1: a barrier row was active). u is u_sent, the command after bias
+/// safety stage, per vehicle `safety_active_i` (1: a barrier row was active). u is u_sent, the command after bias
 /// compensation. Rows are flushed to "<path>.partial" as the run goes and renamed at the end.
 ///
 /// The stepping thread only copies a row's numbers into a block of doubles; the text is made

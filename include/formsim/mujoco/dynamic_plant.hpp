@@ -47,7 +47,7 @@ struct DynamicPlantConfig {
   std::optional<double> initial_altitude_m;
 
   // Physical causes of the inertia effect that can be removed one at a time (`formsim compare
-  // --ablate`, issue 13); each is also a scenario key under dynamic.
+  // --ablate`); each is also a scenario key under dynamic.
   /// The rotors deliver the commanded thrust at once: each physics step sets the motors' state
   /// (the actuators' filter activations) to the command before mj_step (`dynamic.ideal_motors`).
   bool ideal_motors = false;

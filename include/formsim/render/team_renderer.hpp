@@ -76,7 +76,7 @@ struct TeamFrame {
   TeamMatrix bias_estimates_ne_mps;        ///< N x 2
   TeamMatrix true_biases_ne_mps;           ///< N x 2
   TeamMatrix edge_errors_ne_m;             ///< M x 2 (report eq. 16)
-  /// Per edge, 1 where the network's link is down (issue 17: out of range), drawn faded and thin
+  /// Per edge, 1 where the network's link is down (out of range), drawn faded and thin
   /// in grey instead of coloured by its error. Empty: every link up (no network block).
   std::vector<char> links_down;
   std::vector<VehiclePhase> phases;        ///< N
@@ -84,7 +84,7 @@ struct TeamFrame {
   /// summary.json's airframe_contacts counts them), each drawn ringed in red with its distance
   /// in the text overlay. Empty: none.
   std::vector<ClosestPair> contacts;
-  /// Per vehicle, 1 while the safety filter's barrier is active for it (issue 14), drawn as an
+  /// Per vehicle, 1 while the safety filter's barrier is active for it, drawn as an
   /// amber ring around the airframe (red rings are contacts). Empty: no safety filter.
   std::vector<unsigned char> safety_active;
 };

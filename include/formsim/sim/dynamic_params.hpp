@@ -50,7 +50,7 @@ struct DynamicParams {
   std::optional<double> control_period_s;            ///< inner-loop period, s (>= 0; 0: every physics step)
   std::optional<double> takeoff_clearance_m;
 
-  /// Position sensor for dynamic runs (issue 3): when set, they replace measurement.noise_std_m and
+  /// Position sensor for dynamic runs: when set, they replace measurement.noise_std_m and
   /// measurement.seed. The plant itself is noise-free; the outer layer's sensor adds the noise.
   std::optional<double> measurement_noise_std_m;
   std::optional<std::uint64_t> seed;

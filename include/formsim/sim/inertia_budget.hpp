@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The inertia budget (issue 13): which physical causes make the rigid-body plant's bias
+/// The inertia budget: which physical causes make the rigid-body plant's bias
 /// estimate lag, measured by removing them one at a time (`formsim compare --ablate`).
 ///
 /// The report (section III, Fig. 5) blames "inertia" for the estimate moving once the formation

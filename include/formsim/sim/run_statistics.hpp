@@ -66,7 +66,7 @@ class RunStatistics final : public StepObserver {
   /// the last instant observed; empty if the last sampled instant was not within it.
   std::optional<double> formed_time_s() const { return formed_time_s_; }
 
-  /// The safety stage over the run (issue 14): counts over every outer step; all zero (and
+  /// The safety stage over the run: counts over every outer step; all zero (and
   /// min_barrier_m2 +inf) when the team has no safety stage.
   struct SafetyTotals {
     long vehicle_steps = 0;            ///< vehicles x steps observed

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Scenario keys under `safety:` (issue 14: the barrier-certificate safety filter) and their table.
+/// Scenario keys under `safety:` (the barrier-certificate safety filter) and their table.
 ///
 /// The block says what the user asked for; the app layer resolves it, once, into the team's
 /// safety stage (TeamSafetyParams, core/team.hpp) with ResolveSafety(): the radius defaults to the

@@ -82,7 +82,7 @@ struct Scenario {
   /// The `safety:` block as given; the app layer resolves it into team.safety for the plant flown
   /// (ResolveSafety, sim/safety_params.hpp). The loader leaves team.safety empty.
   SafetyKeys safety;
-  /// The `network:` block (issue 17); empty: the perfect network, today's arithmetic to the bit.
+  /// The `network:` block; empty: the perfect network, whose runs equal those without the block to the bit.
   std::optional<NetworkParams> network;
 
   /// Number of steps of the run, round(duration_s / dt_s).
