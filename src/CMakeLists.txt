@@ -18,6 +18,10 @@ add_library(formsim_core
   core/generators.cpp
   core/safety_filter.cpp
   core/wind.cpp
+  core/rigidity.cpp
+  core/formation_laws.cpp
+  core/reference_motion.cpp
+  core/law_stage.cpp
 )
 target_include_directories(formsim_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(formsim_core PUBLIC Eigen3::Eigen)

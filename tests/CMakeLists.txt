@@ -47,6 +47,7 @@ formsim_add_test(core_test
           core/half_plane_qp_test.cpp core/safety_filter_test.cpp core/team_safety_test.cpp
           core/format_test.cpp core/axis_ticks_test.cpp
           core/network_test.cpp core/wind_test.cpp
+          core/rigidity_test.cpp core/formation_laws_test.cpp core/reference_motion_test.cpp
   LIBS formsim_core)
 
 formsim_add_test(sim_test

@@ -38,7 +38,14 @@ FormationTeam::FormationTeam(ConsensusController controller, TeamParams params)
     safety_.emplace(params_.safety->filter, n);
     disturbance_mps_.assign(static_cast<size_t>(n), 0.0);
   }
+  if (params_.law != FormationLawKind::kDisplacement) {
+    law_stage_.emplace(controller_, params_.law, std::nullopt, 1.0);
+  }
   Reset(TeamMatrix::Zero(n, 2));
+}
+
+void FormationTeam::SetMotion(const ReferenceMotionParams& motion, double dt_s) {
+  law_stage_.emplace(controller_, params_.law, motion, dt_s);
 }
 
 void FormationTeam::SetNetwork(Network network) {
@@ -58,6 +65,7 @@ void FormationTeam::Reset(const TeamMatrix& initial_positions_ne_m) {
   u_formation_ = TeamMatrix::Zero(n, 2);
   edge_errors_ = controller_.EdgeErrors(initial_positions_ne_m);
   if (network_) network_->Reset(initial_positions_ne_m);
+  if (law_stage_) law_stage_->Reset();
   fused_this_step_ = false;
   if (safety_) {
     v_safe_ = TeamMatrix::Zero(n, 2);
@@ -80,14 +88,21 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
     }
     supervisor.Update(t_s);
   }
-  controller_.EdgeErrors(measured_positions_ne_m, edge_errors_);
-  if (network_) {
-    // Network stage: what each endpoint knows of its edges, then the law on that.
-    network_->Step(measured_positions_ne_m, controller_.formation().displacements_ne_m());
-    u_formation_ = controller_.CommandFromEndpointErrors(network_->head_errors_ne_m(),
-                                                         network_->tail_errors_ne_m());
+  if (law_stage_) {  // distance or bearing law, or motion (law_stage.hpp)
+    bool all_engaged = true;
+    for (int i = 0; i < n; ++i) all_engaged = all_engaged && supervisors_[static_cast<size_t>(i)].engaged();
+    law_stage_->Command(t_s, measured_positions_ne_m, all_engaged, network_ ? &*network_ : nullptr,
+                        edge_errors_, u_formation_);
   } else {
-    controller_.CommandFromErrors(edge_errors_, u_formation_);
+    controller_.EdgeErrors(measured_positions_ne_m, edge_errors_);
+    if (network_) {
+      // Network stage: what each endpoint knows of its edges, then the law on that.
+      network_->Step(measured_positions_ne_m, controller_.formation().displacements_ne_m());
+      u_formation_ = controller_.CommandFromEndpointErrors(network_->head_errors_ne_m(),
+                                                           network_->tail_errors_ne_m());
+    } else {
+      controller_.CommandFromErrors(edge_errors_, u_formation_);
+    }
   }
   if (law_) {  // a replaceable formation law: replaces the consensus command only
     engaged_.resize(static_cast<size_t>(n));

@@ -9,6 +9,8 @@
 #include "formsim/core/bias_filter.hpp"
 #include "formsim/core/consensus.hpp"
 #include "formsim/core/engagement.hpp"
+#include "formsim/core/formation_laws.hpp"
+#include "formsim/core/law_stage.hpp"
 #include "formsim/core/safety_filter.hpp"
 #include "formsim/core/network.hpp"
 
@@ -46,6 +48,9 @@ struct TeamParams {
   /// The safety stage between the formation law and bias compensation; empty: none (the
   /// commands are bit-identical to a team without it).
   std::optional<TeamSafetyParams> safety;
+  /// The formation law of step 3 (formation_laws.hpp). Displacement: the consensus law below, to
+  /// the bit; the others go through FormationLawStage (law_stage.hpp).
+  FormationLawKind law = FormationLawKind::kDisplacement;
 };
 
 /// The scenario key TeamParams holds itself: `compensate`, under the `estimator:` block (whose
@@ -72,8 +77,10 @@ using FormationLaw = std::function<void(long step_index, double t_s,
 ///  1. every vehicle fuses y_i into its filter if k > 0 and k is a multiple of fuse_every, and its
 ///     supervisor records the new bias estimate (the rate is taken over that fusion interval);
 ///  2. every supervisor applies the engagement rule at t (latched);
-///  3. the consensus command u_formation = -k B (B^T y - delta) is formed (eq. 25), or the
-///     FormationLaw's command when one is set; a vehicle that has not engaged gets zero instead
+///  3. the consensus command u_formation = -k B (B^T y - delta) is formed (eq. 25), or, under the
+///     distance or bearing law or with motion, FormationLawStage's command (law_stage.hpp, which
+///     then also forms the edge errors and steps the network), or the FormationLaw's command when
+///     one is set; a vehicle that has not engaged gets zero instead
 ///     of its row. With a network (SetNetwork), the network stage comes first: y enters its
 ///     delay line, and each endpoint of each edge uses the error it has from the messages it
 ///     received (core/network.hpp); the law is then u_head -= k e_head, u_tail += k e_tail.
@@ -103,6 +110,13 @@ class FormationTeam {
   void SetNetwork(Network network);
   /// The network, if any.
   const std::optional<Network>& network() const { return network_; }
+
+  /// Makes the formation move (reference_motion.hpp; law_stage.hpp, step 5), with @p dt_s the
+  /// outer step. Call before Reset().
+  /// @throws std::invalid_argument as FormationLawStage's constructor.
+  void SetMotion(const ReferenceMotionParams& motion, double dt_s);
+  /// The stage of step 3 for a law other than displacement or with motion; null otherwise.
+  const FormationLawStage* law_stage() const { return law_stage_ ? &*law_stage_ : nullptr; }
 
   /// Filters start at the given positions with zero bias and P(0) (report section III).
   void Reset(const TeamMatrix& initial_positions_ne_m);
@@ -167,6 +181,7 @@ class FormationTeam {
   std::vector<double> last_nis_;
   bool fused_this_step_ = false;
   FormationLaw law_;            ///< empty: the consensus law
+  std::optional<FormationLawStage> law_stage_;
   std::vector<bool> engaged_;   ///< the law's input, kept to avoid an allocation per step
   // Safety stage: built only with params_.safety.
   std::optional<SafetyFilter> safety_;
