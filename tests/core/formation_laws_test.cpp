@@ -25,6 +25,29 @@ Graph RigidHexagon() {
 }
 TeamMatrix HexagonTarget() { return RegularPolygonPositions(6, 2.0); }
 
+// The papers' laws written per vehicle, vehicle i summing over its neighbours j with
+// x_ij = p_j - p_i as vehicle i knows it: the head of edge e knows -z_head, the tail z_tail.
+//   distance: u_i = -k sum_j (|x_ij|^2 - d_ij^2) (-x_ij);  bearing: u_i = -k sum_j P(x_ij/|x_ij|) g*_ij.
+TeamMatrix ReferenceLaw(FormationLawKind law, const Graph& g, const TeamMatrix& delta,
+                        const TeamMatrix& z_head, const TeamMatrix& z_tail, double k) {
+  TeamMatrix u = TeamMatrix::Zero(g.vehicle_count(), 2);
+  for (int i = 0; i < g.vehicle_count(); ++i) {
+    for (const auto& [j, e] : g.adjacency()[static_cast<size_t>(i)]) {
+      (void)j;
+      const bool is_head = g.edges()[static_cast<size_t>(e)].head == i;
+      const Vector2d x = is_head ? Vector2d(-z_head.row(e).transpose()) : Vector2d(z_tail.row(e).transpose());
+      const Vector2d target = is_head ? Vector2d(-delta.row(e).transpose()) : Vector2d(delta.row(e).transpose());
+      if (law == FormationLawKind::kDistance) {
+        u.row(i) -= k * (x.squaredNorm() - target.squaredNorm()) * (-x).transpose();
+      } else {
+        const Vector2d gij = x.normalized(), gstar = target.normalized();
+        u.row(i) -= k * ((Eigen::Matrix2d::Identity() - gij * gij.transpose()) * gstar).transpose();
+      }
+    }
+  }
+  return u;
+}
+
 TeamMatrix Command(FormationLawKind law, const Graph& g, const TeamMatrix& delta,
                    const TeamMatrix& p, double k) {
   const TeamMatrix z = RelativeVectors(g, p);
@@ -169,9 +192,10 @@ TEST(FormationLawsTest, ErrorMeasuresInClosedForm) {
   EXPECT_NEAR(e.bearing_rad[0], M_PI / 2, 1e-15);
 }
 
-// Through FormationTeam: the team's u_formation is the law at the measured positions (the vehicles
-// engaged), to the bit; with the network's `relative` delay of d steps it is the law at the
-// positions of d steps before.
+// Through FormationTeam: the team's u_formation is the per-vehicle law at the measured positions
+// (the vehicles engaged), to rounding (the sums run in another order); with the network's
+// `relative` delay of d steps it is the law at the positions of d steps before, and with
+// `neighbours` each endpoint's own position now against the other's of d steps before.
 struct TeamFixture {
   Graph graph = RigidHexagon();
   TeamParams params;
@@ -201,22 +225,35 @@ TEST(FormationLawsTest, TeamFliesTheChosenLawAndTheNetworkDelaysItsPositions) {
     net.delay_s = delay_steps * dt;
     FormationTeam delayed = f.Make();
     delayed.SetNetwork(Network(f.graph, net, dt));
+    net.delay_applies_to = "neighbours";  // each endpoint: its own position now, the other's old
+    FormationTeam own_now = f.Make();
+    own_now.SetNetwork(Network(f.graph, net, dt));
     std::vector<TeamMatrix> history;
     TeamMatrix p = HexagonTarget();
     p(0, 0) += 0.4;
     p(3, 1) -= 0.3;
     team.Reset(p);
     delayed.Reset(p);
+    own_now.Reset(p);
     for (long k = 0; k < 30; ++k) {
       history.push_back(p);
       team.Command(k, k * dt, p);
       delayed.Command(k, k * dt, p);
+      own_now.Command(k, k * dt, p);
       if (k >= 1) {  // engaged from the first fusion on
-        const TeamMatrix expected = Command(law, f.graph, delta, p, 0.2);
-        ASSERT_TRUE(MatricesNear(expected, team.u_formation_ne_mps(), 0.0)) << ToString(law) << " k " << k;
+        const TeamMatrix z = RelativeVectors(f.graph, p);
+        ASSERT_TRUE(MatricesNear(ReferenceLaw(law, f.graph, delta, z, z, 0.2), team.u_formation_ne_mps(), 1e-15)) << ToString(law) << " k " << k;
         const TeamMatrix& old = history[static_cast<size_t>(std::max<long>(0, k - delay_steps))];
         // z = (e + delta) from the delay line: equal to the old relative vectors to rounding.
         ASSERT_TRUE(MatricesNear(Command(law, f.graph, delta, old, 0.2), delayed.u_formation_ne_mps(), 1e-14))
+            << ToString(law) << " k " << k;
+        TeamMatrix z_head(f.graph.edge_count(), 2), z_tail(f.graph.edge_count(), 2);
+        for (int e = 0; e < f.graph.edge_count(); ++e) {
+          const Edge& edge = f.graph.edges()[static_cast<size_t>(e)];
+          z_head.row(e) = p.row(edge.head) - old.row(edge.tail);
+          z_tail.row(e) = old.row(edge.head) - p.row(edge.tail);
+        }
+        ASSERT_TRUE(MatricesNear(ReferenceLaw(law, f.graph, delta, z_head, z_tail, 0.2), own_now.u_formation_ne_mps(), 1e-14))
             << ToString(law) << " k " << k;
       }
       p += dt * team.u_sent_ne_mps();
