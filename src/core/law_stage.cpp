@@ -1,5 +1,6 @@
 #include "formsim/core/law_stage.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -32,29 +33,35 @@ FormationLawStage::FormationLawStage(const ConsensusController& controller, Form
   if (law_ != FormationLawKind::kDisplacement) {
     for (int e = 0; e < graph.edge_count(); ++e) {
       if (!(target_distances_m_[static_cast<size_t>(e)] > 0.0)) {
-        throw std::invalid_argument(std::string("the ") + ToString(law_) + " law needs edges of non-zero " +
-                                    "length; edge " + std::to_string(e + 1) + " has none");
+        throw std::invalid_argument("formation.displacements_ne_m has an edge of zero length (edge " +
+                                    std::to_string(e + 1) + "); the " + ToString(law_) +
+                                    " law needs a direction and a length on every edge");
       }
     }
     const RigidityReport report = law_ == FormationLawKind::kDistance
                                       ? CheckDistanceRigidity(graph, target)
                                       : CheckBearingRigidity(graph, target);
     if (!report.rigid()) {
-      throw std::invalid_argument(std::string("the ") + ToString(law_) + " law needs an " +
-                                  "infinitesimally " + (law_ == FormationLawKind::kBearing ? "bearing " : "") +
-                                  "rigid framework at the target: " + DescribeMissing(report));
+      throw std::invalid_argument(std::string("controller.law ") + ToString(law_) +
+                                  " needs an infinitesimally " +
+                                  (law_ == FormationLawKind::kBearing ? "bearing " : "distance ") +
+                                  "rigid framework at the target; the " +
+                                  (law_ == FormationLawKind::kBearing ? "bearing" : "distance") +
+                                  " rigidity matrix has " + DescribeMissing(report));
     }
   }
   if (motion_) {
     motion_->Validate(n);
-    if (!(dt_s > 0.0)) throw std::invalid_argument("motion: dt_s must be > 0");
+    if (!(dt_s > 0.0)) throw std::invalid_argument("dt_s must be > 0 with formation.motion");
     omega_rad_per_s_ = motion_->rotation_deg_per_s * M_PI / 180.0;
     if (omega_rad_per_s_ != 0.0 && law_ != FormationLawKind::kDisplacement) {
-      throw std::invalid_argument(std::string("rotation_deg_per_s is flown by the displacement law only (the ") +
-                                  ToString(law_) + " law leaves the formation's orientation free)");
+      throw std::invalid_argument(
+          std::string("formation.motion.rotation_deg_per_s is flown by the displacement law only (the ") +
+          ToString(law_) + " law leaves the formation's orientation free)");
     }
     if (omega_rad_per_s_ != 0.0 && !motion_->leaders.empty()) {
-      throw std::invalid_argument("rotation_deg_per_s needs every vehicle informed (no leaders)");
+      throw std::invalid_argument(
+          "formation.motion.rotation_deg_per_s needs every vehicle informed (no leaders)");
     }
     path_.emplace(*motion_);
     if (!motion_->leaders.empty()) {
@@ -73,6 +80,7 @@ void FormationLawStage::Reset() {
                                                                      : Vector2d::Zero();
   reference_velocity_ne_mps_.setZero();
   centroid_error_ne_m_.setZero();
+  max_centroid_error_m_ = 0.0;
   informed_velocity_ne_mps_ = TeamMatrix::Zero(n, 2);
   deltas_now_ne_m_ = controller_.formation().displacements_ne_m();
   if (estimator_) estimator_->Reset();
@@ -156,6 +164,7 @@ void FormationLawStage::Command(double t_s, const TeamMatrix& y, bool all_engage
         }
       }
       centroid_error_ne_m_ = centroid - reference_position_ne_m_;
+      max_centroid_error_m_ = std::max(max_centroid_error_m_, centroid_error_ne_m_.norm());
     }
   }
   // Error measures.

@@ -11,7 +11,7 @@ namespace formsim {
 
 namespace {
 [[noreturn]] void Fail(const std::string& key, const std::string& problem) {
-  throw std::invalid_argument(key + " " + problem);
+  throw std::invalid_argument("formation.motion." + key + " " + problem);
 }
 }  // namespace
 
@@ -118,10 +118,10 @@ LeaderVelocityEstimator::LeaderVelocityEstimator(const Graph& graph, std::vector
     : graph_(graph), gain_per_s_(gain_per_s) {
   const int n = graph_.vehicle_count();
   is_leader_.assign(static_cast<size_t>(n), 0);
-  if (leaders.empty()) throw std::invalid_argument("leaders must name at least one vehicle");
+  if (leaders.empty()) throw std::invalid_argument("formation.motion.leaders must name at least one vehicle");
   for (int leader : leaders) {
     if (leader < 0 || leader >= n) {
-      throw std::invalid_argument("leader " + std::to_string(leader + 1) + " does not exist");
+      throw std::invalid_argument("formation.motion.leaders names vehicle " + std::to_string(leader + 1) + ", which does not exist");
     }
     is_leader_[static_cast<size_t>(leader)] = 1;
   }
@@ -130,17 +130,18 @@ LeaderVelocityEstimator::LeaderVelocityEstimator(const Graph& graph, std::vector
     std::string names;
     for (int v : unreached) names += (names.empty() ? "" : ", ") + std::to_string(v + 1);
     throw std::invalid_argument(
-        "no spanning tree rooted at a leader: no leader reaches vehicle(s) " + names +
-        " through the graph, so they cannot estimate the reference velocity");
+        "formation.motion.leaders has no spanning tree rooted at a leader: no leader reaches "
+        "vehicle(s) " + names + " through the graph, so they cannot estimate the reference velocity");
   }
   if (!std::isfinite(gain_per_s) || gain_per_s <= 0.0) {
-    throw std::invalid_argument("estimator_gain_per_s must be > 0, got " + FormatNumber(gain_per_s));
+    throw std::invalid_argument("formation.motion.estimator_gain_per_s must be > 0, got " +
+                                FormatNumber(gain_per_s));
   }
   size_t max_degree = 0;
   for (const auto& list : graph_.adjacency()) max_degree = std::max(max_degree, list.size());
   if (gain_per_s * dt_s * static_cast<double>(max_degree) > 1.0) {
     throw std::invalid_argument(
-        "estimator_gain_per_s * dt_s * max degree = " +
+        "formation.motion.estimator_gain_per_s times dt_s times the graph's largest degree = " +
         FormatNumber(gain_per_s * dt_s * static_cast<double>(max_degree)) +
         " exceeds 1: the followers' forward-Euler estimator could be unstable");
   }

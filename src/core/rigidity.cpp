@@ -25,8 +25,8 @@ RigidityReport Check(const Graph& graph, const TeamMatrix& positions_ne_m, Matri
   RigidityReport report;
   report.required = RequiredRank(graph.vehicle_count());
   report.rank = NumericalRank(build(graph, positions_ne_m));
-  if (report.rigid()) return report;
   const int n = graph.vehicle_count();
+  if (report.rigid() || n > kMaxCompletionVehicles) return report;
   std::vector<Edge> edges = graph.edges();
   std::vector<std::vector<char>> is_edge(static_cast<size_t>(n), std::vector<char>(static_cast<size_t>(n), 0));
   for (const Edge& e : edges) {

@@ -167,6 +167,47 @@ nlohmann::json MakeSummary(const Simulation& sim, const RunOutcome& outcome,
                     {"min_algebraic_connectivity", OrNull(net->min_lambda2())},
                     {"time_disconnected_s", time_disconnected_s}};
   }
+  // Only under the distance or bearing law or with motion, so that other runs keep their summary
+  // to the byte. The errors are those of the true final positions against delta(s).
+  if (const FormationLawStage* stage = team.law_stage()) {
+    LawErrors errors;
+    ComputeLawErrors(team.controller().graph(), stage->current_displacements_ne_m(), p, errors);
+    auto list = [](const std::vector<double>& v) { return nlohmann::json(v); };
+    auto max_of = [](const std::vector<double>& v) {
+      return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+    };
+    const double shape_error = ShapeErrorM(p, reference);
+    nlohmann::json law = {{"law", ToString(stage->law())},
+                          {"gain", s.team.controller.gain_per_s},
+                          {"displacement_errors_final_m", list(errors.displacement_m)},
+                          {"distance_errors_final_m", list(errors.distance_m)},
+                          {"bearing_errors_final_rad", list(errors.bearing_rad)},
+                          {"max_displacement_error_final_m", max_of(errors.displacement_m)},
+                          {"max_distance_error_final_m", max_of(errors.distance_m)},
+                          {"max_bearing_error_final_rad", max_of(errors.bearing_rad)},
+                          {"shape_error_final_m", shape_error}};
+    // A flipped realisation (core/formation_laws.hpp, ShapeErrorM): the distance law has every
+    // edge's length but the framework is not congruent to the target.
+    law["flipped"] = stage->law() == FormationLawKind::kDistance &&
+                     max_of(errors.distance_m) <= kFormedEdgeTolerance_m &&
+                     shape_error > kFormedEdgeTolerance_m;
+    if (const auto& motion = stage->motion()) {
+      const Vector2d centroid = p.colwise().mean().transpose();
+      const Vector2d velocity = plant.velocities_ne_mps().colwise().mean().transpose();
+      law["motion"] = {
+          {"start_s", OrNull(stage->motion_start_s())},
+          {"leaders", nlohmann::json::array()},
+          {"reference_final_ne_m", Pair(stage->reference_position_ne_m())},
+          {"reference_velocity_final_ne_mps", Pair(stage->reference_velocity_ne_mps())},
+          {"centroid_final_ne_m", Pair(centroid)},
+          {"centroid_velocity_final_ne_mps", Pair(velocity)},
+          {"centroid_error_final_m",
+           stage->motion_start_s() ? (centroid - stage->reference_position_ne_m()).norm() : 0.0},
+          {"max_centroid_error_m", stage->max_centroid_error_m()}};
+      for (int leader : motion->leaders) law["motion"]["leaders"].push_back(leader + 1);
+    }
+    j["formation_law"] = law;
+  }
   j["engagement"] = {{"min_time_s", s.team.engagement.min_time_s},
                      {"bias_rate_threshold_mps2", s.team.engagement.bias_rate_threshold_mps2}};
   return j;

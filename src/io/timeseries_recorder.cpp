@@ -132,7 +132,19 @@ struct RowShape {
   bool per_edge_columns;
   bool network_columns;
   bool safety_columns;
+  int law_columns;
 };
+
+// The formation law's columns (FormationLawStage): 3 under the distance or bearing law or with
+// motion, 3 more with motion; none otherwise, so that other runs keep their columns.
+int LawColumns(const Scenario& scenario) {
+  const bool stage = scenario.team.law != FormationLawKind::kDisplacement || scenario.motion;
+  return (stage ? 3 : 0) + (scenario.motion ? 3 : 0);
+}
+
+double MaxOf(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+}
 
 // A step's row of timeseries.csv, cell by cell in column order, handed to @p out: Number, Flag
 // and Optional (an empty cell when absent) for the fixed part, then BeginTail() and TailNumber,
@@ -189,6 +201,16 @@ void VisitRow(const StepView& v, const RowShape& shape, std::vector<double>& ext
     // Before the first Command() of a stage-less team the filter is absent: 0 for everyone.
     const SafetyFilter* f = team.safety_filter();
     for (int i = 0; i < n; ++i) out.TailFlag(f != nullptr && f->active()[static_cast<size_t>(i)] != 0);
+  }
+  if (const FormationLawStage* stage = team.law_stage(); stage != nullptr && shape.law_columns > 0) {
+    out.TailNumber(MaxOf(stage->errors().distance_m));
+    out.TailNumber(MaxOf(stage->errors().bearing_rad));
+    out.TailNumber(stage->shape_error_m());
+    if (shape.law_columns > 3) {
+      out.TailNumber(stage->reference_position_ne_m()(0));
+      out.TailNumber(stage->reference_position_ne_m()(1));
+      out.TailNumber(stage->centroid_error_ne_m().norm());
+    }
   }
   out.EndRow();
 }
@@ -288,6 +310,12 @@ std::vector<std::string> TimeseriesColumnNames(const Scenario& scenario, const P
   if (scenario.team.safety.has_value()) {
     for (int i = 1; i <= n; ++i) h.push_back("safety_active_" + std::to_string(i));
   }
+  // Only under another law or with motion, likewise.
+  const int law_columns = LawColumns(scenario);
+  const char* const law_names[] = {"law_distance_error_max_m", "law_bearing_error_max_rad",
+                                   "law_shape_error_m", "ref_north_m", "ref_east_m",
+                                   "centroid_error_m"};
+  for (int c = 0; c < law_columns; ++c) h.push_back(law_names[c]);
   return h;
 }
 
@@ -302,7 +330,8 @@ TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& 
       pairs_(LoggedPairs(scenario)),
       per_edge_columns_(scenario.vehicles.size() <= 10),
       safety_columns_(scenario.team.safety.has_value()),
-      network_columns_(scenario.network.has_value()) {
+      network_columns_(scenario.network.has_value()),
+      law_columns_(LawColumns(scenario)) {
   const int n = static_cast<int>(scenario.vehicles.size());
   {
     std::string h;
@@ -330,7 +359,8 @@ TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& 
   // (kind, value) pair per cell (edge norms, network columns, the plant's extras, safety flags).
   const std::size_t edges = scenario.edges.size();
   const std::size_t tail_cells = edges + (network_columns_ ? 2 + edges : 0) + extra_names.size() +
-                                 (safety_columns_ ? static_cast<std::size_t>(n) : 0);
+                                 (safety_columns_ ? static_cast<std::size_t>(n) : 0) +
+                                 static_cast<std::size_t>(law_columns_);
   const std::size_t row_doubles = slots_.size() + static_cast<std::size_t>(n) + 1 + 2 * tail_cells;
   // 4096 doubles a block (about 75 rows of the report): small enough that the ring and its texts
   // touch few pages (the report run faults 417 pages, against 765 with 16384), large enough that
@@ -505,7 +535,7 @@ void TimeseriesRecorder::Commit() {
 
 void TimeseriesRecorder::WriteRow(const StepView& v) {
   BlockRow out{*current_};
-  VisitRow(v, {pairs_, per_edge_columns_, network_columns_, safety_columns_}, extras_, out);
+  VisitRow(v, {pairs_, per_edge_columns_, network_columns_, safety_columns_, law_columns_}, extras_, out);
   ++rows_;
   last_logged_step_ = v.step;
   if (current_->size() >= block_fill_) HandOver();
@@ -528,11 +558,12 @@ TimeseriesTable::TimeseriesTable(const Scenario& scenario, const Plant& plant)
       pairs_(LoggedPairs(scenario)),
       per_edge_columns_(scenario.vehicles.size() <= 10),
       network_columns_(scenario.network.has_value()),
-      safety_columns_(scenario.team.safety.has_value()) {}
+      safety_columns_(scenario.team.safety.has_value()),
+      law_columns_(LawColumns(scenario)) {}
 
 void TimeseriesTable::Append(const StepView& view) {
   TableRow out{columns_};
-  VisitRow(view, {pairs_, per_edge_columns_, network_columns_, safety_columns_}, extras_, out);
+  VisitRow(view, {pairs_, per_edge_columns_, network_columns_, safety_columns_, law_columns_}, extras_, out);
   last_logged_step_ = view.step;
 }
 

@@ -5,6 +5,7 @@
 
 #include "formsim/core/format.hpp"
 #include "formsim/core/formation.hpp"
+#include "formsim/core/law_stage.hpp"
 
 namespace formsim {
 namespace {
@@ -176,6 +177,23 @@ void Scenario::Validate() const {
               std::to_string(edges.size()) + " edges");
   Rethrow("formation.displacements_ne_m", [&] { Formation(graph, displacements_ne_m); });
   Rethrow("controller", [&] { team.controller.Validate(); });
+  // The law's needs (rigidity at the target, edges with a length) and the motion's (its values,
+  // a spanning tree from the leaders, the estimator's step): the stage's own checks, whose
+  // messages start with the key they concern.
+  if (team.law != FormationLawKind::kDisplacement || motion) {
+    try {
+      FormationLawStage(ConsensusController(graph, Formation(graph, displacements_ne_m), team.controller),
+                        team.law, motion, dt_s);
+    } catch (const std::invalid_argument& e) {
+      const std::string message = e.what();
+      const size_t space = message.find(' ');
+      const std::string first = message.substr(0, space);
+      const bool keyed = first == "controller.law" || first == "formation.displacements_ne_m" ||
+                         first.rfind("formation.motion.", 0) == 0;
+      if (keyed && space != std::string::npos) throw ScenarioError(first, message.substr(space + 1));
+      throw ScenarioError(motion ? "formation.motion" : "controller.law", message);
+    }
+  }
   Rethrow("estimator", [&] { team.estimator.Validate(); });
   Rethrow("engagement", [&] { team.engagement.Validate(); });
   Rethrow("measurement", [&] { measurement.Validate(); });
@@ -186,7 +204,8 @@ void Scenario::Validate() const {
   const long m = static_cast<long>(edges.size());
   const long pairs = n <= 10 ? static_cast<long>(n) * (n - 1) / 2 : m;
   const long columns = 2 + 12L * n + pairs + (n <= 10 ? m : 0) + (safety.enabled ? n : 0) +
-                      (network ? 2 + (n <= 10 ? m : 0) : 0);  // links_up, lambda2, link_up_j
+                      (network ? 2 + (n <= 10 ? m : 0) : 0) +  // links_up, lambda2, link_up_j
+                      (team.law != FormationLawKind::kDisplacement || motion ? 6 : 0);  // law errors
   const long rows = step_count() / output.log_every + 1;
   Require(static_cast<double>(rows) * static_cast<double>(columns) <=
               static_cast<double>(RunLimits::kMaxLogCells),

@@ -27,6 +27,7 @@ FormationTeam MakeTeam(const Scenario& scenario) {
   if (scenario.network) {
     team.SetNetwork(Network(team.controller().graph(), *scenario.network, scenario.dt_s));
   }
+  if (scenario.motion) team.SetMotion(*scenario.motion, scenario.dt_s);
   return team;
 }
 

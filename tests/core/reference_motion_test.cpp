@@ -51,7 +51,7 @@ TEST(ReferenceMotionTest, ValidateNamesTheKey) {
     no_speed.Validate(3);
     ADD_FAILURE() << "no speed accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("speed_mps", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("formation.motion.speed_mps ", 0), 0u) << e.what();
   }
   ReferenceMotionParams bad_leader = Velocity(0.2, 0);
   bad_leader.leaders = {3};

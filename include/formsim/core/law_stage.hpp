@@ -62,6 +62,12 @@ class FormationLawStage {
   const Vector2d& reference_velocity_ne_mps() const { return reference_velocity_ne_mps_; }
   /// c(y) - r(s) of the last Command() (m; zero before t0).
   const Vector2d& centroid_error_ne_m() const { return centroid_error_ne_m_; }
+  /// The largest |c(y) - r(s)| from t0 to the last Command() (m; zero before t0).
+  double max_centroid_error_m() const { return max_centroid_error_m_; }
+  /// delta(s) of the last Command() (M x 2, m): the target's displacements, turned with rotation.
+  const TeamMatrix& current_displacements_ne_m() const {
+    return omega_rad_per_s_ != 0.0 ? deltas_now_ne_m_ : controller_.formation().displacements_ne_m();
+  }
   /// The reference velocity each vehicle used (N x 2, m/s; zero before t0 and without motion).
   const TeamMatrix& velocity_estimates_ne_mps() const;
 
@@ -81,6 +87,7 @@ class FormationLawStage {
   Vector2d reference_position_ne_m_ = Vector2d::Zero();
   Vector2d reference_velocity_ne_mps_ = Vector2d::Zero();
   Vector2d centroid_error_ne_m_ = Vector2d::Zero();
+  double max_centroid_error_m_ = 0.0;
   TeamMatrix informed_velocity_ne_mps_;
   TeamMatrix deltas_now_ne_m_;
   TeamMatrix z_head_ne_m_;

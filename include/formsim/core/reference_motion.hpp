@@ -47,7 +47,7 @@ struct ReferenceMotionParams {
   /// 1/s (>= 0). 0: feed-forward only (the centroid keeps its offset from the reference).
   double path_gain_per_s = 0.0;
 
-  /// @throws std::invalid_argument naming the key (relative to formation.motion) when a value is
+  /// @throws std::invalid_argument naming the key (formation.motion.*) when a value is
   ///         out of range, both or neither of velocity and waypoints are given, or a leader is
   ///         outside [0, @p vehicle_count).
   void Validate(int vehicle_count) const;

@@ -25,12 +25,17 @@
 
 namespace formsim {
 
+/// Teams above this size get no missing edges named (the greedy completion tries every pair, an
+/// SVD each).
+constexpr int kMaxCompletionVehicles = 30;
+
 /// What a rigidity check found.
 struct RigidityReport {
   int rank = 0;       ///< numerical rank of the rigidity matrix
   int required = 0;   ///< 2N - 3 (N >= 2), 0 for a single vehicle
   /// Vehicle pairs (0-based, i < j) that are not edges and that, added in this order, bring the
-  /// rank to `required` (chosen greedily in lexicographic pair order); empty when rigid.
+  /// rank to `required` (chosen greedily in lexicographic pair order); empty when rigid or above
+  /// kMaxCompletionVehicles.
   std::vector<std::pair<int, int>> missing_edges;
   bool rigid() const { return rank >= required; }
 };

@@ -119,6 +119,7 @@ class TimeseriesRecorder final : public StepObserver {
   bool per_edge_columns_;
   bool safety_columns_;
   bool network_columns_;  ///< links_up, lambda2 and link_up_j (scenario with a network block)
+  int law_columns_;  ///< 3 under another law (law_* columns), 6 with motion (and ref_*, centroid)
   long last_logged_step_ = -1;
   long rows_ = 0;
   std::vector<double> extras_;
@@ -173,6 +174,7 @@ class TimeseriesTable final : public StepObserver {
   bool per_edge_columns_;
   bool network_columns_;
   bool safety_columns_;
+  int law_columns_;
   long last_logged_step_ = -1;
   std::vector<double> extras_;
 };

@@ -12,6 +12,7 @@
 
 #include "formsim/core/bias_profile.hpp"
 #include "formsim/core/position_sensor.hpp"
+#include "formsim/core/reference_motion.hpp"
 #include "formsim/core/team.hpp"
 #include "formsim/core/network.hpp"
 #include "formsim/core/param_table.hpp"
@@ -84,6 +85,9 @@ struct Scenario {
   SafetyKeys safety;
   /// The `network:` block; empty: the perfect network, whose runs equal those without the block to the bit.
   std::optional<NetworkParams> network;
+  /// The `formation.motion` block (core/reference_motion.hpp); empty: the target stays where the
+  /// law puts it. The law itself is team.law (`controller.law`).
+  std::optional<ReferenceMotionParams> motion;
 
   /// Number of steps of the run, round(duration_s / dt_s).
   long step_count() const;
