@@ -196,6 +196,15 @@ def load_summary(path):
                                          "network.time_disconnected_s", "number"),
         }
 
+    # Only under the distance or bearing law, or with formation.motion.
+    out["formation_law"] = None
+    law = s.get(data, "formation_law", "formation_law", "dict", required=False)
+    if law is not None:
+        out["formation_law"] = {
+            "law": s.get(law, "law", "formation_law.law", "str"),
+            "motion": s.get(law, "motion", "formation_law.motion", "dict", required=False),
+        }
+
     if len(ids) <= ALL_PAIRS_MAX_VEHICLES:
         pairs = [(a, b) for n, a in enumerate(sorted(ids)) for b in sorted(ids)[n + 1:]]
     else:
@@ -228,7 +237,16 @@ def required_columns(summary):
         names += ["links_up", "lambda2"]
         if len(summary["vehicles"]) <= ALL_PAIRS_MAX_VEHICLES:
             names += [f"link_up_{j}" for j in range(1, len(summary["edges"]) + 1)]
+    if summary.get("formation_law") is not None:
+        names += list(LAW_COLUMNS)
+        if summary["formation_law"]["motion"] is not None:
+            names += list(MOTION_COLUMNS)
     return names
+
+
+# timeseries.csv's columns of a run under the distance or bearing law or with motion.
+LAW_COLUMNS = ("law_distance_error_max_m", "law_bearing_error_max_rad", "law_shape_error_m")
+MOTION_COLUMNS = ("ref_north_m", "ref_east_m", "centroid_error_m")
 
 
 def _shown_cell(cell):
@@ -368,6 +386,8 @@ class Run:
         self.lambda2 = cols.get("lambda2")
         self.link_up = {j: cols[f"link_up_{j}"] for j in range(1, len(s["edges"]) + 1)
                         if f"link_up_{j}" in cols}
+        # The formation law's columns (empty without another law or motion).
+        self.law = {c: cols[c] for c in LAW_COLUMNS + MOTION_COLUMNS if c in cols}
 
     @property
     def title_tag(self):

@@ -7,6 +7,7 @@
   lyapunov.png        V and every edge's error norm, with the predicted decay  (lyapunov)
   separation.png      minimum pairwise separation, airframe span marked        (separation)
   network.png         links up and lambda_2 of the up links (network: block)   (network)
+  formation_error.png each law's error, centroid tracking (another law, motion) (formation_error)
 
 For a one-vehicle team only the first three are written. Each PNG is written as NAME.png.partial
 in RUN_DIR and renamed when complete, like every other file formsim writes (so `formsim run
@@ -16,7 +17,8 @@ figure is drawn, so bad input leaves no PNG behind.
 
 import sys
 
-from . import bias, cli, lyapunov, network, separation, side_lengths, trajectories
+from . import (bias, cli, formation_error, lyapunov, network, separation, side_lengths,
+               trajectories)
 from .data import load_run
 from .figure import write_figures
 from .style import load_palette
@@ -34,6 +36,8 @@ def plot_run(run_dir):
     colours = load_palette()
     run = load_run(run_dir)
     figures = FIGURES + (network.FIGURES if run.summary["network"] is not None else ())
+    if run.summary["formation_law"] is not None:
+        figures += formation_error.FIGURES
     return write_figures(figures, run, run.n, colours, run_dir)
 
 
