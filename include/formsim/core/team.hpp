@@ -63,7 +63,8 @@ const ParamTable<TeamParams>& TeamParamTable();
 ///  - @p measured_positions_ne_m, N x 2 (m, North/East), the positions the team measured at t,
 ///  - @p engaged, one flag per vehicle, after the engagement rule at t,
 /// it writes u_formation (N x 2, m/s, North/East) into @p u_formation_ne_mps, which holds the
-/// consensus command -k B (B^T y - delta) on entry. The rows of vehicles not engaged are zeroed
+/// built-in law's command on entry (the consensus command -k B (B^T y - delta), or
+/// FormationLawStage's). The rows of vehicles not engaged are zeroed
 /// after it, and bias compensation follows, as for the built-in law.
 using FormationLaw = std::function<void(long step_index, double t_s,
                                         const TeamMatrix& measured_positions_ne_m,
