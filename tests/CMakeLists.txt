@@ -141,6 +141,7 @@ add_dependencies(render_test formsim)
 # kinematic, lagged and dynamic plants (about 8 s of CPU for the two MuJoCo runs).
 formsim_add_test(scenario_library_test
   SOURCES app/scenario_library_test.cpp app/safety_scenarios_test.cpp app/network_run_test.cpp
+          app/formation_laws_scenarios_test.cpp
   LIBS formsim_app)
 
 # The figures' Python package (scripts/formsim_plots), run by Debian's interpreter as formsim

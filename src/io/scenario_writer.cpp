@@ -20,6 +20,28 @@ YAML::Emitter& Pair(YAML::Emitter& out, double north, double east) {
 
 YAML::Emitter& Pair(YAML::Emitter& out, const Vector2d& v) { return Pair(out, v(0), v(1)); }
 
+void WriteMotion(YAML::Emitter& out, const ReferenceMotionParams& m) {
+  out << YAML::Key << "motion" << YAML::Value << YAML::BeginMap;
+  if (m.velocity_ne_mps) {
+    out << YAML::Key << "velocity_ne_mps" << YAML::Value;
+    Pair(out, *m.velocity_ne_mps);
+  } else {
+    out << YAML::Key << "waypoints_ne_m" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const Vector2d& w : m.waypoints_ne_m) Pair(out, w);
+    out << YAML::EndSeq;
+    out << YAML::Key << "speed_mps" << YAML::Value << FormatNumber(m.speed_mps);
+  }
+  out << YAML::Key << "rotation_deg_per_s" << YAML::Value << FormatNumber(m.rotation_deg_per_s);
+  if (!m.leaders.empty()) {
+    out << YAML::Key << "leaders" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (int leader : m.leaders) out << leader + 1;
+    out << YAML::EndSeq;
+  }
+  out << YAML::Key << "estimator_gain_per_s" << YAML::Value << FormatNumber(m.estimator_gain_per_s);
+  out << YAML::Key << "path_gain_per_s" << YAML::Value << FormatNumber(m.path_gain_per_s);
+  out << YAML::EndMap;
+}
+
 // A `bias:` mapping writes its kind, its start, and the rows its kind uses.
 void WriteBias(YAML::Emitter& out, const BiasProfile& b) {
   using K = BiasProfile::Kind;
@@ -89,14 +111,21 @@ std::string ScenarioToYaml(const Scenario& s) {
   out << YAML::Key << "formation" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "displacements_ne_m" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (int j = 0; j < s.displacements_ne_m.rows(); ++j) Pair(out, s.displacements_ne_m(j, 0), s.displacements_ne_m(j, 1));
-  out << YAML::EndSeq << YAML::EndMap;
+  out << YAML::EndSeq;
+  if (s.motion) WriteMotion(out, *s.motion);  // only when given: other copies keep their bytes
+  out << YAML::EndMap;
 
   const auto block = [&](const char* key, const auto& table, const auto& owner) {
     out << YAML::Key << key << YAML::Value << YAML::BeginMap;
     WriteParams(out, table, owner);
     out << YAML::EndMap;
   };
-  block("controller", ConsensusParamTable(), s.team.controller);
+  out << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
+  WriteParams(out, ConsensusParamTable(), s.team.controller);
+  if (s.team.law != FormationLawKind::kDisplacement) {  // only when given, likewise
+    out << YAML::Key << "law" << YAML::Value << ToString(s.team.law);
+  }
+  out << YAML::EndMap;
   out << YAML::Key << "estimator" << YAML::Value << YAML::BeginMap;
   WriteParams(out, BiasFilterParamTable(), s.team.estimator);
   WriteParams(out, TeamParamTable(), s.team);

@@ -391,6 +391,30 @@ std::vector<BadInput> Cases() {
   c.push_back({"scenario_nested_too_deep",
                Edit("name: bad-input-base", "name: " + std::string(1000, '[') + std::string(1000, ']')),
                {}, "{tmp}/scenario.yaml", "", "", "nested too deep"});
+  // --- Formation laws and motion: a graph the law cannot make rigid (the base's path 1-3-2 has
+  // rank 2 of the 3 = 2N - 3 both rigidity matrices need; the pair 1-2 completes it), a law
+  // that does not exist, and a motion block that names no reference or a leader that is not.
+  file("distance_law_on_a_path", Edit("gain: 0.015", "gain: 0.015\n  law: distance"), "distance",
+       "controller.law", "rank 2 of the required 3 (2N - 3); adding the edges [1, 2] would make it rigid");
+  file("bearing_law_on_a_path", Edit("gain: 0.015", "gain: 0.015\n  law: bearing"), "bearing",
+       "controller.law", "bearing rigidity matrix has rank 2 of the required 3");
+  file("unknown_law", Edit("gain: 0.015", "gain: 0.015\n  law: angle"), "angle", "controller.law",
+       "unknown law 'angle' (displacement, distance, bearing)");
+  file("motion_without_reference",
+       Edit("displacements_ne_m: [[3.464, 2.0], [-3.464, 2.0]]",
+            "displacements_ne_m: [[3.464, 2.0], [-3.464, 2.0]]\n  motion:\n    speed_mps: 0.2"),
+       "motion:", "formation.motion.velocity_ne_mps", "or waypoints_ne_m: give exactly one");
+  file("motion_leader_not_a_vehicle",
+       Edit("displacements_ne_m: [[3.464, 2.0], [-3.464, 2.0]]",
+            "displacements_ne_m: [[3.464, 2.0], [-3.464, 2.0]]\n  motion:\n"
+            "    velocity_ne_mps: [0.2, 0]\n    leaders: [4]"),
+       "4]", "formation.motion.leaders[0]", "names vehicle 4, which does not exist");
+  file("motion_path_without_speed",
+       Edit("displacements_ne_m: [[3.464, 2.0], [-3.464, 2.0]]",
+            "displacements_ne_m: [[3.464, 2.0], [-3.464, 2.0]]\n  motion:\n"
+            "    waypoints_ne_m: [[0, 0], [5, 0]]"),
+       "motion:", "formation.motion.speed_mps", "must be a finite number > 0");
+
   return c;
 }
 

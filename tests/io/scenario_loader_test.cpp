@@ -380,3 +380,35 @@ TEST(ScenarioLoaderNetworkTest, BadValuesNameFileLineColumnAndKey) {
 
 }  // namespace
 }  // namespace formsim
+
+namespace formsim {
+namespace {
+
+// controller.law and formation.motion survive the resolved copy (law, reference, leaders by id),
+// and a scenario without them writes neither key.
+TEST(ScenarioLoaderTest, FormationLawAndMotionReadBackFromTheResolvedYaml) {
+  const std::string dir = std::string(FORMSIM_SOURCE_DIR) + "/scenarios/";
+  for (const char* stem : {"hexagon-distance", "hexagon-bearing", "leader-follower-line",
+                           "triangle-square-path"}) {
+    const Scenario s = LoadScenarioFile(dir + stem + ".yaml");
+    const std::string once = ScenarioToYaml(s);
+    const Scenario again = LoadScenarioText(once, "resolved.yaml");
+    EXPECT_EQ(once, ScenarioToYaml(again)) << stem;
+    EXPECT_EQ(again.team.law, s.team.law) << stem;
+    ASSERT_EQ(again.motion.has_value(), s.motion.has_value()) << stem;
+    if (s.motion) {
+      EXPECT_EQ(again.motion->leaders, s.motion->leaders) << stem;
+      EXPECT_EQ(again.motion->waypoints_ne_m.size(), s.motion->waypoints_ne_m.size()) << stem;
+      EXPECT_EQ(again.motion->velocity_ne_mps.has_value(), s.motion->velocity_ne_mps.has_value());
+    }
+  }
+  const Scenario lf = LoadScenarioFile(dir + "leader-follower-line.yaml");
+  EXPECT_EQ(lf.motion->leaders, std::vector<int>{0});  // id 1, 0-based
+  EXPECT_EQ(LoadScenarioFile(dir + "hexagon-bearing.yaml").team.law, FormationLawKind::kBearing);
+  const std::string plain = ScenarioToYaml(LoadScenarioFile(dir + "report-triangle-cycle.yaml"));
+  EXPECT_EQ(plain.find("law:"), std::string::npos) << plain;
+  EXPECT_EQ(plain.find("motion:"), std::string::npos) << plain;
+}
+
+}  // namespace
+}  // namespace formsim
