@@ -35,7 +35,7 @@ from . import _formsim
 from ._formsim import ScenarioError
 
 __all__ = ["load_scenario", "Scenario", "run", "Run", "Simulation", "ScenarioError", "PLANTS",
-           "data_dir"]
+           "LAWS", "data_dir"]
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -45,6 +45,8 @@ FormationLaw = Callable[[float, FloatArray, BoolArray], Any]
 
 #: The plants a scenario can fly on (``formsim run --plant``).
 PLANTS: Tuple[str, ...] = tuple(_formsim._plant_names())
+#: The formation laws `controller.law` names (docs/formation-laws.md).
+LAWS: Tuple[str, ...] = ("displacement", "distance", "bearing")
 
 
 def data_dir() -> str:
@@ -270,7 +272,7 @@ class Simulation:
     """A run stepped from Python: look at the team between steps, render it, finish it.
 
     ``Simulation(scenario, *, plant="kinematic", formation_law=None, out=None, plots=False,
-    force=False, video=None)`` (options as for :func:`run`) resets the team and takes step 0
+    force=False, video=None, law=None)`` (options as for :func:`run`) resets the team and takes step 0
     (t = 0). Each :meth:`step` is one outer step of ``scenario.dt_s`` s: the plant moves under the
     commands of the previous step, then the team measures, fuses, applies the engagement rule and
     forms its commands. :meth:`finish` ends the run (as "interrupted" if it had not reached
@@ -302,10 +304,14 @@ class Simulation:
     def __init__(self, scenario: Scenario, *, plant: str = "kinematic",
                  formation_law: Optional[FormationLaw] = None, out: Optional[PathArg] = None,
                  plots: bool = False, force: bool = False,
-                 video: Optional[PathArg] = None) -> None:
+                 video: Optional[PathArg] = None, law: Optional[str] = None) -> None:
         self._session = None
         if not isinstance(scenario, Scenario):
             raise TypeError("scenario must be a formsim.Scenario (formsim.load_scenario())")
+        if law is not None:
+            if law not in LAWS:
+                raise ValueError(f"law {law!r}: expected one of {', '.join(LAWS)}")
+            scenario = scenario.with_overrides({"controller.law": law})
         if formation_law is not None and not callable(formation_law):
             raise TypeError("formation_law must be a callable law(t, positions, engaged) -> N x 2")
         if plots and out is None:
@@ -423,7 +429,8 @@ class Simulation:
 
 def run(scenario: Scenario, *, plant: str = "kinematic", out: Optional[PathArg] = None,
         plots: bool = False, video: Optional[PathArg] = None,
-        formation_law: Optional[FormationLaw] = None, force: bool = False) -> Run:
+        formation_law: Optional[FormationLaw] = None, force: bool = False,
+        law: Optional[str] = None) -> Run:
     """Flies a scenario to its end, as ``formsim run`` does, and returns a :class:`Run`.
 
     Args:
@@ -445,6 +452,9 @@ def run(scenario: Scenario, *, plant: str = "kinematic", out: Optional[PathArg] 
             or a non-finite value raises ValueError naming the step; an exception in the law
             propagates (the folder then has no summary.json).
         force: reuse a non-empty ``out`` folder (``--force``).
+        law: None flies the scenario's ``controller.law``; "displacement", "distance" or
+            "bearing" flies that law instead, as ``--set controller.law=...`` would (a graph that
+            is not rigid for it raises ScenarioError naming the edges it lacks).
 
     Every option after the scenario is keyword-only. The loop runs without the GIL (a Python law
     takes it for each call). Ctrl-C raises KeyboardInterrupt; with ``out`` the folder is written
@@ -455,7 +465,7 @@ def run(scenario: Scenario, *, plant: str = "kinematic", out: Optional[PathArg] 
         ValueError: a bad plant, folder or video option (the CLI's message).
     """
     with Simulation(scenario, plant=plant, formation_law=formation_law, out=out, plots=plots,
-                    force=force, video=video) as sim:
+                    force=force, video=video, law=law) as sim:
         try:
             sim.run_to_end()
         except KeyboardInterrupt:

@@ -532,3 +532,16 @@ def test_an_exception_in_the_with_block_closes_the_run(report_scenario):
             1 / 0
     with pytest.raises(RuntimeError, match="closed"):
         sim.t
+
+
+def test_law_option_flies_the_named_law_and_refuses_a_graph_it_cannot_make_rigid():
+    cycle = formsim.load_scenario(os.path.join(formsim.data_dir(), "scenarios",
+                                               "report-triangle-cycle.yaml"))
+    result = formsim.run(cycle, law="bearing")
+    assert result.summary["formation_law"]["law"] == "bearing"
+    assert "formation_law" not in formsim.run(cycle).summary  # the file's own law: displacement
+    path = formsim.load_scenario()  # the report's two-edge path: rank 2 of the 3 both laws need
+    with pytest.raises(formsim.ScenarioError, match=r"rank 2 of the required 3"):
+        formsim.run(path, law="distance")
+    with pytest.raises(ValueError, match=r"law 'angle'"):
+        formsim.run(cycle, law="angle")
