@@ -11,8 +11,9 @@
 /// preset itself (FirstInvalidPresetField). A new key is one row plus its member.
 ///
 /// Rows may hold numbers, integers, switches, strings, enumerations (a choice of names) and
-/// vectors (Vector2d, Eigen::VectorXd): a vector's range applies to each of its entries, and a
-/// problem names the entry ("vehicles[0].bias_ne_mps[0]").
+/// vectors (Vector2d, Eigen::VectorXd; a std::optional<Vector2d> is a pair that may be absent): a
+/// vector's range applies to each of its entries, and a problem names the entry
+/// ("vehicles[0].bias_ne_mps[0]").
 ///
 /// Pure: Eigen and the standard library only (and core's number formatting). Each family's table
 /// sits beside its struct in the lowest layer that owns the struct, so that the struct's Validate
@@ -173,7 +174,8 @@ struct Param {
   using Member =
       std::variant<double Owner::*, std::optional<double> Owner::*, bool Owner::*,
                    std::string Owner::*, std::uint64_t Owner::*, std::optional<std::uint64_t> Owner::*,
-                   int Owner::*, Vector2d Owner::*, Eigen::VectorXd Owner::*, ParamEnum<Owner>>;
+                   int Owner::*, Vector2d Owner::*, std::optional<Vector2d> Owner::*,
+                   Eigen::VectorXd Owner::*, ParamEnum<Owner>>;
 
   const char* key;     ///< the name under the family's block, "velocity_time_constant_s"
   Member member;       ///< where the value lives
@@ -270,6 +272,8 @@ std::optional<ParamIssue> ParamProblem(const Param<Owner, Preset>& row, const Ow
             return v ? number(static_cast<double>(*v)) : std::nullopt;
           } else if constexpr (std::is_same_v<T, Vector2d> || std::is_same_v<T, Eigen::VectorXd>) {
             return vector(v);
+          } else if constexpr (std::is_same_v<T, std::optional<Vector2d>>) {
+            return v ? vector(*v) : std::nullopt;
           } else if constexpr (std::is_same_v<T, std::string>) {
             if (range.Contains(v)) return std::nullopt;
             return ParamIssue{"", range.Rule() + ", got '" + v + "'"};
@@ -428,6 +432,7 @@ std::string ParamRangeText(const Param<Owner, Preset>& row) {
            (r.hi_open ? ")" : "]");
   }
   const bool vector = std::holds_alternative<Vector2d Owner::*>(row.member) ||
+                      std::holds_alternative<std::optional<Vector2d> Owner::*>(row.member) ||
                       std::holds_alternative<Eigen::VectorXd Owner::*>(row.member);
   return vector ? "each entry " + text : text;
 }

@@ -58,7 +58,7 @@ void ReadParamValues(YamlReader& r, const YAML::Node& node, const std::string& b
               v = r.Bool(n, key);
             } else if constexpr (std::is_same_v<T, std::string>) {
               v = r.String(n, key);
-            } else if constexpr (std::is_same_v<T, Vector2d>) {
+            } else if constexpr (std::is_same_v<T, Vector2d> || std::is_same_v<T, std::optional<Vector2d>>) {
               v = r.Vec2(n, key);
             } else if constexpr (std::is_same_v<T, Eigen::VectorXd>) {
               const std::vector<double> d = r.Doubles(n, key);
@@ -92,7 +92,8 @@ void ReadParams(YamlReader& r, const YAML::Node& node, const std::string& block,
 }
 
 /// Writes one row of @p owner as a mapping's entry; an empty override is left out (so that the
-/// resolved scenario keeps following its preset). Vectors are flow lists.
+/// resolved scenario keeps following its preset, or an absent pair stays absent). Vectors are
+/// flow lists.
 template <class Owner, class Preset>
 void WriteParamRow(YAML::Emitter& out, const Param<Owner, Preset>& row, const Owner& owner) {
   if (std::holds_alternative<ParamEnum<Owner>>(row.member)) {
@@ -114,6 +115,8 @@ void WriteParamRow(YAML::Emitter& out, const Param<Owner, Preset>& row, const Ow
             out << YAML::Key << row.key << YAML::Value << YAML::Flow << YAML::BeginSeq;
             for (Eigen::Index i = 0; i < v.size(); ++i) out << FormatNumber(v(i));
             out << YAML::EndSeq;
+          } else if constexpr (std::is_same_v<T, std::optional<Vector2d>>) {
+            if (v) out << YAML::Key << row.key << YAML::Value << YAML::Flow << YAML::BeginSeq << FormatNumber((*v)(0)) << FormatNumber((*v)(1)) << YAML::EndSeq;
           } else {  // bool, std::string, int, std::uint64_t
             out << YAML::Key << row.key << YAML::Value << v;
           }
