@@ -15,36 +15,69 @@ namespace {
 }
 }  // namespace
 
+const ParamTable<ReferenceMotionParams>& ReferenceMotionParamTable() {
+  using M = ReferenceMotionParams;
+  // Bounds: 50 m/s is beyond any rotorcraft of the library; a turn of more than a revolution a
+  // second is no formation's.
+  // clang-format off
+  static const ParamTable<M> table = {
+    {"velocity_ne_mps", &M::velocity_ne_mps, "m/s", ParamRange::Closed(-50.0, 50.0), "the reference's constant velocity, [north, east] (or waypoints_ne_m)"},
+    {"speed_mps", &M::speed_mps, "m/s", ParamRange::Closed(0.0, 50.0), "along waypoints_ne_m (> 0 with them)"},
+    {"rotation_deg_per_s", &M::rotation_deg_per_s, "deg/s", ParamRange::Closed(-360.0, 360.0), "the target's turn about the centroid"},
+    {"estimator_gain_per_s", &M::estimator_gain_per_s, "1/s", ParamRange::Positive(), "gamma of the followers' reference-velocity estimator"},
+    {"path_gain_per_s", &M::path_gain_per_s, "1/s", ParamRange::NonNegative(), "k_r: informed vehicles add k_r (r - centroid); 0: feed-forward only"},
+  };
+  // clang-format on
+  return table;
+}
+
+const ParamTable<ReferenceMotionListEntry>& ReferenceMotionListParamTable() {
+  using E = ReferenceMotionListEntry;
+  // clang-format off
+  static const ParamTable<E> table = {
+    {"waypoints_ne_m", &E::waypoints_ne_m, "m", ParamRange::Closed(-1e6, 1e6), "each entry: a point of the centroid's path, [north, east] (>= 2 points, or velocity_ne_mps)"},
+    {"leaders", &E::leaders, "", ParamRange::Integers(1, 1e6), "each entry: an informed vehicle's id, once each (a vehicle of the scenario; absent: every vehicle)"},
+  };
+  // clang-format on
+  return table;
+}
+
 void ReferenceMotionParams::Validate(int vehicle_count) const {
   const bool has_velocity = velocity_ne_mps.has_value();
   const bool has_path = !waypoints_ne_m.empty();
   if (has_velocity == has_path) {
     Fail("velocity_ne_mps", "or waypoints_ne_m: give exactly one of the two");
   }
-  if (has_velocity && !velocity_ne_mps->allFinite()) Fail("velocity_ne_mps", "must be finite");
+  ThrowIfInvalidParam(ReferenceMotionParamTable(), *this, "formation.motion");
+  const auto& list = ReferenceMotionListParamTable();
+  for (size_t i = 0; i < waypoints_ne_m.size(); ++i) {
+    ReferenceMotionListEntry entry;
+    entry.waypoints_ne_m = waypoints_ne_m[i];
+    if (const auto issue = ParamProblem(ParamRow(list, "waypoints_ne_m"), entry)) {
+      Fail("waypoints_ne_m[" + std::to_string(i) + "]" + issue->entry, issue->problem);
+    }
+  }
   if (has_path) {
     if (waypoints_ne_m.size() < 2) Fail("waypoints_ne_m", "needs at least 2 waypoints");
-    for (const Vector2d& w : waypoints_ne_m) {
-      if (!w.allFinite()) Fail("waypoints_ne_m", "must be finite");
-    }
-    if (!std::isfinite(speed_mps) || speed_mps <= 0.0) {
-      Fail("speed_mps", "must be a finite number > 0 with waypoints_ne_m, got " +
-                            FormatNumber(speed_mps));
+    if (speed_mps <= 0.0) {
+      Fail("speed_mps", "must be a finite number > 0 with waypoints_ne_m, got " + FormatNumber(speed_mps));
     }
   }
-  if (!std::isfinite(rotation_deg_per_s)) Fail("rotation_deg_per_s", "must be finite");
-  if (!std::isfinite(estimator_gain_per_s) || estimator_gain_per_s <= 0.0) {
-    Fail("estimator_gain_per_s", "must be a finite number > 0, got " +
-                                     FormatNumber(estimator_gain_per_s));
-  }
-  if (!std::isfinite(path_gain_per_s) || path_gain_per_s < 0.0) {
-    Fail("path_gain_per_s", "must be a finite number >= 0, got " + FormatNumber(path_gain_per_s));
-  }
-  for (int leader : leaders) {
-    if (leader < 0 || leader >= vehicle_count) {
-      Fail("leaders", "names vehicle " + std::to_string(leader + 1) +
+  for (size_t i = 0; i < leaders.size(); ++i) {
+    const int leader = leaders[i];
+    ReferenceMotionListEntry entry;
+    entry.leaders = leader + 1;
+    if (const auto issue = ParamProblem(ParamRow(list, "leaders"), entry)) {
+      Fail("leaders[" + std::to_string(i) + "]", issue->problem);
+    }
+    if (leader >= vehicle_count) {
+      Fail("leaders[" + std::to_string(i) + "]", "names vehicle " + std::to_string(leader + 1) +
                           ", which does not exist (ids are 1.." + std::to_string(vehicle_count) +
                           ")");
+    }
+    if (std::find(leaders.begin(), leaders.begin() + static_cast<long>(i), leader) !=
+        leaders.begin() + static_cast<long>(i)) {
+      Fail("leaders[" + std::to_string(i) + "]", "names vehicle " + std::to_string(leader + 1) + " twice");
     }
   }
 }

@@ -26,6 +26,14 @@ const ParamTable<TeamParams>& TeamParamTable() {
   return table;
 }
 
+const ParamTable<TeamParams>& TeamLawParamTable() {
+  using T = TeamParams;
+  static const ParamTable<T> table = {
+      {"law", EnumOf<&T::law>(), "", ParamRange::OneOf({"displacement", "distance", "bearing"}), "the formation law (docs/formation-laws.md): displacement (report eq. 25), distance or bearing"},
+  };
+  return table;
+}
+
 FormationTeam::FormationTeam(ConsensusController controller, TeamParams params)
     : controller_(std::move(controller)), params_(std::move(params)) {
   params_.estimator.Validate();

@@ -10,6 +10,7 @@
 #include "formsim/core/network.hpp"
 #include "formsim/core/param_table.hpp"
 #include "formsim/core/position_sensor.hpp"
+#include "formsim/core/reference_motion.hpp"
 #include "formsim/core/team.hpp"
 #include "formsim/sim/dynamic_params.hpp"
 #include "formsim/sim/lagged_params.hpp"
@@ -65,7 +66,17 @@ std::vector<ScenarioKeyFamily> ScenarioKeyReference() {
   Append(generators.keys, "", GeneratorParamTable());
   for (ScenarioKeyDoc& k : generators.keys) k.default_text = "";  // given with their generator
   out.push_back(generators);
-  out.push_back(Family("controller", "The consensus law (report eq. 25).", ConsensusParamTable()));
+  ScenarioKeyFamily controller{"controller", "The formation law and the consensus gains (report eq. 25).", {}};
+  Append(controller.keys, "controller", ConsensusParamTable());
+  Append(controller.keys, "controller", TeamLawParamTable());
+  out.push_back(controller);
+  ScenarioKeyFamily motion{"formation.motion", "A moving reference for the formation (absent: it holds still); give velocity_ne_mps or waypoints_ne_m.", {}};
+  Append(motion.keys, "formation.motion", ReferenceMotionParamTable());
+  Append(motion.keys, "formation.motion", ReferenceMotionListParamTable());
+  for (ScenarioKeyDoc& k : motion.keys) {
+    if (k.key == "formation.motion.waypoints_ne_m" || k.key == "formation.motion.leaders") k.default_text = "(unset)";
+  }
+  out.push_back(motion);
   ScenarioKeyFamily estimator{"estimator", "The bias Kalman filter (report eqs. 2-13) and its use.", {}};
   Append(estimator.keys, "estimator", BiasFilterParamTable());
   Append(estimator.keys, "estimator", TeamParamTable());

@@ -313,47 +313,29 @@ std::vector<std::pair<int, int>> ReadGraph(YamlReader& r, const YAML::Node& node
   return edges;
 }
 
-// formation.motion (core/reference_motion.hpp); leaders by id (1-based) in the file.
-ReferenceMotionParams ReadMotion(YamlReader& r, const YAML::Node& formation, int n) {
+// formation.motion (core/reference_motion.hpp): the table's rows, and its two lists entry by
+// entry (leaders by id, 1-based in the file). Ranges are the scenario's Validate's.
+ReferenceMotionParams ReadMotion(YamlReader& r, const YAML::Node& formation) {
   const std::string key = "formation.motion";
   const YAML::Node node = formation["motion"];
-  r.ExpectMap(node, key,
-              {"velocity_ne_mps", "waypoints_ne_m", "speed_mps", "rotation_deg_per_s", "leaders",
-               "estimator_gain_per_s", "path_gain_per_s"});
+  std::vector<std::string> keys = ParamKeys(ReferenceMotionParamTable());
+  for (const std::string& k : ParamKeys(ReferenceMotionListParamTable())) keys.push_back(k);
+  r.ExpectMap(node, key, keys);
   // A problem of the block as a whole (neither reference given, say) points at its key.
   for (const auto& entry : formation) {
     if (entry.first.Scalar() == "motion") r.Remember(entry.first, key);
   }
   ReferenceMotionParams m;
-  if (const YAML::Node v = node["velocity_ne_mps"]) m.velocity_ne_mps = r.Vec2(v, key + ".velocity_ne_mps");
+  ReadParamValues(r, node, key, ReferenceMotionParamTable(), m);
   if (const YAML::Node w = node["waypoints_ne_m"]) {
     const size_t count = r.ExpectSeq(w, key + ".waypoints_ne_m", 2);
     for (size_t i = 0; i < count; ++i) {
       m.waypoints_ne_m.push_back(r.Vec2(w[i], IndexKey(key + ".waypoints_ne_m", i)));
     }
   }
-  if (const YAML::Node v = node["speed_mps"]) m.speed_mps = r.Double(v, key + ".speed_mps");
-  if (const YAML::Node v = node["rotation_deg_per_s"]) {
-    m.rotation_deg_per_s = r.Double(v, key + ".rotation_deg_per_s");
-  }
-  if (const YAML::Node v = node["estimator_gain_per_s"]) {
-    m.estimator_gain_per_s = r.Double(v, key + ".estimator_gain_per_s");
-  }
-  if (const YAML::Node v = node["path_gain_per_s"]) m.path_gain_per_s = r.Double(v, key + ".path_gain_per_s");
   if (const YAML::Node l = node["leaders"]) {
     const size_t count = r.ExpectSeq(l, key + ".leaders", 1);
-    for (size_t i = 0; i < count; ++i) {
-      const std::string item = IndexKey(key + ".leaders", i);
-      const int id = r.SmallInt(l[i], item);
-      if (id < 1 || id > n) {
-        r.Fail(l[i], item, "names vehicle " + std::to_string(id) + ", which does not exist (ids are 1.." +
-                               std::to_string(n) + ")");
-      }
-      if (std::find(m.leaders.begin(), m.leaders.end(), id - 1) != m.leaders.end()) {
-        r.Fail(l[i], item, "names vehicle " + std::to_string(id) + " twice");
-      }
-      m.leaders.push_back(id - 1);
-    }
+    for (size_t i = 0; i < count; ++i) m.leaders.push_back(r.SmallInt(l[i], IndexKey(key + ".leaders", i)) - 1);
   }
   return m;
 }
@@ -481,20 +463,15 @@ Scenario ReadScenario(YamlReader& r, const YAML::Node& root, const ScenarioConte
   s.edges = ReadGraph(r, root["graph"], n);
   if (!root["formation"]) r.Fail(root, "formation", "missing");
   s.displacements_ne_m = ReadFormation(r, root["formation"], s.edges, n);
-  if (root["formation"]["motion"]) s.motion = ReadMotion(r, root["formation"], n);
+  if (root["formation"]["motion"]) s.motion = ReadMotion(r, root["formation"]);
 
   if (const YAML::Node c = root["controller"]) {
-    // `law` is TeamParams' (the formation law, read below), the other keys the table's.
+    // The consensus gains (ConsensusParams) and the formation law (TeamParams).
     std::vector<std::string> keys = ParamKeys(ConsensusParamTable());
-    keys.push_back("law");
+    for (const std::string& k : ParamKeys(TeamLawParamTable())) keys.push_back(k);
     r.ExpectMap(c, "controller", keys);
     ReadParamValues(r, c, "controller", ConsensusParamTable(), s.team.controller);
-    if (const YAML::Node l = c["law"]) {
-      const std::string name = r.String(l, "controller.law");
-      const std::optional<FormationLawKind> law = ParseFormationLaw(name);
-      if (!law) r.Fail(l, "controller.law", "unknown law '" + name + "' (displacement, distance, bearing)");
-      s.team.law = *law;
-    }
+    ReadParamValues(r, c, "controller", TeamLawParamTable(), s.team);
   }
   if (const YAML::Node e = root["estimator"]) ReadEstimator(r, e, s);
   if (const YAML::Node e = root["engagement"]) {

@@ -20,25 +20,26 @@ YAML::Emitter& Pair(YAML::Emitter& out, double north, double east) {
 
 YAML::Emitter& Pair(YAML::Emitter& out, const Vector2d& v) { return Pair(out, v(0), v(1)); }
 
+// The rows in the order velocity or waypoints and speed, rotation, leaders, gains.
 void WriteMotion(YAML::Emitter& out, const ReferenceMotionParams& m) {
+  const ParamTable<ReferenceMotionParams>& table = ReferenceMotionParamTable();
   out << YAML::Key << "motion" << YAML::Value << YAML::BeginMap;
   if (m.velocity_ne_mps) {
-    out << YAML::Key << "velocity_ne_mps" << YAML::Value;
-    Pair(out, *m.velocity_ne_mps);
+    WriteParamRow(out, ParamRow(table, "velocity_ne_mps"), m);
   } else {
     out << YAML::Key << "waypoints_ne_m" << YAML::Value << YAML::Flow << YAML::BeginSeq;
     for (const Vector2d& w : m.waypoints_ne_m) Pair(out, w);
     out << YAML::EndSeq;
-    out << YAML::Key << "speed_mps" << YAML::Value << FormatNumber(m.speed_mps);
+    WriteParamRow(out, ParamRow(table, "speed_mps"), m);
   }
-  out << YAML::Key << "rotation_deg_per_s" << YAML::Value << FormatNumber(m.rotation_deg_per_s);
+  WriteParamRow(out, ParamRow(table, "rotation_deg_per_s"), m);
   if (!m.leaders.empty()) {
     out << YAML::Key << "leaders" << YAML::Value << YAML::Flow << YAML::BeginSeq;
     for (int leader : m.leaders) out << leader + 1;
     out << YAML::EndSeq;
   }
-  out << YAML::Key << "estimator_gain_per_s" << YAML::Value << FormatNumber(m.estimator_gain_per_s);
-  out << YAML::Key << "path_gain_per_s" << YAML::Value << FormatNumber(m.path_gain_per_s);
+  WriteParamRow(out, ParamRow(table, "estimator_gain_per_s"), m);
+  WriteParamRow(out, ParamRow(table, "path_gain_per_s"), m);
   out << YAML::EndMap;
 }
 
@@ -123,7 +124,7 @@ std::string ScenarioToYaml(const Scenario& s) {
   out << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
   WriteParams(out, ConsensusParamTable(), s.team.controller);
   if (s.team.law != FormationLawKind::kDisplacement) {  // only when given, likewise
-    out << YAML::Key << "law" << YAML::Value << ToString(s.team.law);
+    WriteParams(out, TeamLawParamTable(), s.team);
   }
   out << YAML::EndMap;
   out << YAML::Key << "estimator" << YAML::Value << YAML::BeginMap;

@@ -20,6 +20,7 @@
 #include "formsim/core/format.hpp"
 #include "formsim/core/network.hpp"
 #include "formsim/core/position_sensor.hpp"
+#include "formsim/core/reference_motion.hpp"
 #include "formsim/core/safety_filter.hpp"
 #include "formsim/core/team.hpp"
 #include "formsim/io/scenario_keys.hpp"
@@ -91,7 +92,7 @@ Shape ShapeOf(const Param<Owner, Preset>& row) {
   const auto& m = row.member;
   if (std::holds_alternative<double Owner::*>(m) || std::holds_alternative<std::optional<double> Owner::*>(m)) return Shape::kScalar;
   if (std::holds_alternative<int Owner::*>(m)) return Shape::kInteger;
-  if (std::holds_alternative<Vector2d Owner::*>(m)) return Shape::kPair;
+  if (std::holds_alternative<Vector2d Owner::*>(m) || std::holds_alternative<std::optional<Vector2d> Owner::*>(m)) return Shape::kPair;
   if (std::holds_alternative<Eigen::VectorXd Owner::*>(m)) return Shape::kTriple;
   return Shape::kOther;
 }
@@ -118,7 +119,7 @@ std::string KindUsing(const std::string& key) {
 }
 
 // Where a family's rows are written in the fixture, and under which key.
-enum class Place { kTop, kBlock, kVehicle, kBias };
+enum class Place { kTop, kBlock, kVehicle, kBias, kMotion };
 
 // The fixture with @p row's key set to @p value (a YAML scalar): the text, and the key as
 // messages name it (a vector's value goes in its first entry).
@@ -153,6 +154,14 @@ std::pair<std::string, std::string> WithValue(Place place, const std::string& bl
       text.replace(text.find(bias), bias.size(),
                    "    bias: {kind: " + KindUsing(row.key) + ", " + line + "}\n");
       return {text, "vehicles[0].bias." + std::string(row.key) + entry};
+    }
+    case Place::kMotion: {
+      // A constant-velocity reference, unless the row is that velocity.
+      const std::string formation = "formation: {displacements_ne_m: [[1, 0]]}\n";
+      const std::string base = std::string(row.key) == "velocity_ne_mps" ? "" : "    velocity_ne_mps: [0, 0]\n";
+      text.replace(text.find(formation), formation.size(),
+                   "formation:\n  displacements_ne_m: [[1, 0]]\n  motion:\n" + base + "    " + line + "\n");
+      return {text, "formation.motion." + std::string(row.key) + entry};
     }
   }
   return {text, ""};
@@ -210,6 +219,8 @@ TEST(ScenarioTablesTest, EveryRowIsRefusedJustOutsideItsRangeAndAcceptedInside) 
   CheckFamily(Place::kVehicle, "", VehicleParamTable(), {"id"});
   CheckFamily(Place::kBias, "", BiasProfileParamTable());
   CheckFamily(Place::kBlock, "controller", ConsensusParamTable());
+  CheckFamily(Place::kBlock, "controller", TeamLawParamTable());
+  CheckFamily(Place::kMotion, "formation.motion", ReferenceMotionParamTable());
   CheckFamily(Place::kBlock, "estimator", BiasFilterParamTable());
   CheckFamily(Place::kBlock, "estimator", TeamParamTable());
   CheckFamily(Place::kBlock, "engagement", EngagementParamTable());
@@ -347,6 +358,32 @@ TEST(ScenarioTablesTest, SafetyKeysUseTheCoresRanges) {
 }
 
 // Every key of the reference is unique, and every family's keys appear in it.
+// The entries of formation.motion's lists obey ReferenceMotionListParamTable's rows.
+TEST(ScenarioTablesTest, MotionListEntriesAreRefusedOutsideTheirRows) {
+  const auto with_motion = [](const std::string& motion) {
+    std::string text = kFixture;
+    const std::string formation = "formation: {displacements_ne_m: [[1, 0]]}\n";
+    text.replace(text.find(formation), formation.size(),
+                 "formation:\n  displacements_ne_m: [[1, 0]]\n  motion:\n" + motion);
+    return text;
+  };
+  const auto& list = ReferenceMotionListParamTable();
+  {
+    const std::string text = with_motion("    waypoints_ne_m: [[0, 0], [1000000.5, 0]]\n    speed_mps: 1\n");
+    EXPECT_EQ(ErrorOf(text).rfind("s.yaml:" + At(text, "1000000.5") + ": formation.motion.waypoints_ne_m[1][0]: " +
+                                      ParamRow(list, "waypoints_ne_m").range.Rule() + ", got 1000000.5", 0), 0u)
+        << ErrorOf(text);
+    EXPECT_EQ(ErrorOf(with_motion("    waypoints_ne_m: [[0, 0], [1000000, 0]]\n    speed_mps: 1\n")), "(no error)");
+  }
+  {
+    const std::string text = with_motion("    velocity_ne_mps: [0, 0]\n    leaders: [1, 0]\n");
+    EXPECT_EQ(ErrorOf(text).rfind("s.yaml:" + Shifted(At(text, "leaders: [1, 0]"), 13) + ": formation.motion.leaders[1]: " +
+                                      ParamRow(list, "leaders").range.Rule() + ", got 0", 0), 0u)
+        << ErrorOf(text);
+    EXPECT_EQ(ErrorOf(with_motion("    velocity_ne_mps: [0, 0]\n    leaders: [2]\n")), "(no error)");
+  }
+}
+
 TEST(ScenarioTablesTest, TheKeyReferenceListsEveryKeyOnce) {
   std::vector<std::string> keys;
   for (const ScenarioKeyFamily& f : ScenarioKeyReference()) {
@@ -359,7 +396,9 @@ TEST(ScenarioTablesTest, TheKeyReferenceListsEveryKeyOnce) {
                           "controller.gain", "estimator.fuse_every", "estimator.compensate",
                           "engagement.min_time_s", "measurement.noise_std_m", "output.log_every",
                           "lagged.velocity_time_constant_s", "dynamic.max_tilt_deg",
-                          "safety.radius_m", "network.delay_s"}) {
+                          "safety.radius_m", "network.delay_s", "controller.law",
+                          "formation.motion.velocity_ne_mps", "formation.motion.waypoints_ne_m",
+                          "formation.motion.leaders"}) {
     EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
   }
   EXPECT_NE(ScenarioKeysMarkdown().find("| `estimator.fuse_every` | steps | 1..1000000 | 10 |"),

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "formsim/core/graph.hpp"
+#include "formsim/core/param_table.hpp"
 #include "formsim/core/types.hpp"
 
 namespace formsim {
@@ -52,6 +53,21 @@ struct ReferenceMotionParams {
   ///         outside [0, @p vehicle_count).
   void Validate(int vehicle_count) const;
 };
+
+/// The rows of ReferenceMotionParams under formation.motion (velocity_ne_mps, speed_mps,
+/// rotation_deg_per_s, estimator_gain_per_s, path_gain_per_s); its lists are
+/// ReferenceMotionListParamTable's.
+const ParamTable<ReferenceMotionParams>& ReferenceMotionParamTable();
+
+/// One entry of each list of formation.motion: a waypoint and a leader's vehicle id (1-based, as
+/// in the file).
+struct ReferenceMotionListEntry {
+  Vector2d waypoints_ne_m = Vector2d::Zero();
+  int leaders = 1;
+};
+
+/// The rows of the entries of formation.motion.waypoints_ne_m and formation.motion.leaders.
+const ParamTable<ReferenceMotionListEntry>& ReferenceMotionListParamTable();
 
 /// Vehicles (0-based, increasing) that no leader reaches through @p graph; empty when every
 /// vehicle is reached, i.e. when a spanning tree (forest) rooted at the leaders exists.

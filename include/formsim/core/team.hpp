@@ -56,6 +56,8 @@ struct TeamParams {
 /// The scenario key TeamParams holds itself: `compensate`, under the `estimator:` block (whose
 /// other keys are BiasFilterParamTable()'s).
 const ParamTable<TeamParams>& TeamParamTable();
+/// The row of TeamParams under `controller:` (law), in FormationLawKind's order.
+const ParamTable<TeamParams>& TeamLawParamTable();
 
 /// A formation command that replaces the consensus law in step 3 of FormationTeam (a
 /// user's own law, e.g. from Python). Called once per outer step with
