@@ -111,13 +111,8 @@ DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, ModelFiles& m
   DynamicPlantConfig c;
   c.airframe = models.airframe();
   c.inner_loop = InnerLoopParamsFor(d);
-  c.physics_timestep_s = d.physics_timestep_s;
-  c.takeoff_altitude_m = d.takeoff_altitude_m;
-  c.vehicle_collisions = d.vehicle_collisions;
+  static_cast<DynamicPlantOptions&>(c) = d;  // the physics options, as the scenario gives them
   if (d.start_airborne) c.initial_altitude_m = d.takeoff_altitude_m;
-  c.ideal_motors = d.ideal_motors;
-  c.ideal_attitude = d.ideal_attitude;
-  c.aerodynamic_drag = d.aerodynamic_drag;
   c.palette = models.palette();
   c.framing = FramingFor(scenario);
   return c;

@@ -17,6 +17,7 @@
 #include "formsim/mujoco/quadrotor_team.hpp"
 #include "formsim/model/scene_xml.hpp"
 #include "formsim/sim/worker_pool.hpp"
+#include "formsim/sim/dynamic_plant_options.hpp"
 #include "formsim/sim/plant.hpp"
 
 namespace formsim {
@@ -35,29 +36,16 @@ inline constexpr int kDefaultVehiclesPerShard = 4;
 /// Everything a DynamicPlant is built from. The app resolves a Scenario's `dynamic:` section and
 /// the model files into it (app/plant_factory.hpp, DynamicPlantConfigFor()); the plant never sees
 /// the scenario or a file.
-struct DynamicPlantConfig {
+/// Its physics options (timestep, take-off altitude, collisions, the removable causes of the
+/// inertia effect) are the DynamicPlantOptions base, whose defaults are the scenario's.
+struct DynamicPlantConfig : DynamicPlantOptions {
   Airframe airframe;
   InnerLoopParams inner_loop;
-  double physics_timestep_s = 0.002;  ///< MuJoCo timestep, s; the outer dt must be a multiple
-  double takeoff_altitude_m = 4.0;    ///< altitude set-point of every vehicle, m
-  bool vehicle_collisions = false;
   /// Empty: vehicles start resting on the ground and take off. Set: they start level at this
   /// altitude, at rest, with the motors at hover thrust, the take-off done and the gravity
   /// estimate at g (the hover the climb ends in): `dynamic.start_airborne`.
   std::optional<double> initial_altitude_m;
 
-  // Physical causes of the inertia effect that can be removed one at a time (`formsim compare
-  // --ablate`); each is also a scenario key under dynamic.
-  /// The rotors deliver the commanded thrust at once: each physics step sets the motors' state
-  /// (the actuators' filter activations) to the command before mj_step (`dynamic.ideal_motors`).
-  bool ideal_motors = false;
-  /// The commanded attitude R_WD is reached at once: each physics step sets the body's orientation
-  /// to R_WD and its angular velocity to zero, and the rotors give the collective |F| that the
-  /// inner loop asks for, evenly (`dynamic.ideal_attitude`).
-  bool ideal_attitude = false;
-  /// Quadratic aerodynamic drag on the bodies (and its compensation in the inner loop); false
-  /// removes both (`dynamic.aerodynamic_drag`).
-  bool aerodynamic_drag = true;
   std::vector<Eigen::Vector3d> palette;  ///< vehicle colours (model/palette.hpp); empty: grey
   SceneFraming framing;
   /// Without vehicle_collisions, a team of more vehicles is split into shards of this many (the

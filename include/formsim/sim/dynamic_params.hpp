@@ -16,24 +16,22 @@
 #include <string>
 
 #include "formsim/core/param_table.hpp"
+#include "formsim/sim/dynamic_plant_options.hpp"
 
 namespace formsim {
 
 struct InnerLoopParams;  // flight/inner_loop.hpp: the preset the gain keys override
 
 /// The `dynamic:` block. Defaults are the in-class initialisers; ranges are in the table.
-struct DynamicParams {
+/// The plant's physics options (physics_timestep_s, takeoff_altitude_m, vehicle_collisions,
+/// ideal_motors, ideal_attitude, aerodynamic_drag) are the DynamicPlantOptions base, shared with
+/// the MuJoCo plant's config.
+struct DynamicParams : DynamicPlantOptions {
   std::string airframe = "report-quad";
   std::string inner_loop = "report";
-  double physics_timestep_s = 0.002;
-  double takeoff_altitude_m = 4.0;
-  bool vehicle_collisions = false;
 
-  // Physical causes of the inertia effect, each removable on its own (formsim compare --ablate).
+  // A further cause of the inertia effect, removable on its own (formsim compare --ablate).
   bool start_airborne = false;    ///< start hovering at takeoff_altitude_m instead of on the ground
-  bool ideal_motors = false;      ///< rotors give the commanded thrust at once (no motor lag)
-  bool ideal_attitude = false;    ///< the commanded attitude is reached at once
-  bool aerodynamic_drag = true;   ///< quadratic drag on the airframe (and its compensation)
   /// The report program's online gravity estimate in the altitude loop, where the preset has one
   /// (report: yes, tuned: no); false: the loop knows g.
   bool gravity_estimate = true;

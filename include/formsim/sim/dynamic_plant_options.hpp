@@ -1,0 +1,28 @@
+#pragma once
+/// @file
+/// The rigid-body plant's physics options that a scenario sets directly (`dynamic.*` keys) and
+/// the MuJoCo plant is built with, written once: sim's DynamicParams (the scenario block) and
+/// mujoco's DynamicPlantConfig (what the plant is built from) both are a DynamicPlantOptions, so
+/// the defaults below are the only ones. Pure: no MuJoCo, no scenario.
+
+namespace formsim {
+
+struct DynamicPlantOptions {
+  double physics_timestep_s = 0.002;  ///< MuJoCo timestep, s; the outer dt must be a multiple
+  double takeoff_altitude_m = 4.0;    ///< altitude set-point of every vehicle, m
+  bool vehicle_collisions = false;    ///< vehicle-vehicle contacts
+
+  // Physical causes of the inertia effect, each removable on its own (`formsim compare --ablate`).
+  /// The rotors deliver the commanded thrust at once: each physics step sets the motors' state
+  /// (the actuators' filter activations) to the command before mj_step (no motor lag).
+  bool ideal_motors = false;
+  /// The commanded attitude R_WD is reached at once: each physics step sets the body's orientation
+  /// to R_WD and its angular velocity to zero, and the rotors give the collective |F| that the
+  /// inner loop asks for, evenly.
+  bool ideal_attitude = false;
+  /// Quadratic aerodynamic drag on the bodies (and its compensation in the inner loop); false
+  /// removes both.
+  bool aerodynamic_drag = true;
+};
+
+}  // namespace formsim
