@@ -5,8 +5,8 @@
 # With the `relative` model every vehicle uses p_i(t - tau) - p_j(t - tau), so the team obeys
 # u = -k L x(t - tau), which converges exactly when tau < pi / (2 k lambda_max(L)). The 6-cycle's
 # Laplacian has lambda_max = 4; with k = 0.2 1/s the margin is pi / 1.6 = 1.963 s (with Euler
-# steps of dt = 0.01 s: 195.85 steps, so 1.95 s converges and 1.96 s does not; README "Network
-# model"). At 1.8 s (0.92 of the margin) the hexagon forms on the kinematic plant; with
+# steps of dt = 0.01 s: 195.85 steps, so 1.95 s converges and 1.96 s does not;
+# docs/network.md). At 1.8 s (0.92 of the margin) the hexagon forms on the kinematic plant; with
 # `--set network.delay_s=2.0` the edge errors grow instead. k is 13 times the report's so that
 # the margin falls within a few seconds.
 # A velocity lag adds phase and lowers the margin: on the lagged plant (the `tuned` loop's 1 s

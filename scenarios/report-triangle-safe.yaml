@@ -3,8 +3,8 @@
 # pair 2-3 passes 0.039 m apart and, with collisions on, the airframes touch. With the filter the
 # radius is the airframe's span + 0.1 m = 0.76 m; on the dynamic plant's `report` preset
 # (10 s velocity lag) the barrier acts on the lead points q = p + tau v with the lag margin
-# 2 tau (max_speed_mps + max_disturbance_mps) = 2 x 10 s x 0.03 m/s = 0.6 m (README, "Safety
-# filter"). The vehicles start 0.82 m apart, inside the 1.36 m lead-point radius: the filter
+# 2 tau (max_speed_mps + max_disturbance_mps) = 2 x 10 s x 0.03 m/s = 0.6 m
+# (docs/safety.md). The vehicles start 0.82 m apart, inside the 1.36 m lead-point radius: the filter
 # first pushes them apart (its QP is infeasible for the first ~9 s and the documented fallback
 # acts), then the team forms the triangle at the speed limit.
 # Look for: separation.png never below the dashed radius, no airframe contact in summary.json,

@@ -4,7 +4,7 @@
 # What it is for: timing the filter at scale. Every vehicle sees its grid neighbours within the
 # 5 m sensing radius (up to 20 of them) through the filter's spatial grid, so the cost per
 # vehicle-step should not grow with the team. Compare wall_time_s in summary.json with
-# ring-3000.yaml's (README, "Safety filter", has the measured numbers). In 20 s the vehicles drift
+# ring-3000.yaml's (docs/safety.md, has the measured numbers). In 20 s the vehicles drift
 # on their bias errors and barely move: the barrier rows are sensed but rarely active.
 # On the dynamic plant the tuned preset's lag margin is 2 x 1 s x (0.3 + 0.1) m/s = 0.8 m: the
 # lead points are kept 1.56 m apart, less than the 2 m grid spacing.

@@ -6,8 +6,8 @@
 Reads the study's runs.csv (columns controller.gain, network.delay_s, edge_error_final_max_m,
 status) and draws each run as a marker coloured by its largest final edge error (log scale;
 diverged runs in black), over the continuous margin tau* = pi / (2 k lambda_max) and the margin
-of the Euler-discretised loop, d* = pi / (4 asin(k dt lambda_max / 2)) - 1/2 steps (README,
-"Network model"). Prints one line per gain: the largest delay that converged, the smallest that
+of the Euler-discretised loop, d* = pi / (4 asin(k dt lambda_max / 2)) - 1/2 steps
+(docs/network.md). Prints one line per gain: the largest delay that converged, the smallest that
 did not, and the two closed forms.
 """
 import argparse

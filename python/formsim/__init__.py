@@ -223,8 +223,8 @@ class Run:
     """The result of a run (of :func:`run` or :meth:`Simulation.finish`).
 
     Attributes:
-        summary (dict): the run's summary, the object ``summary.json`` holds (see the README's
-            "Outputs" for its keys, e.g. ``pair_distances_final_m``, ``edge_errors_final_m``,
+        summary (dict): the run's summary, the object ``summary.json`` holds (see docs/outputs.md
+            for its keys, e.g. ``pair_distances_final_m``, ``edge_errors_final_m``,
             ``vehicles[i]["engage_time_s"]``), built in C++. Without ``out`` nothing was written
             and it has no ``files`` key.
         status (str): "completed", "interrupted" or "diverged".

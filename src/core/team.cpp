@@ -140,7 +140,7 @@ const TeamMatrix& FormationTeam::Command(long step_index, double t_s,
   return u_sent_;
 }
 
-// Safety stage (README, "Safety filter"). The vehicle expects to fly u_formation once
+// Safety stage (docs/safety.md). The vehicle expects to fly u_formation once
 // its bias is compensated; it actually flies that plus the estimate's error b - b_hat, whose
 // bound is k sigma (capped). Uncompensated, it flies the command plus b itself: |b_hat| + k sigma.
 void FormationTeam::ApplySafety(const TeamMatrix& measured_positions_ne_m) {

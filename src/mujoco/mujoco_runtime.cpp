@@ -2,7 +2,7 @@
 //
 // A program that links libmujoco pays for it at every start: the library and the six it brings
 // are mapped and relocated before main(). A C program linked with it started in 4.0 ms, against
-// 2.7 ms for a C++ program with libstdc++ alone (README, Performance), and most formsim
+// 2.7 ms for a C++ program with libstdc++ alone (docs/performance.md), and most formsim
 // processes never call it: the kinematic and lagged plants, studies of them, --help, plotting.
 // So formsim_mujoco does not link libmujoco. It defines the MuJoCo functions formsim calls (the
 // header's declarations, so the compiler checks every signature) and each forwards to the real

@@ -32,7 +32,7 @@ std::optional<TeamSafetyParams> ResolveSafety(const SafetyKeys& keys, double air
   t.lag_time_constant_s = lag_time_constant_s;
   t.disturbance_sigmas = keys.disturbance_sigmas;
   t.max_disturbance_mps = keys.max_disturbance_mps;
-  // Lag margin (README, "Safety filter"): the barrier keeps the lead points q = p + tau v at
+  // Lag margin (docs/safety.md): the barrier keeps the lead points q = p + tau v at
   // least r_q apart, and |p_ij| >= |q_ij| - tau |v_i - v_j| >= r_q - 2 tau vbar with vbar the
   // bound on a vehicle's speed: the filtered command's limit plus the bias error bound. Without a
   // speed limit there is no bound, and no margin: the guarantee then holds for the lead points.

@@ -115,7 +115,7 @@ TEST(NetworkRunTest, DelayLeavesTheEngagementAloneOnEveryPlant) {
 
 // Outputs: with a network block, summary.json's `network` and timeseries.csv's links_up, lambda2
 // and link_up_j; without one, none of them (the byte-identical no-network outputs are checked
-// against the main branch's binary once, by hand: README "Network model").
+// against the main branch's binary once, by hand: docs/network.md).
 TEST(NetworkRunTest, OutputsCarryTheNetworkOnlyWhenThereIsOne) {
   const fs::path dir = fs::temp_directory_path() / ("formsim-network-" + std::to_string(::getpid()));
   for (const bool with : {true, false}) {

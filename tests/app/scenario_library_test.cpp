@@ -77,7 +77,7 @@ const std::map<std::string, Expectation>& Expectations() {
       {"swap-8", {K::kConverges, 1e-8}},
       // Observed 1.3e-10 m/s (the kinematic plant: no lag, no margin).
       {"report-triangle-safe", {K::kConverges, 1e-8}},
-      // 2 s of 3000 filtered vehicles (the file's 20 s are for timing, README "Safety filter").
+      // 2 s of 3000 filtered vehicles (the file's 20 s are for timing, docs/safety.md).
       {"ring-3000-safe", {K::kRuns, 0.0, {"duration_s=2", "output.log_every=1000"}}},
   };
   return table;
@@ -265,7 +265,7 @@ INSTANTIATE_TEST_SUITE_P(Library, DynamicLibraryTest,
                          ::testing::Values("hexagon-cycle", "ring-12"), TestName);
 
 // The benchmark team on the dynamic plant (3000 vehicles in shards of 4): 0.2 s of resting and
-// lifting off, to show that it builds and flies (a whole run: README, "Performance").
+// lifting off, to show that it builds and flies (a whole run: docs/performance.md).
 TEST(DynamicLibraryLargeTeamTest, TheThreeThousandVehicleRingFlies) {
   const Scenario s =
       LoadScenarioFile((kLibraryDir / "ring-3000.yaml").string(), {"duration_s=0.2"});

@@ -2,7 +2,7 @@
 """The layers of formsim, and a check that no file or library reaches up one.
 
 Layers, lowest first. A file of a layer may include the headers of its own layer and of the
-layers below it; a library may link the libraries of the layers below it (README "Architecture",
+layers below it; a library may link the libraries of the layers below it (docs/architecture.md,
 STYLE.md points 7, 12 and 14):
 
   core    the pure core: graph, formation, consensus, the bias filter, engagement (Eigen only)

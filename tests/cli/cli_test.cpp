@@ -144,7 +144,7 @@ TEST(CliTest, SafetyOffChangesNoByteAndSafetyOnAddsItsColumns) {
     EXPECT_EQ(js["infeasible_steps"], 0);
     // Kinematic: h >= 0 throughout (observed 1.4e-3 m^2). The lagged plant (10 s lag, no speed
     // limit, so no margin) is not checked here: its bias estimate errs by more than w while the
-    // team moves (the inertia effect), README "Safety filter".
+    // team moves (the inertia effect), docs/safety.md.
     if (std::string(plant) == "kinematic") {
       EXPECT_GT(js["min_barrier"].get<double>(), 0.0);
     }

@@ -96,7 +96,7 @@ const char* const kGridStudy =
     "keep: summary\n";
 
 // Every row equals `formsim run` of its resolved scenario on its plant, value for value: the row's
-// metrics are recomputed here from that run's own summary.json by their README definitions.
+// metrics are recomputed here from that run's own summary.json by their definitions in docs/studies.md.
 TEST(SweepTest, GridOverTwoPlantsWritesOneRowPerRunEqualToFormsimRun) {
   const TempDir dir("sweep-grid");
   WriteText(dir / "study.yaml", kGridStudy);

@@ -1,4 +1,4 @@
-// The safety stage's model of the dynamic plant's lag (README, "Safety filter"): the
+// The safety stage's model of the dynamic plant's lag (docs/safety.md): the
 // barrier acts on the lead points q = p + tau v, with tau = SafetyLagTimeConstant(). For a linear
 // velocity response, the area between a velocity step and the response, divided by the step, is
 // the response's mean delay, and it is the tau for which q moves exactly as much as the command

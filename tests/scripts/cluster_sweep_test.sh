@@ -5,7 +5,7 @@
 #   cluster_sweep_test.sh slurm    FORMSIM SOURCE_DIR WORK_DIR
 #     starts a single-node Slurm on localhost (scripts/slurm/localhost-cluster.sh), submits the
 #     study as a 3-task job array with scripts/slurm/sweep.sbatch, then the collect step as a job
-#     that depends on the array (the README's recipe), waits for both, checks that each array
+#     that depends on the array (the recipe in docs/studies.md), waits for both, checks that each array
 #     task ran its own shard and ended well; then submits a longer study as a 3-task array,
 #     cancels task 1 with scancel while it flies its shard, lets the other two finish, resubmits
 #     task 1 alone (sbatch --array=1 ... --shard 1/3), collects, and stops the cluster (also on

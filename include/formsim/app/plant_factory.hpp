@@ -69,7 +69,7 @@ InnerLoopParams InnerLoopParamsFor(const DynamicParams& dynamic);
 double LaggedTimeConstant(const Scenario& scenario);
 
 /// tau of the plant's horizontal velocity response to its command, as the safety stage models it
-/// (the lead points q = p + tau v, README "Safety filter"): 0 on the kinematic plant, the lagged
+/// (the lead points q = p + tau v, docs/safety.md): 0 on the kinematic plant, the lagged
 /// plant's time constant, and on the dynamic plant the inner loop's velocity time constant (the
 /// cascade's measured mean delay is within 1.5% of it: tests/mujoco/safety_lag_test.cpp).
 double SafetyLagTimeConstant(const Scenario& scenario, const std::string& plant_name);

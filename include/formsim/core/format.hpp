@@ -18,7 +18,7 @@ inline constexpr int kShortestMaxChars = 48;
 /// shortest round-trip text, fixed or scientific, whichever is shorter; fixed on a tie) and
 /// returns the end. Zero and 2^-73 <= |value| < 2^53 (1.06e-22 .. 9.0e15) are converted here
 /// with exact integer arithmetic, about 1.7 times as fast as the standard library's for the
-/// numbers a run logs (README, "Performance"); all others go to std::to_chars. @p out must have
+/// numbers a run logs (docs/performance.md); all others go to std::to_chars. @p out must have
 /// room for kShortestMaxChars.
 char* WriteShortest(char* out, double value);
 

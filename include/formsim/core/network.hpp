@@ -17,7 +17,7 @@
 ///    endpoints see p(t - tau), and the team obeys u = -k L x(t - tau), whose closed form applies
 ///    (Olfati-Saber and Murray, IEEE TAC 2004): stable exactly when tau < pi / (2 k lambda_max(L)).
 ///  - `neighbours`: the endpoint's own position now, the neighbour's as received:
-///    u_i = -k sum_j (x_i(t) - x_j(s)). Stable for every delay (see README "Network model": with
+///    u_i = -k sum_j (x_i(t) - x_j(s)). Stable for every delay (see docs/network.md: with
 ///    x_i's own term undelayed the loop is D^-1 A e^{-s tau} around (s / (k) + D), small gain).
 ///
 /// Range is tested on the positions measured now (what the team has; equal to the true positions

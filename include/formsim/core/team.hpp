@@ -17,7 +17,7 @@
 namespace formsim {
 
 /// The team's safety stage, as the app layer resolved it for the plant flown
-/// (sim/safety_params.hpp, ResolveSafety). README, "Safety filter", derives the choices.
+/// (sim/safety_params.hpp, ResolveSafety). docs/safety.md, derives the choices.
 struct TeamSafetyParams {
   /// The barrier filter; filter.radius_m is the barrier radius r_q on the lead points, radius_m +
   /// lag_margin_m.

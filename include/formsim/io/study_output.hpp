@@ -19,7 +19,7 @@ std::string ShellQuote(const std::string& text);
 /// A CSV field, quoted when it holds a comma, quote or line break.
 std::string CsvField(const std::string& text);
 
-/// One row of runs.csv from a run's summary.json (the metrics; see README "Studies").
+/// One row of runs.csv from a run's summary.json (the metrics; see docs/studies.md).
 struct StudyMetrics {
   std::optional<double> engage_time_s_max;      ///< empty if any vehicle never engaged
   std::optional<double> engage_time_s_min;      ///< empty if none engaged

@@ -9,7 +9,7 @@
 
 namespace formsim {
 
-/// Builds the summary of a finished (or stopped) run. Keys: see README "Outputs".
+/// Builds the summary of a finished (or stopped) run. Keys: see docs/outputs.md.
 nlohmann::json MakeSummary(const Simulation& simulation, const RunOutcome& outcome,
                            const RunStatistics& statistics);
 

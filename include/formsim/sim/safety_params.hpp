@@ -5,7 +5,7 @@
 /// The block says what the user asked for; the app layer resolves it, once, into the team's
 /// safety stage (TeamSafetyParams, core/team.hpp) with ResolveSafety(): the radius defaults to the
 /// airframe's span + 0.1 m, and on a plant whose velocity lags its command the barrier acts on the
-/// lead points q_i = p_i + tau v_i with a radius grown by the lag margin (README, "Safety filter").
+/// lead points q_i = p_i + tau v_i with a radius grown by the lag margin (docs/safety.md).
 /// Every key is one row of SafetyParamTable(): loading, `--set`, the resolved copy, the allowed-key
 /// list and Scenario::Validate read that table.
 
