@@ -65,8 +65,9 @@ asan_stage() {
   export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   # The programs not built above register <program>_NOT_BUILT placeholders (gtest_discover_tests)
-  # or whole-suite tests named <program>.<Suite>; the script tests need the release tree.
-  local skipped='_NOT_BUILT$|^(mujoco_test|render_test|scenario_library_test|plot_test|compare_test)[.]|^formsim_plots[.]|^cluster_sweep[.]|^install[.]|^soak[.]formsim$'
+  # or whole-suite tests named <program>.<Suite>; the script tests need the release tree, and so
+  # do the two pages generated from the formsim program (docs.cli_help, docs.scenario_keys).
+  local skipped='_NOT_BUILT$|^(mujoco_test|render_test|scenario_library_test|plot_test|compare_test)[.]|^formsim_plots[.]|^cluster_sweep[.]|^install[.]|^soak[.]formsim$|^docs[.]'
   timed "sanitizer ctest" ctest --test-dir "$asan_dir" --output-on-failure -j "$jobs" -E "$skipped"
 }
 
