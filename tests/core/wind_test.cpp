@@ -6,6 +6,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "test_util.hpp"
@@ -49,9 +50,10 @@ Eigen::Matrix2d LateralA(double beta) {
   return A;
 }
 
-// Simpson's rule on [a, b] with n (even) intervals.
+// Simpson's rule on [a, b] with n (even) intervals. The result type is the integrand's, not
+// `auto`: for an Eigen integrand `sum * c` is an expression that refers to the local sum.
 template <typename F>
-auto Simpson(F f, double a, double b, int n) {
+decltype(std::declval<F>()(0.0)) Simpson(F f, double a, double b, int n) {
   const double h = (b - a) / n;
   decltype(f(a)) sum = f(a);
   sum += f(b);
