@@ -145,7 +145,9 @@ TEST(ReferenceMotionTest, MovingTriangleKeepsItsShapeAndItsCentroidFollowsTheRef
     const LawErrors& e = stage.errors();
     const double error = law == FormationLawKind::kBearing ? MaxOf(e.bearing_rad) : MaxOf(e.distance_m);
     EXPECT_LT(error, 1e-6) << ToString(law);
-    if (law == FormationLawKind::kDisplacement) EXPECT_LT(MaxOf(e.displacement_m), 1e-6);
+    if (law == FormationLawKind::kDisplacement) {
+      EXPECT_LT(MaxOf(e.displacement_m), 1e-6);
+    }
   }
 }
 

@@ -385,9 +385,19 @@ std::string ParamText(const Param<Owner, Preset>& row, const Owner& owner) {
 
 /// The default of @p row as text: the in-class initialiser of its member ("0.002", "true",
 /// "report-quad", "[1, 1, 1]"), or "(preset)" / "(unset)" for an empty override.
+/// A default-constructed @p Owner, made once. Kept out of line on purpose: the tables' member
+/// pointers are runtime values, and a local Owner lets GCC's flow analysis pair every alternative
+/// of Param::Member with this Owner, then warn (-Warray-bounds, -Wmaybe-uninitialized) about
+/// members of other types that the Owner does not have and no row ever reaches.
+template <class Owner>
+[[gnu::noinline]] const Owner& DefaultParams() {
+  static const Owner defaults{};
+  return defaults;
+}
+
 template <class Owner, class Preset>
 std::string ParamDefaultText(const Param<Owner, Preset>& row) {
-  const Owner defaults{};
+  const Owner& defaults = DefaultParams<Owner>();
   const std::string text = ParamText(row, defaults);
   const bool empty_override = std::visit(
       [&](auto m) {
