@@ -30,16 +30,26 @@ inline std::string CheckMessage(const std::string& message) {
   return "";
 }
 
-template <typename F>
-std::string UnexpectedException(F&& f) {
+/// Runs @p parse (which returns the parser's result) and checks the outcome: its documented error
+/// @p Documented must carry a one-line message (CheckMessage()); on success, @p check(result)
+/// returns the defect it finds in what was returned, or "". Any other exception, from either, is a
+/// defect. @p documented_name names @p Documented in that defect's text.
+template <typename Documented, typename Parse, typename Check>
+std::string CheckParser(const char* documented_name, Parse&& parse, Check&& check) {
   try {
-    f();
+    decltype(parse()) result;
+    try {
+      result = parse();
+    } catch (const Documented& e) {
+      return CheckMessage(e.what());
+    }
+    return check(result);
   } catch (const std::exception& e) {
-    return std::string("exception escaped: ") + typeid(e).name() + ": " + e.what();
+    return std::string("exception other than ") + documented_name + " escaped: " +
+           typeid(e).name() + ": " + e.what();
   } catch (...) {
     return "a non-standard exception escaped";
   }
-  return "";
 }
 
 /// A study file's text, read as the file studies/fuzz-study.yaml (its relative scenario paths
@@ -47,41 +57,31 @@ std::string UnexpectedException(F&& f) {
 /// runs it). A study it returns counts at most kMaxStudyRuns runs, and one of up to
 /// 1000 runs expands to exactly that many, each with one cell per swept key.
 inline std::string CheckStudyInput(const std::string& input) {
-  Study study;
-  try {
-    study = LoadStudyText(input, "studies/fuzz-study.yaml", {"kinematic", "lagged", "dynamic"});
-  } catch (const ScenarioLoadError& e) {
-    return CheckMessage(e.what());
-  } catch (const std::exception& e) {
-    return std::string("exception other than ScenarioLoadError escaped: ") + typeid(e).name() +
-           ": " + e.what();
-  } catch (...) {
-    return "a non-standard exception escaped";
-  }
-  std::string defect;
-  const std::string unexpected = UnexpectedException([&] {
-    const long count = StudyRunCount(study);
-    if (count < 1 || count > kMaxStudyRuns) {
-      defect = "a study of " + std::to_string(count) + " runs was accepted";
-      return;
-    }
-    if (count > 1000) return;
-    const std::vector<StudyRun> runs = ExpandStudy(study);
-    if (static_cast<long>(runs.size()) != count) {
-      defect = "ExpandStudy gave " + std::to_string(runs.size()) + " runs, StudyRunCount " +
-               std::to_string(count);
-      return;
-    }
-    const size_t keys = SweptKeys(study).size();
-    for (const StudyRun& run : runs) {
-      if (run.cells.size() != keys) {
-        defect = "run " + run.run_id + " has " + std::to_string(run.cells.size()) + " cells for " +
-                 std::to_string(keys) + " swept keys";
-        return;
-      }
-    }
-  });
-  return unexpected.empty() ? defect : unexpected;
+  return CheckParser<ScenarioLoadError>(
+      "ScenarioLoadError",
+      [&] {
+        return LoadStudyText(input, "studies/fuzz-study.yaml", {"kinematic", "lagged", "dynamic"});
+      },
+      [](const Study& study) -> std::string {
+        const long count = StudyRunCount(study);
+        if (count < 1 || count > kMaxStudyRuns) {
+          return "a study of " + std::to_string(count) + " runs was accepted";
+        }
+        if (count > 1000) return "";
+        const std::vector<StudyRun> runs = ExpandStudy(study);
+        if (static_cast<long>(runs.size()) != count) {
+          return "ExpandStudy gave " + std::to_string(runs.size()) + " runs, StudyRunCount " +
+                 std::to_string(count);
+        }
+        const size_t keys = SweptKeys(study).size();
+        for (const StudyRun& run : runs) {
+          if (run.cells.size() != keys) {
+            return "run " + run.run_id + " has " + std::to_string(run.cells.size()) +
+                   " cells for " + std::to_string(keys) + " swept keys";
+          }
+        }
+        return "";
+      });
 }
 
 /// One `KEY=VALUE` override per line, applied to the built-in scenario as `formsim run --set`
@@ -90,44 +90,28 @@ inline std::string CheckOverrideInput(const std::string& input) {
   std::vector<std::string> overrides;
   std::istringstream lines(input);
   for (std::string line; std::getline(lines, line);) overrides.push_back(line);
-  Scenario scenario;
-  try {
-    scenario = LoadBuiltInScenario(overrides);
-  } catch (const ScenarioLoadError& e) {
-    return CheckMessage(e.what());
-  } catch (const std::exception& e) {
-    return std::string("exception other than ScenarioLoadError escaped: ") + typeid(e).name() +
-           ": " + e.what();
-  } catch (...) {
-    return "a non-standard exception escaped";
-  }
-  std::string defect;
-  const std::string unexpected = UnexpectedException([&] {
-    const std::string resolved = ScenarioToYaml(scenario);
-    if (ScenarioToYaml(LoadScenarioText(resolved, "resolved.yaml")) != resolved) {
-      defect = "the resolved scenario does not read back the same:\n" + resolved;
-    }
-  });
-  return unexpected.empty() ? defect : unexpected;
+  return CheckParser<ScenarioLoadError>(
+      "ScenarioLoadError", [&] { return LoadBuiltInScenario(overrides); },
+      [](const Scenario& scenario) -> std::string {
+        const std::string resolved = ScenarioToYaml(scenario);
+        if (ScenarioToYaml(LoadScenarioText(resolved, "resolved.yaml")) != resolved) {
+          return "the resolved scenario does not read back the same:\n" + resolved;
+        }
+        return "";
+      });
 }
 
 /// An airframe file's text. An airframe it returns has a finite, positive rotor span.
 inline std::string CheckAirframeInput(const std::string& input) {
-  try {
-    const Airframe airframe = ParseAirframe(input, "fuzz", "fuzz-airframe.yaml");
-    const double span_m = airframe.span_m();
-    if (!std::isfinite(span_m) || span_m <= 0.0) {
-      return "an airframe with span " + std::to_string(span_m) + " m was accepted";
-    }
-  } catch (const std::invalid_argument& e) {
-    return CheckMessage(e.what());
-  } catch (const std::exception& e) {
-    return std::string("exception other than std::invalid_argument escaped: ") +
-           typeid(e).name() + ": " + e.what();
-  } catch (...) {
-    return "a non-standard exception escaped";
-  }
-  return "";
+  return CheckParser<std::invalid_argument>(
+      "std::invalid_argument", [&] { return ParseAirframe(input, "fuzz", "fuzz-airframe.yaml"); },
+      [](const Airframe& airframe) -> std::string {
+        const double span_m = airframe.span_m();
+        if (!std::isfinite(span_m) || span_m <= 0.0) {
+          return "an airframe with span " + std::to_string(span_m) + " m was accepted";
+        }
+        return "";
+      });
 }
 
 }  // namespace formsim::fuzz
