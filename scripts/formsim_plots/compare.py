@@ -5,10 +5,15 @@ Written into the comparison folder, each 1500 x 900 px like a run's figures:
   compare_trajectories.png    North-East plane, every run's trajectories
   compare_bias_estimates.png  b_hat against time, true bias as reference
   compare_side_lengths.png    pair distances against time, target lengths as a pale band
+  compare_formation_error.png (runs under more than one law, ``formsim compare --laws``) one
+                              panel per law: its error measure, the largest over the edges, of
+                              each of its runs against time on a log scale
 
 Line style says the plant (from each run's summary.json): kinematic dashed, lagged dotted,
 dynamic solid; colour says the vehicle (models/palette.json) or the pair, as in a run's figures.
-The runs must have the same vehicle ids; each run's input is checked as `formsim plot` checks it.
+When a plant flies more than one run (several laws), each run has a line style of its own
+instead, named in the legend by its label. The runs must have the same vehicle ids; each run's
+input is checked as `formsim plot` checks it.
 """
 
 import os
@@ -20,7 +25,8 @@ from matplotlib.lines import Line2D
 from . import cli
 from .data import axes_coincide, load_run
 from .errors import InputError
-from .figure import Figure, legend_outside, new_figure, shade_takeoff, write_figures
+from .figure import (Figure, legend_outside, new_figure, positive_limits, shade_takeoff,
+                     write_figures)
 from .side_lengths import draw_targets
 from .style import MAX_LEGEND_LINES, REFERENCE_INK, load_palette, pair_label, vehicle_label
 
@@ -30,6 +36,9 @@ PLANT_LINESTYLES = {"kinematic": "--", "lagged": ":", "dynamic": "-"}
 OTHER_PLANT_LINESTYLE = "-."
 # Dotted lines look thin next to solid ones of the same width.
 PLANT_LINEWIDTHS = {"kinematic": 1.5, "lagged": 2.0, "dynamic": 1.5}
+# One per run when a plant flies several: solid, dashed, dotted, dash-dot, then dash patterns.
+RUN_LINESTYLES = ("-", "--", ":", "-.", (0, (8, 2, 1, 2, 1, 2)), (0, (1, 4)), (0, (12, 3)),
+                  (0, (4, 1, 4, 1, 1, 1)))
 TRUTH_INK = "0.82"
 TRUTH_WIDTH = 5.0
 
@@ -43,9 +52,16 @@ class LabelledRun:
         self.linewidth = PLANT_LINEWIDTHS.get(plant, 1.5)
 
     @property
+    def law(self):
+        """The formation law the run flew (summary.json's formation_law, else displacement)."""
+        law = self.run.summary.get("formation_law")
+        return law["law"] if law is not None else "displacement"
+
+    @property
     def legend_text(self):
         plant = self.run.summary["plant"]
-        return self.label if self.label == plant else f"{self.label} ({plant})"
+        named = self.label == plant or self.label.endswith("-" + plant)  # "<law>-<plant>"
+        return self.label if named else f"{self.label} ({plant})"
 
 
 def parse_arguments(args):
@@ -63,6 +79,11 @@ def parse_arguments(args):
 
 def load_runs(pairs):
     runs = [LabelledRun(label, load_run(run_dir)) for label, run_dir in pairs]
+    plants = [r.run.summary["plant"] for r in runs]
+    if len(set(plants)) != len(plants):
+        for k, r in enumerate(runs):
+            r.linestyle = RUN_LINESTYLES[k % len(RUN_LINESTYLES)]
+            r.linewidth = 1.5
     first = runs[0]
     for other in runs[1:]:
         if other.run.ids != first.run.ids:
@@ -75,6 +96,9 @@ def load_runs(pairs):
 
 def title_tag(runs):
     scenarios = sorted({r.run.summary["scenario"] for r in runs})
+    # Beyond three runs the legend names them: the title would not fit.
+    if len(runs) > 3:
+        return " vs ".join(scenarios) + f": {len(runs)} runs"
     return " vs ".join(scenarios) + ": " + ", ".join(r.legend_text for r in runs)
 
 
@@ -187,11 +211,59 @@ def plot_compare_side_lengths(runs, colours):
     return fig
 
 
+# Each law's own measure (timeseries.csv): the displacement error from the enorm_j columns, the
+# others from the law columns that runs under them have.
+LAW_MEASURES = {
+    "displacement": ("displacement error |z_e - delta_e|, max over edges [m]", None),
+    "distance": ("distance error ||z_e| - |delta_e||, max over edges [m]", "law_distance_error_max_m"),
+    "bearing": ("bearing error angle(z_e, delta_e), max over edges [rad]", "law_bearing_error_max_rad"),
+}
+
+
+def law_measure(r):
+    run = r.run
+    column = LAW_MEASURES[r.law][1]
+    if column is None:
+        if not run.enorm:
+            return None
+        return np.max(np.vstack(list(run.enorm.values())), axis=0)
+    return run.law.get(column)
+
+
+def plot_compare_formation_error(runs, colours):
+    laws = [law for law in LAW_MEASURES if any(r.law == law for r in runs)]
+    fig, axes = new_figure(len(laws))
+    for ax, law in zip(axes, laws):
+        shade_takeoff(ax, runs[0].run.summary)
+        arrays, handles = [], []
+        for k, r in enumerate(runs):
+            values = law_measure(r) if r.law == law else None
+            if values is None:
+                continue
+            c = colours[k % len(colours)]
+            ax.semilogy(r.run.t, np.where(values > 0.0, values, np.nan), color=c, ls=r.linestyle,
+                        lw=r.linewidth)
+            handles.append(Line2D([], [], color=c, ls=r.linestyle, lw=r.linewidth,
+                                  label=r.legend_text))
+            arrays.append(values)
+        limits = positive_limits(arrays)
+        if limits is not None:
+            ax.set_ylim(*limits)
+        ax.set_ylabel("error")
+        ax.set_title(LAW_MEASURES[law][0], loc="left", fontsize=10)
+        legend_outside(ax, handles)
+    axes[-1].set_xlim(min(float(r.run.t[0]) for r in runs), max(float(r.run.t[-1]) for r in runs))
+    axes[-1].set_xlabel("time [s]")
+    fig.suptitle(f"Formation error, each law's own measure — {title_tag(runs)}")
+    return fig
+
+
 FIGURES = (
     Figure("compare_trajectories.png", plot_compare_trajectories, 1),
     Figure("compare_bias_estimates.png", plot_compare_bias_estimates, 1),
     Figure("compare_side_lengths.png", plot_compare_side_lengths, 2),
 )
+LAW_FIGURES = (Figure("compare_formation_error.png", plot_compare_formation_error, 2),)
 
 
 def plot_compare(args):
@@ -203,7 +275,8 @@ def plot_compare(args):
         os.makedirs(out_dir, exist_ok=True)
     except OSError as e:
         raise InputError(f"{out_dir}: {e.strerror}") from None
-    return write_figures(FIGURES, runs, len(runs[0].run.ids), colours, out_dir)
+    figures = FIGURES + (LAW_FIGURES if len({r.law for r in runs}) > 1 else ())
+    return write_figures(figures, runs, len(runs[0].run.ids), colours, out_dir)
 
 
 def main(argv):

@@ -108,7 +108,11 @@ def summarize(compare_dir):
             if s["min_separation_time_s"] is not None else ""
         return f"{s['min_separation_m']:.3f} m{pair}{when}"
 
-    header = ["quantity"] + [label if label == summaries[label]["plant"]
+    def named(label):  # "<plant>" or "<law>-<plant>" (compare --laws) names its plant
+        plant = summaries[label]["plant"]
+        return label == plant or label.endswith("-" + plant)
+
+    header = ["quantity"] + [label if named(label)
                              else f"{label} ({summaries[label]['plant']})" for label in labels]
     rows = [
         ["status"] + [c.at("runs", label, "status", kind="str") for label in labels],
@@ -121,6 +125,18 @@ def summarize(compare_dir):
             for label in labels],
         ["closest pass"] + [closest(label) for label in labels],
     ]
+    if "laws" in c.data:  # compare --laws: each law's own error at the end, and when it formed
+        def law_row(name, key, decimals):
+            return [name] + [_fixed(c.at("runs", label, "law_errors", key, kind="number"), decimals)
+                             for label in labels]
+        rows += [
+            ["law"] + [c.at("runs", label, "law", kind="str") for label in labels],
+            law_row("largest distance error at the end [m]", "max_distance_error_final_m", 6),
+            law_row("largest bearing error at the end [rad]", "max_bearing_error_final_rad", 6),
+            law_row("shape error at the end [m]", "shape_error_final_m", 6),
+            [f"own law's errors within {c.at('formed_edge_tolerance_m', kind='number'):g} m from [s]"] +
+            [_fixed(c.at("runs", label, "law_formed_time_s", kind="number"), 1) for label in labels],
+        ]
     lines = [f"{c.at('scenario', kind='str')} on " + ", ".join(labels) + f" ({compare_dir})", ""]
     lines += _table(header, rows)
 

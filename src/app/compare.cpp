@@ -10,6 +10,8 @@
 #include "formsim/app/plant_factory.hpp"
 #include "formsim/app/plot.hpp"
 #include "formsim/app/video.hpp"
+#include "formsim/core/formation.hpp"
+#include "formsim/core/formation_laws.hpp"
 #include "formsim/io/atomic_file.hpp"
 #include "formsim/io/json_util.hpp"
 #include "formsim/sim/comparison.hpp"
@@ -38,6 +40,105 @@ std::string Cell(const nlohmann::json& v, int decimals) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(decimals) << v.get<double>();
   return s.str();
+}
+
+// One run of a comparison: the scenario (under its law), the plant and the label of its column
+// and folder.
+struct Flight {
+  Scenario scenario;
+  std::string plant;
+  std::string label;
+  std::optional<FormationLawKind> law;  ///< --laws: the law it flies
+};
+
+// The runs of @p request: one per plant, or with laws one per law and plant (law by law). The
+// scenario under each law is checked as loading it with --set controller.law=<law> checks it.
+std::vector<Flight> Flights(const Scenario& scenario, const CompareRequest& request) {
+  const std::vector<std::string> plant_labels = Labels(request.plants);
+  std::vector<Flight> flights;
+  if (request.laws.empty()) {
+    for (size_t r = 0; r < request.plants.size(); ++r) {
+      flights.push_back({scenario, request.plants[r], plant_labels[r], std::nullopt});
+    }
+    return flights;
+  }
+  for (size_t l = 0; l < request.laws.size(); ++l) {
+    const std::string& name = request.laws[l];
+    const std::optional<FormationLawKind> law = ParseFormationLaw(name);
+    if (!law) {
+      throw UsageError("--laws: unknown law '" + name + "' (choose from displacement, distance, bearing)");
+    }
+    if (std::find(request.laws.begin(), request.laws.begin() + static_cast<long>(l), name) !=
+        request.laws.begin() + static_cast<long>(l)) {
+      throw UsageError("--laws: '" + name + "' is named twice");
+    }
+    Scenario variant = scenario;
+    variant.team.law = *law;
+    try {
+      variant.Validate();
+    } catch (const std::invalid_argument& e) {
+      throw UsageError("--laws " + name + ": " + e.what());
+    }
+    for (size_t r = 0; r < request.plants.size(); ++r) {
+      flights.push_back({variant, request.plants[r], name + "-" + plant_labels[r], law});
+    }
+  }
+  return flights;
+}
+
+// Each law's error measures at the end of a run: the summary's (formation_law) where the run has
+// them, else (the displacement law without motion, whose target does not turn) those of the
+// recorded final true positions, the instant the summary's edge errors are of.
+nlohmann::json LawErrorsJson(const Flight& flight, const RunResult& run, const RecordedRun& recorded) {
+  if (run.summary.contains("formation_law")) {
+    const nlohmann::json& f = run.summary["formation_law"];
+    return {{"max_displacement_error_final_m", f["max_displacement_error_final_m"]},
+            {"max_distance_error_final_m", f["max_distance_error_final_m"]},
+            {"max_bearing_error_final_rad", f["max_bearing_error_final_rad"]},
+            {"shape_error_final_m", f["shape_error_final_m"]},
+            {"flipped", f["flipped"]}};
+  }
+  const Graph graph = flight.scenario.MakeGraph();
+  const Formation formation(graph, flight.scenario.displacements_ne_m);
+  LawErrors errors;
+  ComputeLawErrors(graph, flight.scenario.displacements_ne_m, recorded.positions_ne_m.back(), errors);
+  auto max_of = [](const std::vector<double>& v) {
+    return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+  };
+  return {{"max_displacement_error_final_m", max_of(errors.displacement_m)},
+          {"max_distance_error_final_m", max_of(errors.distance_m)},
+          {"max_bearing_error_final_rad", max_of(errors.bearing_rad)},
+          {"shape_error_final_m",
+           ShapeErrorM(recorded.positions_ne_m.back(), formation.reference_positions_ne_m())},
+          {"flipped", false}};
+}
+
+// The first recorded instant from which the run's own law's error stays within
+// kFormedEdgeTolerance_m to the end (null: never): per edge |z_e - delta_e| for displacement,
+// ||z_e| - |delta_e|| for distance, and for bearing the arc |delta_e| x angle(z_e, delta_e) (the
+// distance the head is off its target bearing, on the target's length). Against the scenario's
+// fixed target: for a run whose target turns (motion.rotation_deg_per_s) the summary's errors
+// are the ones to read.
+std::optional<double> LawFormedTime(const Flight& flight, const RecordedRun& recorded) {
+  const Graph graph = flight.scenario.MakeGraph();
+  const TeamMatrix& delta = flight.scenario.displacements_ne_m;
+  const std::vector<double> lengths = TargetDistances(delta);
+  std::optional<double> formed;
+  LawErrors errors;
+  for (size_t k = recorded.t_s.size(); k-- > 0;) {
+    ComputeLawErrors(graph, delta, recorded.positions_ne_m[k], errors);
+    double worst = 0.0;
+    for (size_t e = 0; e < lengths.size(); ++e) {
+      const double err = *flight.law == FormationLawKind::kDisplacement ? errors.displacement_m[e]
+                         : *flight.law == FormationLawKind::kDistance
+                             ? errors.distance_m[e]
+                             : lengths[e] * errors.bearing_rad[e];
+      worst = std::max(worst, err);
+    }
+    if (worst > kFormedEdgeTolerance_m) break;
+    formed = recorded.t_s[k];
+  }
+  return formed;
 }
 
 // A run of @p scenario on @p plant into @p dir, without figures or video, and its metrics.
@@ -96,13 +197,21 @@ nlohmann::json InertiaBudget(const Scenario& scenario, const CompareRequest& req
 
 CompareResult CompareScenario(const Scenario& scenario, const CompareRequest& request,
                               const std::atomic<bool>* stop) {
-  if (request.plants.size() < 2) throw UsageError("--plants: name at least two plants to compare");
+  if (request.plants.empty() || (request.laws.size() < 2 && request.plants.size() < 2)) {
+    throw UsageError(request.laws.empty()
+                         ? "--plants: name at least two plants to compare"
+                         : "--plants, --laws: name at least two plants or two laws to compare");
+  }
   for (const std::string& p : request.plants) {
     const std::vector<std::string> known = PlantNames();
     if (std::find(known.begin(), known.end(), p) == known.end()) {
       throw UsageError("--plants: unknown plant '" + p + "' (choose from kinematic, lagged, dynamic)");
     }
   }
+  if (request.ablate && !request.laws.empty()) {
+    throw UsageError("--ablate and --laws exclude each other (ablate one law's scenario: --set controller.law=...)");
+  }
+  const std::vector<Flight> flights = Flights(scenario, request);
   // Checked before the first run writes anything, rather than when the run that needs them
   // starts: each plant's rules, and the video's options, paths and ffmpeg.
   for (const std::string& p : request.plants) {
@@ -134,32 +243,33 @@ CompareResult CompareScenario(const Scenario& scenario, const CompareRequest& re
   const fs::path dir(result.out_dir);
   fs::remove(dir / "comparison.json");  // --force: the old result must not pass for the new one
 
-  const std::vector<std::string> labels = Labels(request.plants);
-  std::vector<TrajectoryRecorder> recorders(request.plants.size(),
+  std::vector<std::string> labels;
+  for (const Flight& f : flights) labels.push_back(f.label);
+  std::vector<TrajectoryRecorder> recorders(flights.size(),
                                             TrajectoryRecorder(scenario.output.log_every));
-  // The video (if asked for) shows one run: the dynamic one (else the last), with the kinematic
-  // run as translucent ghosts beside it.
-  size_t video_run = request.plants.size() - 1;
-  for (size_t r = 0; r < request.plants.size(); ++r) {
-    if (request.plants[r] == "dynamic") {
+  // The video (if asked for) shows one run: the (first) dynamic one (else the last), with the
+  // kinematic run as translucent ghosts beside it.
+  size_t video_run = flights.size() - 1;
+  for (size_t r = 0; r < flights.size(); ++r) {
+    if (flights[r].plant == "dynamic") {
       video_run = r;
       break;
     }
   }
-  for (size_t r = 0; r < request.plants.size(); ++r) {
+  for (size_t r = 0; r < flights.size(); ++r) {
     RunRequest run = request.run_template;
     if (r != video_run) {
       run.video = VideoRequest{};
-    } else if (run.video.enabled() && !run.video.ghost && request.plants[r] != "kinematic") {
+    } else if (run.video.enabled() && !run.video.ghost && flights[r].plant != "kinematic") {
       run.video.ghost = "kinematic";
     }
-    run.plant = request.plants[r];
+    run.plant = flights[r].plant;
     run.out_dir = (dir / labels[r]).string();
     run.force = request.force;
     run.plots = request.plots;
     run.progress = request.progress;
     run.observers.push_back(&recorders[r]);
-    result.runs.push_back(RunScenario(scenario, run, stop));
+    result.runs.push_back(RunScenario(flights[r].scenario, run, stop));
     if (result.runs.back().outcome.status == RunStatus::kInterrupted) break;
   }
 
@@ -167,14 +277,16 @@ CompareResult CompareScenario(const Scenario& scenario, const CompareRequest& re
   c["scenario"] = scenario.name;
   c["reference"] = labels.front();
   c["labels"] = labels;  // the order of the runs (c["runs"] is keyed, and JSON objects sort)
+  if (!request.laws.empty()) c["laws"] = request.laws;
   c["formed_edge_tolerance_m"] = kFormedEdgeTolerance_m;
   c["runs"] = nlohmann::json::object();
   std::vector<RunMetrics> metrics;
   for (size_t r = 0; r < result.runs.size(); ++r) {
     metrics.push_back(ComputeMetrics(recorders[r].run()));
     const RunResult& run = result.runs[r];
-    c["runs"][labels[r]] = {
-        {"plant", request.plants[r]},
+    nlohmann::json& entry = c["runs"][labels[r]];
+    entry = {
+        {"plant", flights[r].plant},
         {"folder", labels[r]},
         {"status", ToString(run.outcome.status)},
         {"sim_time_s", run.outcome.sim_time_s},
@@ -183,8 +295,13 @@ CompareResult CompareScenario(const Scenario& scenario, const CompareRequest& re
         {"final_edge_errors_m", metrics.back().final_edge_errors_m},
         {"min_separation_m", run.summary["min_separation_m"]},
     };
+    if (flights[r].law && !recorders[r].run().t_s.empty()) {
+      entry["law"] = ToString(*flights[r].law);
+      entry["law_errors"] = LawErrorsJson(flights[r], run, recorders[r].run());
+      entry["law_formed_time_s"] = OrNull(LawFormedTime(flights[r], recorders[r].run()));
+    }
   }
-  if (request.ablate && result.runs.size() == request.plants.size()) {
+  if (request.ablate && result.runs.size() == flights.size()) {
     c["inertia_budget"] = InertiaBudget(scenario, request, labels, metrics, dir, stop, result);
   }
   const RecordedRun& reference = recorders.front().run();
@@ -213,7 +330,7 @@ CompareResult CompareScenario(const Scenario& scenario, const CompareRequest& re
   c["vehicles"] = vehicles;
   c["trajectory_distance_to_reference"] = differences;
 
-  if (request.plots && result.runs.size() == request.plants.size()) {
+  if (request.plots && result.runs.size() == flights.size()) {
     std::vector<std::pair<std::string, std::string>> label_dirs;
     for (size_t r = 0; r < labels.size(); ++r) label_dirs.emplace_back(labels[r], (dir / labels[r]).string());
     try {
@@ -279,6 +396,23 @@ std::string ComparisonMarkdown(const nlohmann::json& c) {
     return l == ref ? nlohmann::json(0.0) : c["trajectory_distance_to_reference"][l]["max_m"];
   }, 3);
   row("minimum separation", [&](const std::string& l) { return c["runs"][l]["min_separation_m"]; }, 3);
+  if (c.contains("laws")) {
+    // Each law's own measure (the largest over the edges at the end) and the congruence to the
+    // target, for every run whatever its law (formation_laws.hpp).
+    auto law_error = [&](const std::string& key) {
+      return [&c, key](const std::string& l) {
+        const nlohmann::json& run = c["runs"][l];
+        return run.contains("law_errors") ? run["law_errors"][key] : nlohmann::json(nullptr);
+      };
+    };
+    row("law", [&](const std::string& l) { return c["runs"][l].value("law", nlohmann::json("-")); }, 0);
+    row("largest displacement error at the end", law_error("max_displacement_error_final_m"), 6);
+    row("largest distance error at the end", law_error("max_distance_error_final_m"), 6);
+    row("largest bearing error at the end (rad)", law_error("max_bearing_error_final_rad"), 6);
+    row("shape error at the end (largest pair distance error)", law_error("shape_error_final_m"), 6);
+    row("the law's own errors within " + Cell(c["formed_edge_tolerance_m"], 2) + " m from",
+        [&](const std::string& l) { return c["runs"][l].value("law_formed_time_s", nlohmann::json(nullptr)); }, 1);
+  }
   if (c.contains("inertia_budget") && !c["inertia_budget"].empty()) {
     const nlohmann::json& budget = c["inertia_budget"];
     const nlohmann::json& full = budget.front()["engage_time_s"];

@@ -178,13 +178,17 @@ int main(int argc, char** argv) {
   std::optional<std::string> compare_scenario;
   formsim::CompareRequest compare_request;
   std::string compare_plants = "kinematic,dynamic";
+  std::optional<std::string> compare_laws;
   bool compare_no_plots = false;
   CLI::App* compare = app.add_subcommand(
-      "compare", "Run one scenario on several plants and compare the runs");
+      "compare", "Run one scenario on several plants (and formation laws) and compare the runs");
   compare->add_option("scenario", compare_scenario, "Scenario file (YAML)");
   compare->add_option("--plants", compare_plants,
                       "Comma-separated plants; the first is the reference")
       ->capture_default_str();
+  compare->add_option("--laws", compare_laws,
+                      "Comma-separated formation laws (displacement, distance, bearing): fly each "
+                      "on every plant, as --set controller.law=LAW would; runs labelled LAW-PLANT");
   compare->add_option("--out", compare_request.out_dir,
                       "Comparison folder (default: a new one under runs/)");
   compare->add_option("--set", overrides, "Override a scenario key (applies to every plant)")
@@ -268,6 +272,11 @@ int main(int argc, char** argv) {
       compare_request.plants.clear();
       std::stringstream list(compare_plants);
       for (std::string p; std::getline(list, p, ',');) compare_request.plants.push_back(p);
+      if (compare_laws) {
+        std::stringstream laws(*compare_laws);
+        for (std::string l; std::getline(laws, l, ',');) compare_request.laws.push_back(l);
+        if (compare_request.laws.empty()) return Fail(2, "--laws: name at least one law (displacement, distance, bearing)");
+      }
       compare_request.plots = !compare_no_plots;
       if (!ParseResolution(compare_resolution, compare_video.width, compare_video.height)) {
         return Fail(2, "--resolution " + compare_resolution + ": expected WIDTHxHEIGHT, e.g. 1280x720");

@@ -1,5 +1,6 @@
 // The formsim program as a user runs it.
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -333,6 +334,108 @@ TEST(CliTest, CompareWarnsOncePerPlant) {
   ASSERT_EQ(warnings.size(), 2u) << r.err;
   EXPECT_EQ(warnings[0], ExpectedContactWarning(out / "kinematic", "kinematic"));
   EXPECT_EQ(warnings[1], ExpectedContactWarning(out / "lagged", "lagged"));
+}
+
+// compare --laws: the report's triangle with its three edges (rigid for every law) under each law
+// on the kinematic and MuJoCo plants. The table has one column per law and plant, in that order,
+// and each column is the run `formsim run --set controller.law=LAW --plant PLANT` flies: the same
+// summary, and the comparison's numbers are that summary's.
+TEST(CliTest, CompareLawsFliesEachLawOnEachPlantAsASingleRunWould) {
+  const std::string scenario = std::string(FORMSIM_SOURCE_DIR) + "/scenarios/report-triangle-cycle.yaml";
+  const fs::path out = FreshDir("compare_laws");
+  // 150 s: both plants have engaged (46 s on MuJoCo) and the laws have parted.
+  const auto r = RunProcess({FORMSIM_BINARY, "compare", scenario, "--laws",
+                             "displacement,distance,bearing", "--plants", "kinematic,dynamic",
+                             "--out", out.string(), "--no-plots", "--set", "duration_s=150"});
+  // The distance law's gain is in 1/(m^2 s): on the report's 10 s lag it diverges (exit 3).
+  ASSERT_TRUE(r.exit_status == 0 || r.exit_status == 3) << r.err;
+  std::ifstream in_c(out / "comparison.json");
+  const nlohmann::json c = nlohmann::json::parse(in_c);
+  const std::vector<std::string> labels = {"displacement-kinematic", "displacement-dynamic",
+                                           "distance-kinematic",     "distance-dynamic",
+                                           "bearing-kinematic",      "bearing-dynamic"};
+  EXPECT_EQ(c["labels"].get<std::vector<std::string>>(), labels);
+  std::ifstream in_md(out / "comparison.md");
+  std::stringstream md;
+  md << in_md.rdbuf();
+  std::string header = "| quantity |";
+  for (const std::string& l : labels) header += " " + l + " |";
+  EXPECT_NE(md.str().find(header + "\n|---|---:|---:|---:|---:|---:|---:|\n"), std::string::npos) << md.str();
+
+  for (const std::string& label : labels) {
+    const std::string law = label.substr(0, label.find('-'));
+    const std::string plant = label.substr(label.find('-') + 1);
+    const fs::path single = FreshDir("compare_laws_single_" + label);
+    const auto s = RunProcess({FORMSIM_BINARY, "run", scenario, "--plant", plant, "--set",
+                               "controller.law=" + law, "--set", "duration_s=150", "--out",
+                               single.string(), "--no-plots"});
+    ASSERT_TRUE(s.exit_status == 0 || s.exit_status == 3) << s.err;
+    std::ifstream in_single(single / "summary.json"), in_folder(out / label / "summary.json");
+    nlohmann::json expected = nlohmann::json::parse(in_single);
+    nlohmann::json flown = nlohmann::json::parse(in_folder);
+    expected.erase("wall_time_s");
+    flown.erase("wall_time_s");
+    EXPECT_EQ(flown, expected) << label;
+
+    const nlohmann::json& run = c["runs"][label];
+    EXPECT_EQ(run["law"], law);
+    EXPECT_EQ(run["plant"], plant);
+    EXPECT_EQ(run["status"], expected["status"]) << label;
+    for (size_t i = 0; i < 3; ++i) {
+      EXPECT_EQ(c["vehicles"][i]["engage_time_s"][label], expected["vehicles"][i]["engage_time_s"]) << label;
+    }
+    // The comparison's final edge errors are of the summary's last instant (the recorder's copy
+    // of the same positions: equal to rounding).
+    for (size_t j = 0; j < 3; ++j) {
+      EXPECT_NEAR(run["final_edge_errors_m"][j].get<double>(),
+                  expected["edge_errors_final_m"][j].get<double>(), 1e-12) << label;
+    }
+    const nlohmann::json& errors = run["law_errors"];
+    if (law == "displacement") {  // no formation_law block: the comparison computes them
+      double largest = 0.0;
+      for (const auto& e : expected["edge_errors_final_m"]) largest = std::max(largest, e.get<double>());
+      EXPECT_NEAR(errors["max_displacement_error_final_m"].get<double>(), largest, 1e-12) << label;
+      EXPECT_FALSE(expected.contains("formation_law")) << label;
+    } else {
+      const nlohmann::json& f = expected["formation_law"];
+      for (const char* key : {"max_displacement_error_final_m", "max_distance_error_final_m",
+                              "max_bearing_error_final_rad", "shape_error_final_m", "flipped"}) {
+        EXPECT_EQ(errors[key], f[key]) << label << " " << key;
+      }
+    }
+  }
+}
+
+// compare --laws refuses a law it does not know, and a law the graph is not rigid for (the
+// report's two-edge path: rank 2 of 3 for both rigidity matrices), before any run is flown.
+TEST(CliTest, CompareLawsRefusesUnknownLawsAndNonRigidGraphs) {
+  const std::string cycle = std::string(FORMSIM_SOURCE_DIR) + "/scenarios/report-triangle-cycle.yaml";
+  const std::string path = std::string(FORMSIM_SOURCE_DIR) + "/scenarios/report-triangle.yaml";
+  const fs::path out = FreshDir("compare_laws_bad");
+  const auto unknown = RunProcess({FORMSIM_BINARY, "compare", cycle, "--laws", "displacement,angle",
+                                   "--plants", "kinematic", "--out", out.string()});
+  EXPECT_EQ(unknown.exit_status, 2);
+  EXPECT_EQ(unknown.err,
+            "formsim: --laws: unknown law 'angle' (choose from displacement, distance, bearing)\n");
+  EXPECT_FALSE(fs::exists(out));
+  const auto rigid = RunProcess({FORMSIM_BINARY, "compare", path, "--laws", "displacement,distance",
+                                 "--plants", "kinematic", "--out", out.string()});
+  EXPECT_EQ(rigid.exit_status, 2);
+  EXPECT_NE(rigid.err.find("formsim: --laws distance: controller.law: distance needs an "
+                           "infinitesimally distance rigid framework"),
+            std::string::npos) << rigid.err;
+  EXPECT_NE(rigid.err.find("rank 2 of the required 3 (2N - 3); adding the edges [1, 2]"),
+            std::string::npos) << rigid.err;
+  EXPECT_FALSE(fs::exists(out));
+  const auto twice = RunProcess({FORMSIM_BINARY, "compare", cycle, "--laws", "bearing,bearing",
+                                 "--plants", "kinematic", "--out", out.string()});
+  EXPECT_EQ(twice.exit_status, 2);
+  EXPECT_EQ(twice.err, "formsim: --laws: 'bearing' is named twice\n");
+  const auto one = RunProcess({FORMSIM_BINARY, "compare", cycle, "--laws", "bearing", "--plants",
+                               "kinematic", "--out", out.string()});
+  EXPECT_EQ(one.exit_status, 2);
+  EXPECT_EQ(one.err, "formsim: --plants, --laws: name at least two plants or two laws to compare\n");
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(CliTest, UnknownVerbIsAUsageError) {

@@ -157,9 +157,9 @@ class DrawnDataTest(unittest.TestCase):
 
 class FamiliesTest(unittest.TestCase):
     def test_every_figure_has_its_own_file_name(self):
-        names = [f.name for f in run.FIGURES + compare.FIGURES]
+        names = [f.name for f in run.FIGURES + compare.FIGURES + compare.LAW_FIGURES]
         self.assertEqual(len(set(names)), len(names), names)
-        for f in run.FIGURES + compare.FIGURES:
+        for f in run.FIGURES + compare.FIGURES + compare.LAW_FIGURES:
             self.assertIsInstance(f, Figure)
             self.assertTrue(f.name.endswith(".png") and callable(f.draw), f)
 
