@@ -30,8 +30,10 @@
 #include "formsim/app/run.hpp"
 #include "formsim/app/video.hpp"
 #include "formsim/app/video_recorder.hpp"
+#include "formsim/core/law_stage.hpp"
 #include "formsim/io/scenario_loader.hpp"
 #include "formsim/io/timeseries_recorder.hpp"
+#include "formsim/sim/simulation.hpp"
 
 namespace py = pybind11;
 
@@ -109,13 +111,35 @@ py::object ToPython(const nlohmann::json& j) {
 struct LawState {
   std::atomic<bool> stop{false};             ///< set by Ctrl-C (in the law or between chunks)
   std::optional<py::error_already_set> interrupt;  ///< the KeyboardInterrupt to raise
+  /// The simulation whose team calls the law (its motion's reference is read at each call).
+  const Simulation* simulation = nullptr;
 };
 
-/// A Python callable law(t, positions, engaged) -> N x 2 as a core FormationLaw. Each call takes
-/// the GIL (the loop runs without it).
-FormationLaw PythonLaw(py::function law, std::shared_ptr<LawState> state) {
-  return [law = std::move(law), state](long step, double t_s, const TeamMatrix& y,
-                                       const std::vector<bool>& engaged, TeamMatrix& u) {
+/// The `reference` a law that takes one gets: (r, v_r), each a (2,) array [North, East] in m and
+/// m/s, of this step (FormationLawStage, which has formed them before the law is called: r(0)
+/// and a zero velocity before every vehicle has engaged); None without formation.motion.
+py::object ReferenceOf(const LawState& state) {
+  const FormationLawStage* stage =
+      state.simulation ? state.simulation->team().law_stage() : nullptr;
+  if (stage == nullptr || !stage->motion()) return py::none();
+  auto vector = [](const Vector2d& v) {
+    py::array_t<double> a(2);
+    auto w = a.mutable_unchecked<1>();
+    w(0) = v.x();
+    w(1) = v.y();
+    return a;
+  };
+  return py::make_tuple(vector(stage->reference_position_ne_m()),
+                        vector(stage->reference_velocity_ne_mps()));
+}
+
+/// A Python callable law(t, positions, engaged) -> N x 2 as a core FormationLaw, called with
+/// reference=ReferenceOf(...) as a keyword too when @p with_reference. Each call takes the GIL
+/// (the loop runs without it).
+FormationLaw PythonLaw(py::function law, std::shared_ptr<LawState> state, bool with_reference) {
+  return [law = std::move(law), state, with_reference](long step, double t_s, const TeamMatrix& y,
+                                                       const std::vector<bool>& engaged,
+                                                       TeamMatrix& u) {
     py::gil_scoped_acquire gil;
     const py::ssize_t n = static_cast<py::ssize_t>(y.rows());
     py::array_t<double> positions = ToNumpy(y);
@@ -124,7 +148,8 @@ FormationLaw PythonLaw(py::function law, std::shared_ptr<LawState> state) {
     for (py::ssize_t i = 0; i < n; ++i) f(i) = engaged[static_cast<size_t>(i)];
     py::object result;
     try {
-      result = law(t_s, positions, flags);
+      result = with_reference ? law(t_s, positions, flags, py::arg("reference") = ReferenceOf(*state))
+                              : law(t_s, positions, flags);
     } catch (py::error_already_set& e) {
       if (e.matches(PyExc_KeyboardInterrupt)) {
         // Ctrl-C while the law ran: end the run at this step as the CLI does (this step keeps
@@ -174,7 +199,7 @@ class Session {
   /// Without @p out_dir the run writes no folder: the timeseries and the summary stay in memory.
   Session(const Scenario& scenario, const std::string& plant,
           const std::optional<std::string>& out_dir, bool force, bool plots,
-          std::optional<std::string> video, std::optional<py::function> law)
+          std::optional<std::string> video, std::optional<py::function> law, bool law_reference)
       : scenario_(scenario), plant_(plant), state_(std::make_shared<LawState>()) {
     RunRequest request;
     request.plant = plant;
@@ -183,8 +208,9 @@ class Session {
     request.force = force;
     request.plots = plots;
     request.video.video_path = std::move(video);
-    if (law) request.formation_law = PythonLaw(std::move(*law), state_);
+    if (law) request.formation_law = PythonLaw(std::move(*law), state_, law_reference);
     session_ = std::make_unique<RunSession>(scenario_, request);
+    state_->simulation = &session_->simulation();
     session_->simulation().Start();
   }
 
@@ -460,9 +486,10 @@ PYBIND11_MODULE(_formsim, m) {
 
   py::class_<Session>(m, "_Session")
       .def(py::init<const Scenario&, const std::string&, const std::optional<std::string>&, bool, bool,
-                    std::optional<std::string>, std::optional<py::function>>(),
+                    std::optional<std::string>, std::optional<py::function>, bool>(),
            py::arg("scenario"), py::arg("plant"), py::arg("out_dir"), py::arg("force"),
-           py::arg("plots"), py::arg("video"), py::arg("formation_law"))
+           py::arg("plots"), py::arg("video"), py::arg("formation_law"),
+           py::arg("law_reference") = false)
       .def("advance", &Session::Advance, py::arg("max_steps"))
       .def("finish", &Session::Finish)
       .def("close", &Session::Close)

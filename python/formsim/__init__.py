@@ -19,11 +19,13 @@ Conventions (as in the CLI's outputs):
 
 Entry points: :func:`load_scenario`, :class:`Scenario`, :func:`run`, :class:`Run`,
 :class:`Simulation`, :class:`ScenarioError`. A custom formation law is a callable
-``formation_law(t, positions, engaged) -> u`` (see :func:`run`).
+``formation_law(t, positions, engaged) -> u``, or ``formation_law(t, positions, engaged, *,
+reference) -> u`` to be handed the moving reference too (see :func:`run`).
 """
 
 from __future__ import annotations
 
+import inspect
 import math
 import os
 from typing import Any, Callable, Dict, List, Optional, Tuple, Union
@@ -40,13 +42,26 @@ __all__ = ["load_scenario", "Scenario", "run", "Run", "Simulation", "ScenarioErr
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 PathArg = Union[str, "os.PathLike[str]"]
-#: law(t_s, positions_ne_m (N x 2), engaged (N,)) -> u_formation_ne_mps (N x 2)
-FormationLaw = Callable[[float, FloatArray, BoolArray], Any]
+#: law(t_s, positions_ne_m (N x 2), engaged (N,)) -> u_formation_ne_mps (N x 2); a law with a
+#: parameter named ``reference`` (or ``**kwargs``) also gets reference=(r_ne_m, v_r_ne_mps).
+FormationLaw = Callable[..., Any]
 
 #: The plants a scenario can fly on (``formsim run --plant``).
 PLANTS: Tuple[str, ...] = tuple(_formsim._plant_names())
 #: The formation laws `controller.law` names (docs/formation-laws.md).
 LAWS: Tuple[str, ...] = ("displacement", "distance", "bearing")
+
+
+def _takes_reference(law: Callable[..., Any]) -> bool:
+    """Whether ``law`` accepts the keyword ``reference`` (a parameter of that name that is not
+    positional-only, or ``**kwargs``); a callable whose signature Python cannot read does not."""
+    try:
+        parameters = inspect.signature(law).parameters.values()
+    except (TypeError, ValueError):
+        return False
+    return any(p.kind == inspect.Parameter.VAR_KEYWORD or
+               (p.name == "reference" and p.kind != inspect.Parameter.POSITIONAL_ONLY)
+               for p in parameters)
 
 
 def data_dir() -> str:
@@ -322,7 +337,9 @@ class Simulation:
         self._session = _formsim._Session(cpp, plant, None if out is None else os.fspath(out),
                                           bool(force), bool(plots),
                                           None if video is None else os.fspath(video),
-                                          formation_law)
+                                          formation_law,
+                                          formation_law is not None and
+                                          _takes_reference(formation_law))
 
     def __enter__(self) -> Simulation:
         return self
@@ -450,7 +467,12 @@ def run(scenario: Scenario, *, plant: str = "kinematic", out: Optional[PathArg] 
             consensus command -k B (B^T p - delta). The engagement rule, bias compensation and
             the plant stay as they are: vehicles not yet engaged still get zero. A wrong shape
             or a non-finite value raises ValueError naming the step; an exception in the law
-            propagates (the folder then has no summary.json).
+            propagates (the folder then has no summary.json). A law with a parameter named
+            ``reference`` (or ``**kwargs``) is also called with ``reference=``: with
+            ``formation.motion``, the tuple ``(r, v_r)`` of this step's reference position
+            (the centroid's path, m) and velocity (m/s), each a numpy array [North, East] of
+            shape (2,), r staying at its start and v_r zero until every vehicle has engaged;
+            None without motion. A law of three arguments is called as before.
         force: reuse a non-empty ``out`` folder (``--force``).
         law: None flies the scenario's ``controller.law``; "displacement", "distance" or
             "bearing" flies that law instead, as ``--set controller.law=...`` would (a graph that

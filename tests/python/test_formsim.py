@@ -545,3 +545,64 @@ def test_law_option_flies_the_named_law_and_refuses_a_graph_it_cannot_make_rigid
         formsim.run(path, law="distance")
     with pytest.raises(ValueError, match=r"law 'angle'"):
         formsim.run(cycle, law="angle")
+
+
+# --- the reference of a formation that moves (formation.motion) ----------------------------------
+
+def moving_cycle(**overrides):
+    """The report's triangle with its three edges, its reference moving at 0.2 m/s North."""
+    settings = {"formation.motion.velocity_ne_mps": [0.2, 0.0], "duration_s": 60}
+    settings.update(overrides)
+    return formsim.load_scenario(os.path.join(formsim.data_dir(), "scenarios",
+                                              "report-triangle-cycle.yaml"), settings)
+
+
+def test_a_law_taking_reference_gets_the_moving_reference_and_flies_like_the_builtin_law():
+    scenario = moving_cycle()
+    B = incidence(scenario)
+    delta = scenario.displacements_ne_m
+    k = scenario.controller_gain
+    calls = []
+
+    def consensus_with_feed_forward(t, p, engaged, *, reference):
+        r, v = reference
+        calls.append((t, p.mean(axis=0), bool(engaged.all()), r.copy(), v.copy()))
+        return -k * B @ (B.T @ p - delta) + v  # what the built-in law adds: v_r (law_stage.hpp)
+
+    run = formsim.run(scenario, formation_law=consensus_with_feed_forward)
+    builtin = formsim.run(scenario)
+    # The reference waits until every vehicle has engaged (t0), then r(s) = c(t0) + v s with c the
+    # measured centroid, and v_r = v: exact at t0, to rounding of the sum c + v s after it.
+    first = next(k for k, call in enumerate(calls) if call[2])
+    t0, c0 = calls[first][0], calls[first][1]
+    assert t0 == pytest.approx(builtin.summary["formation_law"]["motion"]["start_s"], abs=1e-12)
+    for t, _, _, r, v in calls[:first]:
+        np.testing.assert_array_equal(v, [0.0, 0.0])
+    for t, _, _, r, v in calls[first:]:
+        np.testing.assert_array_equal(v, [0.2, 0.0])
+        np.testing.assert_allclose(r, c0 + np.array([0.2, 0.0]) * (t - t0), rtol=0, atol=1e-12)
+    # The same commands as the built-in law up to the order of numpy's sums (see the consensus
+    # test above): the same run within 1e-9.
+    for name, column in builtin.timeseries.items():
+        np.testing.assert_allclose(run.timeseries[name], column, rtol=0, atol=1e-9, err_msg=name)
+
+
+def test_reference_is_none_without_motion_and_old_laws_are_called_as_before():
+    seen = []
+
+    def keyword_law(t, p, engaged, **kwargs):
+        seen.append(kwargs)
+        return np.zeros((3, 2))
+
+    formsim.run(formsim.load_scenario(overrides={"duration_s": 1}), formation_law=keyword_law)
+    assert seen and all(kw == {"reference": None} for kw in seen)
+
+    def three_arguments(t, p, engaged):  # a fourth argument would raise TypeError here
+        return np.zeros((3, 2))
+
+    run = formsim.run(moving_cycle(duration_s=1), formation_law=three_arguments)
+    assert run.summary["status"] == "completed"
+    optional = []
+    formsim.run(moving_cycle(duration_s=1),
+                formation_law=lambda t, p, e, reference=None: optional.append(reference) or np.zeros((3, 2)))
+    assert len(optional) == 101 and all(isinstance(r, tuple) and len(r) == 2 for r in optional)
