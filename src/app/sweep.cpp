@@ -110,7 +110,7 @@ std::optional<nlohmann::json> FlyRun(const Study& study, const Base& base, const
     if (flown.outcome.status == RunStatus::kInterrupted) return std::nullopt;
     result["status"] = ToString(flown.outcome.status);
     if (!flown.outcome.message.empty()) result["message"] = flown.outcome.message;
-    metrics = MetricsFromSummary(flown.summary);
+    metrics = MetricsFromSummary(flown.summary, StudyComparesLaws(study));
     for (const nlohmann::json& v : flown.summary["vehicles"]) {
       vehicles.push_back({{"id", v["id"]},
                           {"engage_time_s", v["engage_time_s"]},
@@ -130,7 +130,7 @@ std::optional<nlohmann::json> FlyRun(const Study& study, const Base& base, const
     result["status"] = "failed";
     result["message"] = e.what();
   }
-  result["metrics"] = MetricsJson(metrics);
+  result["metrics"] = MetricsJson(metrics, StudyComparesLaws(study));
   result["vehicles"] = vehicles;
   WriteFileAtomically((dir / "result.json").string(), result.dump(1) + "\n");
   return result;

@@ -1,6 +1,7 @@
 #include "formsim/io/study_output.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -37,6 +38,17 @@ const char* const kMetricColumns[] = {"engage_time_s_max",      "engage_time_s_m
                                       "edge_error_final_max_m", "min_separation_m",
                                       "time_to_5cm_s",          "peak_excursion_mps",
                                       "wall_time_s"};
+const char* const kLawMetricColumns[] = {"law_error_final_max", "shape_error_final_m"};
+
+// The largest of a summary's numbers at @p key (an array, or an object of numbers).
+std::optional<double> LargestOf(const nlohmann::json& j, const char* key) {
+  std::optional<double> largest;
+  if (!j.is_object() || !j.contains(key)) return largest;
+  for (const nlohmann::json& v : j[key]) {
+    if (v.is_number()) largest = std::max(largest.value_or(v.get<double>()), v.get<double>());
+  }
+  return largest;
+}
 
 }  // namespace
 
@@ -57,7 +69,21 @@ std::string CsvField(const std::string& text) {
   return out + "\"";
 }
 
-StudyMetrics MetricsFromSummary(const nlohmann::json& summary) {
+bool StudyComparesLaws(const Study& study) {
+  auto is_law = [](const std::string& key) { return key == "controller.law"; };
+  for (const std::string& o : study.set) {
+    if (is_law(o.substr(0, o.find('=')))) return true;
+  }
+  for (const GridKey& g : study.grid) {
+    if (is_law(g.key)) return true;
+  }
+  for (const RandomKey& k : study.random_keys) {
+    if (is_law(k.key)) return true;
+  }
+  return false;
+}
+
+StudyMetrics MetricsFromSummary(const nlohmann::json& summary, bool law_metrics) {
   StudyMetrics m;
   bool all_engaged = true;
   for (const nlohmann::json& v : summary.value("vehicles", nlohmann::json::array())) {
@@ -81,17 +107,43 @@ StudyMetrics MetricsFromSummary(const nlohmann::json& summary) {
   m.min_separation_m = NumberOrEmpty(summary, "min_separation_m");
   m.time_to_5cm_s = NumberOrEmpty(summary, "formed_time_s");
   m.wall_time_s = NumberOrEmpty(summary, "wall_time_s");
+  if (!law_metrics) return m;
+  // Another law than displacement (or motion) writes its errors into formation_law; the
+  // displacement law's own error is then edge_errors_final_m, and the shape error that of the
+  // pairs' distances (every pair for teams of up to 10, else the edges) against the target's.
+  if (summary.contains("formation_law") && summary["formation_law"].is_object()) {
+    const nlohmann::json& f = summary["formation_law"];
+    const std::string law = f.value("law", "displacement");
+    m.law_error_final_max = NumberOrEmpty(f, law == "distance"  ? "max_distance_error_final_m"
+                                             : law == "bearing" ? "max_bearing_error_final_rad"
+                                                                : "max_displacement_error_final_m");
+    m.shape_error_final_m = NumberOrEmpty(f, "shape_error_final_m");
+  } else if (summary.contains("pair_distances_final_m") && summary.contains("target_distances_m")) {
+    m.law_error_final_max = m.edge_error_final_max_m;
+    const nlohmann::json& d = summary["pair_distances_final_m"];
+    const nlohmann::json& target = summary["target_distances_m"];
+    for (const auto& [pair, value] : d.items()) {
+      if (!value.is_number() || !target.contains(pair) || !target[pair].is_number()) continue;
+      const double e = std::abs(value.get<double>() - target[pair].get<double>());
+      m.shape_error_final_m = std::max(m.shape_error_final_m.value_or(e), e);
+    }
+  }
   return m;
 }
 
-nlohmann::json MetricsJson(const StudyMetrics& m) {
-  return {{"engage_time_s_max", JsonOrNull(m.engage_time_s_max)},
+nlohmann::json MetricsJson(const StudyMetrics& m, bool law_metrics) {
+  nlohmann::json j = {{"engage_time_s_max", JsonOrNull(m.engage_time_s_max)},
           {"engage_time_s_min", JsonOrNull(m.engage_time_s_min)},
           {"edge_error_final_max_m", JsonOrNull(m.edge_error_final_max_m)},
           {"min_separation_m", JsonOrNull(m.min_separation_m)},
           {"time_to_5cm_s", JsonOrNull(m.time_to_5cm_s)},
           {"peak_excursion_mps", JsonOrNull(m.peak_excursion_mps)},
           {"wall_time_s", JsonOrNull(m.wall_time_s)}};
+  if (law_metrics) {
+    j["law_error_final_max"] = JsonOrNull(m.law_error_final_max);
+    j["shape_error_final_m"] = JsonOrNull(m.shape_error_final_m);
+  }
+  return j;
 }
 
 std::vector<std::string> RunsCsvColumns(const Study& study) {
@@ -99,6 +151,9 @@ std::vector<std::string> RunsCsvColumns(const Study& study) {
   for (const std::string& key : SweptKeys(study)) columns.push_back(key);
   columns.push_back("status");
   for (const char* name : kMetricColumns) columns.push_back(name);
+  if (StudyComparesLaws(study)) {
+    for (const char* name : kLawMetricColumns) columns.push_back(name);
+  }
   return columns;
 }
 
@@ -182,6 +237,9 @@ std::vector<std::string> WriteStudyTables(const Study& study, const std::vector<
     table << "," << CsvField((*result)["status"].get<std::string>());
     const nlohmann::json metrics = result->value("metrics", nlohmann::json::object());
     for (const char* name : kMetricColumns) table << "," << NumberCell(NumberOrEmpty(metrics, name));
+    if (StudyComparesLaws(study)) {
+      for (const char* name : kLawMetricColumns) table << "," << NumberCell(NumberOrEmpty(metrics, name));
+    }
     table << "\n";
     for (const nlohmann::json& v : result->value("vehicles", nlohmann::json::array())) {
       const std::optional<double> engage = NumberOrEmpty(v, "engage_time_s");

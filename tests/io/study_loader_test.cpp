@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "formsim/io/study_output.hpp"
 #include "formsim/io/yaml_reader.hpp"
 
 namespace formsim {
@@ -149,6 +150,57 @@ INSTANTIATE_TEST_SUITE_P(
         BadStudy{"plants: [kinematic\n", "s.yaml:"},  // YAML syntax: the parser's place
         BadStudy{"plants: [kinematic]\ngrid: {\"a=b\": [1]}\n",
                  "s.yaml:2:8: grid.a=b: not a scenario key"}));
+
+}  // namespace
+}  // namespace formsim
+
+
+namespace formsim {
+namespace {
+
+// The law columns of a study that sets or sweeps controller.law: runs.csv names them after the
+// others, and each run's own law's error and the shape error come from its summary: the
+// formation_law block under another law, else the edges' errors and every pair's distance
+// against the target's (here |3.9 - 4| = 0.1 m for pair 1-2, the largest).
+TEST(StudyOutputTest, AStudyOfLawsTabulatesEachRunsOwnLawError) {
+  const Study plain = Load("plants: [kinematic]\ngrid: {controller.gain: [0.01, 0.02]}\n");
+  const Study laws = Load("plants: [kinematic]\ngrid: {controller.law: [displacement, bearing]}\n");
+  const Study set = Load("plants: [kinematic]\nset: {controller.law: displacement}\n"
+                         "grid: {controller.gain: [0.001, 0.002]}\n");
+  EXPECT_FALSE(StudyComparesLaws(plain));
+  EXPECT_TRUE(StudyComparesLaws(laws));
+  EXPECT_TRUE(StudyComparesLaws(set));
+  const std::vector<std::string> columns = RunsCsvColumns(laws);
+  ASSERT_GE(columns.size(), 2u);
+  EXPECT_EQ(columns[columns.size() - 2], "law_error_final_max");
+  EXPECT_EQ(columns.back(), "shape_error_final_m");
+  EXPECT_EQ(RunsCsvColumns(plain).back(), "wall_time_s");
+
+  const nlohmann::json displacement = nlohmann::json::parse(R"({
+      "edge_errors_final_m": [0.25, 0.5],
+      "pair_distances_final_m": {"1-2": 3.9, "1-3": 4.05, "2-3": 4.0},
+      "target_distances_m": {"1-2": 4.0, "1-3": 4.0, "2-3": 4.0}})");
+  const StudyMetrics d = MetricsFromSummary(displacement, true);
+  EXPECT_EQ(d.law_error_final_max, 0.5);
+  ASSERT_TRUE(d.shape_error_final_m.has_value());
+  EXPECT_NEAR(*d.shape_error_final_m, 0.1, 1e-15);
+  EXPECT_FALSE(MetricsFromSummary(displacement).law_error_final_max.has_value());
+  EXPECT_FALSE(MetricsJson(MetricsFromSummary(displacement)).contains("law_error_final_max"));
+  EXPECT_EQ(MetricsJson(d, true)["law_error_final_max"], 0.5);
+
+  for (const auto& [law, expected] : std::vector<std::pair<std::string, double>>{
+           {"displacement", 1.0}, {"distance", 2.0}, {"bearing", 3.0}}) {
+    nlohmann::json s = displacement;
+    s["formation_law"] = {{"law", law},
+                          {"max_displacement_error_final_m", 1.0},
+                          {"max_distance_error_final_m", 2.0},
+                          {"max_bearing_error_final_rad", 3.0},
+                          {"shape_error_final_m", 4.0}};
+    const StudyMetrics m = MetricsFromSummary(s, true);
+    EXPECT_EQ(m.law_error_final_max, expected) << law;
+    EXPECT_EQ(m.shape_error_final_m, 4.0) << law;
+  }
+}
 
 }  // namespace
 }  // namespace formsim

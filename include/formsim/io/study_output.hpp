@@ -28,15 +28,26 @@ struct StudyMetrics {
   std::optional<double> time_to_5cm_s;          ///< summary's formed_time_s
   std::optional<double> peak_excursion_mps;     ///< max over vehicles of the peak |b_hat - b|
   std::optional<double> wall_time_s;            ///< the simulation loop's
+  /// Studies of formation laws (StudyComparesLaws) only, else empty: the run's own law's error
+  /// measure at the end, the largest over the edges (displacement and distance in m, bearing in
+  /// rad; core/formation_laws.hpp), and the shape error (the largest error of all pairs'
+  /// distances against the target's, m).
+  std::optional<double> law_error_final_max;
+  std::optional<double> shape_error_final_m;
 };
 
-/// The metrics of a run from its summary.json.
-StudyMetrics MetricsFromSummary(const nlohmann::json& summary);
+/// Whether @p study sets or sweeps controller.law: its runs.csv then has the law columns.
+bool StudyComparesLaws(const Study& study);
 
-/// The metrics as result.json holds them (null for an empty one), in runs.csv's column order.
-nlohmann::json MetricsJson(const StudyMetrics& metrics);
+/// The metrics of a run from its summary.json; with @p law_metrics also the law's.
+StudyMetrics MetricsFromSummary(const nlohmann::json& summary, bool law_metrics = false);
 
-/// runs.csv's header: run_id, plant, the swept keys, status and the metrics.
+/// The metrics as result.json holds them (null for an empty one), in runs.csv's column order;
+/// the law's only when @p law_metrics.
+nlohmann::json MetricsJson(const StudyMetrics& metrics, bool law_metrics = false);
+
+/// runs.csv's header: run_id, plant, the swept keys, status and the metrics (with
+/// law_error_final_max and shape_error_final_m after them for a study of formation laws).
 std::vector<std::string> RunsCsvColumns(const Study& study);
 
 /// The study with everything a shard, --collect and a reader need: its keys, counts and runs.
