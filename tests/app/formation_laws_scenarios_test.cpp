@@ -122,6 +122,60 @@ TEST(FormationLawScenariosTest, TriangleMovingAtPointTwoKeepsItsShapeOnTheDynami
   EXPECT_TRUE(MatricesNear(Vector2d(0.2, 0.0), r.centroid_velocity_ne_mps, 1e-3));
 }
 
+// Why the centroid trails the reference on a plant that lags. A first-order velocity lag tau fed
+// the reference velocity v from t0 on (the laws' terms sum to zero, so the centroid's velocity is
+// the lag's response to v) ends tau v behind: c - r -> -tau v (1 - e^(-(t - t0)/tau)). Without
+// biases and without compensation nothing else moves the centroid; e^(-390) is nothing, and the
+// lagged plant's step is exact, so the residual is rounding (observed 3.5e-13 m).
+TEST(FormationLawScenariosTest, AVelocityLagLeavesTheCentroidTauVBehindTheReference) {
+  for (const double tau : {1.0, 2.5}) {
+    const Result r = Fly("report-triangle-cycle",
+                         {"formation.motion.velocity_ne_mps=[0.2, 0]", "vehicles[0].bias_ne_mps=[0, 0]",
+                          "vehicles[1].bias_ne_mps=[0, 0]", "vehicles[2].bias_ne_mps=[0, 0]",
+                          "estimator.compensate=false",
+                          "lagged.velocity_time_constant_s=" + std::to_string(tau)},
+                         "lagged");
+    ASSERT_EQ(r.outcome.status, RunStatus::kCompleted) << r.outcome.message;
+    EXPECT_TRUE(MatricesNear(Vector2d(-tau * 0.2, 0.0), r.centroid_error_ne_m, 1e-9)) << tau;
+    EXPECT_TRUE(MatricesNear(Vector2d(0.2, 0.0), r.centroid_velocity_ne_mps, 1e-9)) << tau;
+  }
+}
+
+// The path gain k_r closes the loop on the position: dc/dt = lag(v + k_r (r - c)) has no
+// steady-state error for a constant v, so the tau v lag goes (observed 1.4e-14 m; the slowest
+// mode decays at about k_r, e^(-0.2 x 390)).
+TEST(FormationLawScenariosTest, ThePathGainRemovesTheLag) {
+  const Result r = Fly("report-triangle-cycle",
+                       {"formation.motion.velocity_ne_mps=[0.2, 0]", "vehicles[0].bias_ne_mps=[0, 0]",
+                        "vehicles[1].bias_ne_mps=[0, 0]", "vehicles[2].bias_ne_mps=[0, 0]",
+                        "estimator.compensate=false", "lagged.velocity_time_constant_s=1",
+                        "formation.motion.path_gain_per_s=0.2"},
+                       "lagged");
+  ASSERT_EQ(r.outcome.status, RunStatus::kCompleted) << r.outcome.message;
+  EXPECT_LT(r.centroid_error_ne_m.norm(), 1e-9);
+}
+
+// On MuJoCo's quadrotors (`tuned`, about 1 s of lag) with the report's biases: feed-forward only,
+// the centroid ends 0.19 m off the reference, East, not behind it (docs/formation-laws.md: the
+// filter takes the 0.2 m lag for bias and, with one bias for both axes, drifts the team by it on
+// both). With k_r = 0.2 1/s the offset left is the bias estimate's residual over k_r: the
+// centroid obeys dc/dt = v + k_r (r - c) + mean(b - b_hat), so c - r -> mean(b - b_hat) / k_r,
+// 1.8e-4 / 0.2 = 0.9 mm per axis at the end (observed 0.9 mm each, 1.3 mm in all); 1 cm bounds
+// it with the bias residual ten times larger.
+TEST(FormationLawScenariosTest, ThePathGainHoldsTheDynamicPlantOnTheReference) {
+  const Result r = Fly("report-triangle-cycle",
+                       {"formation.motion.velocity_ne_mps=[0.2, 0]", "dynamic.inner_loop=tuned",
+                        "formation.motion.path_gain_per_s=0.2"},
+                       "dynamic");
+  ASSERT_EQ(r.outcome.status, RunStatus::kCompleted) << r.outcome.message;
+  EXPECT_LT(r.centroid_error_ne_m.norm(), 0.01);
+  EXPECT_LT(MaxOf(r.errors.displacement_m), 0.05);
+  const Result without = Fly("report-triangle-cycle",
+                             {"formation.motion.velocity_ne_mps=[0.2, 0]", "dynamic.inner_loop=tuned"},
+                             "dynamic");
+  EXPECT_GT(without.centroid_error_ne_m.norm(), 0.1);  // the 0.19 m the path gain takes out
+}
+
 // The square path: the path gain 0.2 1/s takes the centroid's 0.05 m offset from the first
 // waypoint out (e^(-0.2 x 250) ~ 1e-22), and the run ends held at the last waypoint.
 TEST(FormationLawScenariosTest, TriangleFliesTheSquareAndEndsOnItsLastWaypoint) {
