@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates renders/studies/: the figures of the three shipped studies (studies/*.yaml), flown by
+# Regenerates renders/studies/: the figures of three of the shipped studies (studies/*.yaml; laws-vs-bias-lag is read in docs/formation-laws.md), flown by
 # the built formsim with `formsim sweep`, and their tables.
 #
 #   scripts/make-study-figures.sh [path/to/formsim]      (default: build/src/cli/formsim)
