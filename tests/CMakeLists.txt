@@ -89,6 +89,7 @@ formsim_add_test(mujoco_test
           mujoco/dynamic_plant_test.cpp mujoco/report_scenario_test.cpp mujoco/determinism_test.cpp
           mujoco/export_model_test.cpp mujoco/sharded_plant_test.cpp
           mujoco/physics_test.cpp mujoco/safety_lag_test.cpp mujoco/mj_vehicle_test.cpp
+          mujoco/air_effects_test.cpp
   LIBS formsim_mujoco formsim_io formsim_app  # app: the scenario-level runs build their plant there
   WHOLE_SUITES ReportScenarioTest)  # five tests of the same three 400 s runs
 add_dependencies(mujoco_test formsim)  # the export-model test runs the binary

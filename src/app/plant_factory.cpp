@@ -113,6 +113,14 @@ DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, ModelFiles& m
   c.inner_loop = InnerLoopParamsFor(d);
   static_cast<DynamicPlantOptions&>(c) = d;  // the physics options, as the scenario gives them
   if (d.start_airborne) c.initial_altitude_m = d.takeoff_altitude_m;
+  // Per-vehicle altitudes (vehicles[i].altitude_m) only when some vehicle gives one.
+  for (const VehicleSpec& v : scenario.vehicles) {
+    if (v.altitude_m) {
+      for (const VehicleSpec& u : scenario.vehicles)
+        c.altitudes_m.push_back(u.altitude_m.value_or(d.takeoff_altitude_m));
+      break;
+    }
+  }
   c.palette = models.palette();
   c.framing = FramingFor(scenario);
   return c;

@@ -2,6 +2,8 @@
 
 #include "formsim/io/param_yaml.hpp"
 
+#include <string>
+
 namespace formsim {
 
 void ReadDynamicKeys(YamlReader& r, const YAML::Node& node, const std::string& key,
@@ -10,7 +12,14 @@ void ReadDynamicKeys(YamlReader& r, const YAML::Node& node, const std::string& k
 }
 
 void WriteDynamicKeys(YAML::Emitter& out, const DynamicParams& p) {
-  WriteParams(out, DynamicParamTable(), p);
+  // The air effects' switches are written only when on, as an optional block is only when given:
+  // a scenario without them resolves to a copy that names none of them.
+  for (const auto& row : DynamicParamTable()) {
+    const std::string key = row.key;
+    const bool air_effect = key == "ground_effect" || key == "downwash";
+    if (air_effect && !(key == "ground_effect" ? p.ground_effect : p.downwash)) continue;
+    WriteParamRow(out, row, p);
+  }
 }
 
 }  // namespace formsim

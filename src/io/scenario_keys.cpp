@@ -55,6 +55,9 @@ std::vector<ScenarioKeyFamily> ScenarioKeyReference() {
 
   ScenarioKeyFamily vehicles{"vehicles[]", "Each entry of a `vehicles:` list (ids 1..N in order); give `bias_ne_mps` or `bias`.", {}};
   Append(vehicles.keys, "vehicles[]", VehicleParamTable());
+  for (ScenarioKeyDoc& k : vehicles.keys) {
+    if (k.key == "vehicles[].altitude_m") k.default_text = "dynamic.takeoff_altitude_m";
+  }
   ScenarioKeyDoc constant = DocOf("vehicles[]", ParamRow(BiasProfileParamTable(), "initial_ne_mps"));
   constant.key = "vehicles[].bias_ne_mps";
   constant.doc = "a constant bias, [north, east] (a `bias:` mapping of kind constant)";

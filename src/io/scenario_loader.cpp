@@ -183,12 +183,13 @@ std::vector<VehicleSpec> ReadVehicleList(YamlReader& r, const YAML::Node& node) 
   for (size_t i = 0; i < n; ++i) {
     const std::string key = IndexKey("vehicles", i);
     const YAML::Node v = node[i];
-    r.ExpectMap(v, key, {"id", "initial_position_ne_m", "bias_ne_mps", "bias"});
+    r.ExpectMap(v, key, {"id", "initial_position_ne_m", "altitude_m", "bias_ne_mps", "bias"});
     VehicleSpec spec;
     if (!v["id"]) r.Fail(v, JoinKey(key, "id"), "missing (ids are 1..N in order)");
     spec.id = r.SmallInt(v["id"], JoinKey(key, "id"));
     if (!v["initial_position_ne_m"]) r.Fail(v, JoinKey(key, "initial_position_ne_m"), "missing");
     spec.initial_position_ne_m = r.Vec2(v["initial_position_ne_m"], JoinKey(key, "initial_position_ne_m"));
+    if (const YAML::Node a = v["altitude_m"]) spec.altitude_m = r.Double(a, JoinKey(key, "altitude_m"));
     if (v["bias_ne_mps"] && v["bias"]) {
       r.Fail(v["bias"], JoinKey(key, "bias"), "give either bias_ne_mps (constant) or bias, not both");
     }

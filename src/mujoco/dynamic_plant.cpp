@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "formsim/flight/aero.hpp"
 #include "formsim/model/frames.hpp"
 
 namespace formsim {
@@ -35,6 +36,18 @@ DynamicPlant::DynamicPlant(const DynamicPlantConfig& config,
   }
   CheckDynamicTeamSize(vehicle_count_, config.vehicle_collisions);
   const int n = vehicle_count_;
+  if (!config.altitudes_m.empty()) {
+    if (static_cast<int>(config.altitudes_m.size()) != n) {
+      throw std::invalid_argument("altitudes_m: expected one per vehicle (" + std::to_string(n) +
+                                  "), got " + std::to_string(config.altitudes_m.size()));
+    }
+    for (size_t i = 0; i < config.altitudes_m.size(); ++i) {
+      if (!(std::isfinite(config.altitudes_m[i]) && config.altitudes_m[i] > 0.0)) {
+        throw std::invalid_argument("vehicles[" + std::to_string(i) +
+                                    "].altitude_m: must be a finite number > 0");
+      }
+    }
+  }
   const bool one_model = config.vehicle_collisions || n <= config.vehicles_per_shard;
   vehicles_per_shard_ = one_model ? std::max(n, 1) : config.vehicles_per_shard;
   const int shard_count = one_model ? 1 : (n + vehicles_per_shard_ - 1) / vehicles_per_shard_;
@@ -71,6 +84,11 @@ DynamicPlant::DynamicPlant(const DynamicPlantConfig& config,
     shard.airborne.assign(static_cast<size_t>(count), start_airborne);
     shard.saturated.assign(static_cast<size_t>(count), 0);
     for (int j = 0; j < count; ++j) {
+      const size_t i = static_cast<size_t>(first + j);
+      if (start_airborne && !config.altitudes_m.empty() &&
+          config.altitudes_m[i] != *config.initial_altitude_m) {
+        team.SetAltitude(j, config.altitudes_m[i]);
+      }
       shard.loops.emplace_back(config.airframe, loop_params, team.gravity_mps2());
       shard.loops.back().Reset(team.state(j).p_W_m.z(), start_airborne);
       if (start_airborne) team.SetRotorThrusts(j, Eigen::Vector4d::Constant(hover_thrust_n));
@@ -107,7 +125,6 @@ void DynamicPlant::StepShard(Shard& shard, const TeamMatrix& v_ref_ne_mps, long 
   QuadrotorTeam& team = shard.team;
   const int first = team.first_vehicle_index();
   InnerLoopSetpoint setpoint;
-  setpoint.altitude_m = config_.takeoff_altitude_m;
   const double h = team.timestep_s();
   std::fill(shard.saturated.begin(), shard.saturated.end(), 0);
   for (long k = 0; k < substeps; ++k) {
@@ -118,6 +135,7 @@ void DynamicPlant::StepShard(Shard& shard, const TeamMatrix& v_ref_ne_mps, long 
       if (control_step) {
         const VehicleState state = team.state(j);
         setpoint.v_ref_W_xy_mps = XyFromNe(v_ref_ne_mps.row(first + j).transpose());
+        setpoint.altitude_m = altitude_m(first + j);
         InnerLoop& loop = shard.loops[static_cast<size_t>(j)];
         const InnerLoopOutput out =
             loop.Update(state, setpoint, h * static_cast<double>(control_every_));
@@ -150,6 +168,7 @@ void DynamicPlant::StepShard(Shard& shard, const TeamMatrix& v_ref_ne_mps, long 
       } else {
         team.ClearAppliedForces(j);
       }
+      if (config_.ground_effect || config_.downwash) AddAirEffects(team, j);
     }
     team.StepPhysics();
     if ((shard.fault = team.CheckHealth(shard.airborne))) {
@@ -157,6 +176,45 @@ void DynamicPlant::StepShard(Shard& shard, const TeamMatrix& v_ref_ne_mps, long 
       return;
     }
   }
+}
+
+void DynamicPlant::SampleWakes() {
+  wakes_.resize(static_cast<size_t>(vehicle_count()));
+  for (const auto& shard : shards_) {
+    const QuadrotorTeam& team = shard->team;
+    for (int j = 0; j < team.vehicle_count(); ++j) {
+      const VehicleState s = team.state(j);
+      const std::array<Eigen::Vector3d, 4> discs = team.rotor_discs_W_m(j, s);
+      Eigen::Vector4d thrusts_n = team.rotor_thrusts_n(j);
+      if (config_.ground_effect) thrusts_n = thrusts_n.cwiseProduct(team.ground_effect_factors(j, s));
+      WakeSource& w = wakes_[static_cast<size_t>(team.first_vehicle_index() + j)];
+      w.disc_W_m = 0.25 * (discs[0] + discs[1] + discs[2] + discs[3]);
+      w.thrust_n = std::max(0.0, thrusts_n.sum());
+    }
+  }
+}
+
+void DynamicPlant::AddAirEffects(QuadrotorTeam& team, int j) const {
+  const VehicleState s = team.state(j);
+  if (config_.ground_effect) team.AddGroundEffect(j, s);
+  if (!config_.downwash) return;
+  const Airframe& a = config_.airframe;
+  const std::array<Eigen::Vector3d, 4> discs = team.rotor_discs_W_m(j, s);
+  const Eigen::Vector3d disc_W = 0.25 * (discs[0] + discs[1] + discs[2] + discs[3]);
+  const int self = team.first_vehicle_index() + j;
+  RotorWakeParams wake;
+  wake.disk_area_m2 = 4.0 * M_PI * a.rotor_radius_m * a.rotor_radius_m;
+  double w_mps = 0.0;  // the wakes' downward velocities add
+  for (int i = 0; i < vehicle_count_; ++i) {
+    const WakeSource& source = wakes_[static_cast<size_t>(i)];
+    const double below_m = source.disc_W_m.z() - disc_W.z();
+    if (i == self || below_m <= 0.0) continue;
+    wake.thrust_n = source.thrust_n;
+    w_mps += DownwashVelocityMps(wake, below_m, (source.disc_W_m - disc_W).head<2>().norm());
+  }
+  // DownwashOn()'s F = rho C_D A_v w^2 / 2 with the airframe's C_D A_v = 2 CDl / rho.
+  const double force_n = a.linear_drag_coefficient_n_s2_per_m2 * w_mps * w_mps;
+  if (force_n > 0.0) team.AddForce(j, Eigen::Vector3d(0.0, 0.0, -force_n));
 }
 
 std::optional<PlantFault> DynamicPlant::Step(const TeamMatrix& v_ref_ne_mps, double dt_s) {
@@ -173,7 +231,8 @@ std::optional<PlantFault> DynamicPlant::Step(const TeamMatrix& v_ref_ne_mps, dou
                                 " x 2, got " + std::to_string(v_ref_ne_mps.rows()) + " x " +
                                 std::to_string(v_ref_ne_mps.cols()));
   }
-  // Each call touches its own shard only and reads v_ref and config_, which nothing writes.
+  if (config_.downwash) SampleWakes();
+  // Each call touches its own shard only and reads v_ref, config_ and wakes_, which nothing writes.
   auto step_shard = [&](int k) {
     StepShard(*shards_[static_cast<size_t>(k)], v_ref_ne_mps, substeps);
   };

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "formsim/flight/aero.hpp"
 #include "formsim/model/frames.hpp"
 
 namespace formsim {
@@ -139,6 +140,66 @@ void QuadrotorTeam::SetAttitude(int i, const Eigen::Matrix3d& R_WB) {
 void QuadrotorTeam::ClearAppliedForces(int i) {
   mjtNum* q = data_->qfrc_applied + vehicles_[static_cast<size_t>(i)].qvel;  // see ApplyDrag()
   for (int a = 0; a < 6; ++a) q[a] = 0.0;
+}
+
+std::array<Eigen::Vector3d, 4> QuadrotorTeam::rotor_discs_W_m(int i, const VehicleState& s) const {
+  const Vehicle& v = vehicles_[static_cast<size_t>(i)];
+  std::array<Eigen::Vector3d, 4> discs;
+  for (int k = 0; k < 4; ++k) {
+    const int site = model_->actuator_trnid[2 * v.actuators[static_cast<size_t>(k)]];
+    const Eigen::Vector3d r_B(model_->site_pos[3 * site], model_->site_pos[3 * site + 1],
+                              model_->site_pos[3 * site + 2]);
+    discs[static_cast<size_t>(k)] = s.p_W_m + s.R_WB * r_B;
+  }
+  return discs;
+}
+
+Eigen::Vector4d QuadrotorTeam::ground_effect_factors(int i, const VehicleState& s) const {
+  const std::array<Eigen::Vector3d, 4> discs = rotor_discs_W_m(i, s);
+  Eigen::Vector4d factors;
+  for (int k = 0; k < 4; ++k) {
+    factors[k] = GroundEffectThrustFactor(discs[static_cast<size_t>(k)].z(), airframe_.rotor_radius_m);
+  }
+  return factors;
+}
+
+void QuadrotorTeam::AddGroundEffect(int i, const VehicleState& s) {
+  const Vehicle& v = vehicles_[static_cast<size_t>(i)];
+  const Eigen::Vector4d factors = ground_effect_factors(i, s);
+  Eigen::Vector3d F_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d M_B = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 4; ++k) {
+    const int actuator = v.actuators[static_cast<size_t>(k)];
+    const int site = model_->actuator_trnid[2 * actuator];
+    const Eigen::Vector3d r_B(model_->site_pos[3 * site], model_->site_pos[3 * site + 1],
+                              model_->site_pos[3 * site + 2]);
+    // The actuator's force axis: its gear's force part, in the site's frame, rotated into B.
+    const mjtNum* q = model_->site_quat + 4 * site;  // MuJoCo's (w, x, y, z)
+    const mjtNum* gear = model_->actuator_gear + 6 * actuator;
+    const Eigen::Vector3d axis_B =
+        Eigen::Quaterniond(q[0], q[1], q[2], q[3]) * Eigen::Vector3d(gear[0], gear[1], gear[2]);
+    const Eigen::Vector3d dF_B = (factors[k] - 1.0) * data_->act[actuator] * axis_B;
+    F_B += dF_B;
+    M_B += r_B.cross(dF_B);
+  }
+  const Eigen::Vector3d F_W = s.R_WB * F_B;
+  mjtNum* q = data_->qfrc_applied + v.qvel;  // F_W and M_B as they are (see ApplyDrag())
+  for (int a = 0; a < 3; ++a) {
+    q[a] += F_W[a];
+    q[3 + a] += M_B[a];
+  }
+}
+
+void QuadrotorTeam::AddForce(int i, const Eigen::Vector3d& F_W) {
+  mjtNum* q = data_->qfrc_applied + vehicles_[static_cast<size_t>(i)].qvel;
+  for (int a = 0; a < 3; ++a) q[a] += F_W[a];
+}
+
+void QuadrotorTeam::SetAltitude(int i, double z_m) {
+  const Vehicle& v = vehicles_[static_cast<size_t>(i)];
+  data_->qpos[v.qpos + 2] = z_m;
+  for (int a = 0; a < 6; ++a) data_->qvel[v.qvel + a] = 0.0;
+  Settle();
 }
 
 Eigen::Vector4d QuadrotorTeam::rotor_thrusts_n(int i) const {

@@ -40,6 +40,9 @@ const ParamTable<DynamicParams, InnerLoopParams>& DynamicParamTable() {
     {"ideal_attitude", &D::ideal_attitude, "", {}, "the commanded attitude is reached at once"},
     {"aerodynamic_drag", &D::aerodynamic_drag, "", {}, "quadratic drag on the airframe (and its compensation)"},
     {"gravity_estimate", &D::gravity_estimate, "", {}, "the report program's online gravity estimate, where the preset has one"},
+    // Air effects (docs/air.md); written to the resolved scenario only when on.
+    {"ground_effect", &D::ground_effect, "", {}, "rotor thrust grows near the ground: T / T_inf = 1 / (1 - (R / 4z)^2), held below z = R / 2"},
+    {"downwash", &D::downwash, "", {}, "a vehicle below another is pushed down by its rotor wake"},
   };
   // clang-format on
   return table;

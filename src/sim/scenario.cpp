@@ -71,6 +71,8 @@ const ParamTable<VehicleSpec>& VehicleParamTable() {
     {"id", &V::id, "", ParamRange::Integers(1, RunLimits::kMaxVehicles), "1..N in order"},
     // 1000 km: far beyond any radio link; positions stay exact to 1e-10 m in a double.
     {"initial_position_ne_m", &V::initial_position_ne_m, "m", ParamRange::Closed(-1e6, 1e6), "p(0), [north, east]"},
+    // The take-off altitude's range.
+    {"altitude_m", &V::altitude_m, "m", ParamRow(DynamicParamTable(), "takeoff_altitude_m").range, "altitude set-point on the dynamic plant (ignored by the planar kinematic and lagged plants)"},
   };
   // clang-format on
   return table;

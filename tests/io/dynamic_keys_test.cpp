@@ -121,9 +121,16 @@ TEST(DynamicKeysTest, EveryRowRoundTripsThroughTheResolvedScenario) {
     const std::string resolved = ScenarioToYaml(LoadScenarioText(WithKey(row.key, value), "s.yaml"));
     const Scenario again = LoadScenarioText(resolved, "resolved.yaml");
     EXPECT_EQ(formsim::testing::ParamMemberText(row, again.dynamic), value) << "dynamic." << row.key << " in\n" << resolved;
-    // An override not given is not written, so the resolved scenario keeps following its preset.
+    // An override not given is not written, so the resolved scenario keeps following its preset;
+    // an air effect's switch is written only when on (it is off by default).
     const bool written = plain.find(std::string("  ") + row.key + ":") != std::string::npos;
-    EXPECT_EQ(written, formsim::testing::ParamMemberText(row, defaults) != "(empty)") << "dynamic." << row.key;
+    const std::string key = row.key;
+    const bool air_effect = key == "ground_effect" || key == "downwash";
+    EXPECT_EQ(written, !air_effect && formsim::testing::ParamMemberText(row, defaults) != "(empty)")
+        << "dynamic." << row.key;
+    if (air_effect) {
+      EXPECT_NE(resolved.find("  " + key + ": true"), std::string::npos) << resolved;
+    }
   }
 }
 

@@ -146,7 +146,7 @@ std::pair<std::string, std::string> WithValue(Place place, const std::string& bl
       text.replace(text.find(first), first.size(),
                    std::string(row.key) == "initial_position_ne_m"
                        ? "    " + line + "\n    bias_ne_mps: [0.1, 0.1]\n"
-                       : "    initial_position_ne_m: [0, 0]\n    " + line + "\n");
+                       : "    initial_position_ne_m: [0, 0]\n    " + line + "\n    bias_ne_mps: [0.1, 0.1]\n");
       return {text, "vehicles[0]." + std::string(row.key) + entry};
     }
     case Place::kBias: {

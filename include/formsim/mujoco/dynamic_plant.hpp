@@ -45,6 +45,10 @@ struct DynamicPlantConfig : DynamicPlantOptions {
   /// altitude, at rest, with the motors at hover thrust, the take-off done and the gravity
   /// estimate at g (the hover the climb ends in): `dynamic.start_airborne`.
   std::optional<double> initial_altitude_m;
+  /// Vehicle i's altitude set-point (z of its centre of mass), m (finite, > 0): one per vehicle,
+  /// or empty for takeoff_altitude_m for every vehicle. Given, a team that starts in the air
+  /// (initial_altitude_m set) starts each vehicle at its own set-point instead.
+  std::vector<double> altitudes_m;
 
   std::vector<Eigen::Vector3d> palette;  ///< vehicle colours (model/palette.hpp); empty: grey
   SceneFraming framing;
@@ -59,7 +63,19 @@ struct DynamicPlantConfig : DynamicPlantOptions {
 
 /// The team in closed loop with its inner loops. One Step(v_ref, dt) runs dt / physics_timestep_s
 /// MuJoCo steps; before each, every vehicle's inner loop turns its state and set-point (v_ref_i
-/// held over dt, altitude takeoff_altitude_m) into rotor thrust commands.
+/// held over dt, altitude altitudes_m[i] or takeoff_altitude_m) into rotor thrust commands.
+///
+/// Air effects (docs/air.md), added to the drag before every MuJoCo step when switched on:
+/// - ground_effect: each rotor delivers GroundEffectThrustFactor(z, R) times its motor's thrust
+///   (QuadrotorTeam::AddGroundEffect).
+/// - downwash: vehicle j is pushed down by F = CDl w^2, the quadratic drag of the airframe
+///   (CDl = rho C_D A / 2, so DownwashOn()'s drag area is 2 CDl / rho) in the air's downward
+///   velocity w = sum over the other vehicles i of DownwashVelocityMps(wake_i, d, r): d the
+///   height of i's rotor-disc centre above j's, r their horizontal distance, wake_i i's actuator
+///   disc (4 pi R^2) and its delivered thrust. The wakes are sampled at the start of each Step()
+///   and held over dt (a wake needs d / v_h, some 0.2 s per metre at the report airframe's
+///   hover induced velocity of 4.6 m/s, to reach a vehicle below), so the result does not depend
+///   on how the team is split into shards. Every pair is visited: O(N^2) per physics step.
 ///
 /// Faults (returned by Step(), and again by every later Step()): a vehicle upside down (tilt over
 /// 90 deg), touching the ground after its take-off, non-finite state, or any MuJoCo warning.
@@ -107,6 +123,11 @@ class DynamicPlant final : public Plant {
   void AppendExtraColumns(std::vector<double>& row) const override;
 
   const DynamicPlantConfig& config() const { return config_; }
+  /// Vehicle i's altitude set-point, m (DynamicPlantConfig::altitudes_m).
+  double altitude_m(int i) const {
+    return config_.altitudes_m.empty() ? config_.takeoff_altitude_m
+                                       : config_.altitudes_m[static_cast<size_t>(i)];
+  }
   /// Number of MuJoCo models: 1 for a team of at most vehicles_per_shard vehicles or with
   /// vehicle_collisions, else ceil(N / vehicles_per_shard).
   int shard_count() const { return static_cast<int>(shards_.size()); }
@@ -141,6 +162,16 @@ class DynamicPlant final : public Plant {
 
   /// Runs @p substeps physics steps of shard k with the set-points of its rows of @p v_ref.
   void StepShard(Shard& shard, const TeamMatrix& v_ref_ne_mps, long substeps) const;
+  /// The air effects on shard vehicle @p j (ground effect, downwash), added to its applied forces.
+  void AddAirEffects(QuadrotorTeam& team, int j) const;
+  /// Samples every vehicle's wake (wakes_) for downwash.
+  void SampleWakes();
+
+  /// A vehicle's rotor wake as the vehicles below it feel it.
+  struct WakeSource {
+    Eigen::Vector3d disc_W_m = Eigen::Vector3d::Zero();  ///< centre of its rotor discs in W
+    double thrust_n = 0.0;                               ///< delivered thrust, N
+  };
   void UpdatePositions();
 
   DynamicPlantConfig config_;
@@ -153,6 +184,7 @@ class DynamicPlant final : public Plant {
   TeamMatrix p_ne_m_;
   std::optional<PlantFault> fault_;
   bool any_saturated_ = false;  ///< saturated(i) for some i, over the last Step()
+  std::vector<WakeSource> wakes_;  ///< with downwash: every vehicle's, at the start of Step()
 };
 
 /// The scene of the team a DynamicPlant with @p config builds at @p p0_ne_m (N x 2): free bodies,

@@ -79,6 +79,24 @@ class QuadrotorTeam {
   void ApplyDrag(int i);
   /// Clears vehicle i's applied generalised forces (no drag).
   void ClearAppliedForces(int i);
+
+  // Air effects (flight/aero.hpp): added to qfrc_applied after ApplyDrag or ClearAppliedForces.
+  /// Vehicle i's rotor disc centres (its actuators' sites) in W for state @p s, m, in rotor order.
+  std::array<Eigen::Vector3d, 4> rotor_discs_W_m(int i, const VehicleState& s) const;
+  /// GroundEffectThrustFactor(z_k, R) of each rotor k of vehicle i in state @p s: z_k the height
+  /// of its disc above the ground plane (z = 0), R the airframe's rotor radius.
+  Eigen::Vector4d ground_effect_factors(int i, const VehicleState& s) const;
+  /// Adds the ground effect's extra thrust of vehicle i (in state @p s, its present one) to
+  /// qfrc_applied: rotor k, at r_k in B with present thrust f_k (its activation) along its
+  /// actuator's axis a_k (B), gives dF_B = (factor_k - 1) f_k a_k more, so that it delivers
+  /// factor_k f_k in all: F_W += R_WB dF_B at the centre of mass and M_B += r_k x dF_B. Its yaw
+  /// reaction torque is unchanged (the factor compares thrusts at the same power).
+  void AddGroundEffect(int i, const VehicleState& s);
+  /// Adds the world force @p F_W (N) at vehicle i's centre of mass to qfrc_applied.
+  void AddForce(int i, const Eigen::Vector3d& F_W);
+  /// Moves vehicle i, at rest, to height @p z_m (its centre of mass), keeping x, y and attitude;
+  /// for a start in the air before the first step.
+  void SetAltitude(int i, double z_m);
   /// One mj_step with the drag and commands as they are.
   void StepPhysics() { mj_step(model_.get(), data_.get()); }
 

@@ -23,6 +23,14 @@ struct DynamicPlantOptions {
   /// Quadratic aerodynamic drag on the bodies (and its compensation in the inner loop); false
   /// removes both.
   bool aerodynamic_drag = true;
+
+  // Air effects, off by default as the report's program flew them (docs/air.md).
+  /// Ground effect: each rotor's thrust is its command's times GroundEffectThrustFactor(z, R)
+  /// (flight/aero.hpp), z the rotor disc's height above the ground. The inner loop does not know it.
+  bool ground_effect = false;
+  /// Downwash: a vehicle below another is pushed down by the upper one's wake (DownwashOn(),
+  /// flight/aero.hpp). The inner loop does not know it.
+  bool downwash = false;
 };
 
 }  // namespace formsim

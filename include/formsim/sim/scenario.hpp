@@ -41,6 +41,9 @@ class ScenarioError : public std::invalid_argument {
 struct VehicleSpec {
   int id = 1;
   Vector2d initial_position_ne_m = Vector2d::Zero();
+  /// The vehicle's altitude set-point on the dynamic plant, m; empty: dynamic.takeoff_altitude_m.
+  /// The kinematic and lagged plants are planar and ignore it.
+  std::optional<double> altitude_m;
   BiasProfile bias;
 };
 
