@@ -416,7 +416,7 @@ std::string ComparisonMarkdown(const nlohmann::json& c) {
   if (c.contains("inertia_budget") && !c["inertia_budget"].empty()) {
     const nlohmann::json& budget = c["inertia_budget"];
     const nlohmann::json& full = budget.front()["engage_time_s"];
-    md << "\n## Inertia budget (dynamic plant, one cause removed at a time)\n\n"
+    md << "\n## Inertia budget (dynamic plant, one cause removed, or one effect added, at a time)\n\n"
        << "Engagement: mean over the vehicles. Excursion: the largest abs(b_hat - b) after "
           "engagement.\n\n"
        << "| cause removed | overrides | engagement | change | peak excursion |\n"

@@ -196,8 +196,9 @@ int main(int argc, char** argv) {
   compare->add_flag("--force", compare_request.force, "Overwrite an existing comparison folder");
   compare->add_flag("--no-plots", compare_no_plots, "Do not write the PNG figures");
   compare->add_flag("--ablate", compare_request.ablate,
-                    "Also fly the dynamic plant once per physical cause of its lag removed "
-                    "(the inertia budget in comparison.json and comparison.md)");
+                    "Also fly the dynamic plant once per physical cause of its lag removed, "
+                    "and once with the ground effect added (the inertia budget in "
+                    "comparison.json and comparison.md)");
   formsim::VideoRequest& compare_video = compare_request.run_template.video;
   std::string compare_resolution = "1280x720";
   compare->add_option("--video", compare_video.video_path,

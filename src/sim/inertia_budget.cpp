@@ -25,6 +25,9 @@ std::vector<InertiaCause> InertiaCauses() {
          d.aerodynamic_drag = false;
          d.gravity_estimate = false;
        }},
+      // An effect the full plant does not have, added on its own.
+      {"ground_effect", "ground effect added (rotor thrust grows near the ground, docs/air.md)",
+       {"dynamic.ground_effect=true"}, [](DynamicParams& d) { d.ground_effect = true; }},
   };
 }
 

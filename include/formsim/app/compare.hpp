@@ -23,8 +23,8 @@ struct CompareRequest {
   bool force = false;
   bool plots = true;
   bool progress = false;
-  /// --ablate: after the plants, fly the dynamic plant again once per InertiaCause removed
-  /// (sim/inertia_budget.hpp), into OUT/ablate-<cause>/ (no figures, no video), and write the
+  /// --ablate: after the plants, fly the dynamic plant again once per InertiaCause (a cause
+  /// removed, or the ground effect added: sim/inertia_budget.hpp), into OUT/ablate-<cause>/ (no figures, no video), and write the
   /// budget to comparison.json (`inertia_budget`) and comparison.md. The full plant's row is the
   /// dynamic run of `plants` (flown into OUT/ablate-none/ if `plants` has none).
   bool ablate = false;

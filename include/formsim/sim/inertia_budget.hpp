@@ -18,18 +18,21 @@
 
 namespace formsim {
 
-/// One physical cause of the lag and the scenario keys that remove it.
+/// One physical cause of the lag and the scenario keys that remove it, or an effect that the full
+/// plant does not have and the keys that add it.
 struct InertiaCause {
   std::string name;         ///< "climb", "motor_lag", ... (folder ablate-<name>)
-  std::string description;  ///< what is removed, for tables
+  std::string description;  ///< what is removed (or added), for tables
   /// The overrides that remove it, as `--set` would take them ("dynamic.ideal_motors=true").
   std::vector<std::string> overrides;
   /// Applies the overrides to a scenario's dynamic block.
   void (*remove)(DynamicParams&) = nullptr;
 };
 
-/// The causes, in the order they are flown; the last removes all the others at once, which
-/// leaves the horizontal velocity loop alone (and should fly like the lagged plant).
+/// The causes, in the order they are flown: each cause removed on its own; then "all", which
+/// removes them all at once and leaves the horizontal velocity loop alone (and should fly like the
+/// lagged plant); then "ground_effect", which adds the ground effect (dynamic.ground_effect) to
+/// the full plant.
 std::vector<InertiaCause> InertiaCauses();
 
 /// One row of the budget: the dynamic plant with @p cause removed ("none": the full plant).
