@@ -77,6 +77,8 @@ const std::map<std::string, Expectation>& Expectations() {
       {"swap-8", {K::kConverges, 1e-8}},
       // Observed 1.3e-10 m/s (the kinematic plant: no lag, no margin).
       {"report-triangle-safe", {K::kConverges, 1e-8}},
+      // Two vehicles stacked (the kinematic plant ignores the altitudes): observed 4.4e-10 m/s.
+      {"stacked-pair", {K::kConverges, 1e-8}},
       // 2 s of 3000 filtered vehicles (the file's 20 s are for timing, docs/safety.md).
       {"ring-3000-safe", {K::kRuns, 0.0, {"duration_s=2", "output.log_every=1000"}}},
   };
@@ -223,8 +225,8 @@ TEST(ScenarioLibraryTest, EveryExpectationHasItsFile) {
 }
 
 // The dynamic plant (MuJoCo quadrotors): these must converge there too. Bias residuals observed:
-// 1.6e-4 (hexagon) and 1.3e-4 m/s (ring, "tuned" loop), from the vehicles' lag behind their
-// commands; tolerance 2e-3 m/s. report-triangle (the built-in report scenario) is flown on the
+// 1.6e-4 (hexagon), 1.3e-4 (ring, "tuned" loop) and 2.1e-4 m/s (stacked pair, in downwash), from
+// the vehicles' lag behind their commands; tolerance 2e-3 m/s. report-triangle (the built-in report scenario) is flown on the
 // dynamic plant once, by mujoco_test's ReportScenarioTest, with the same checks (edges within
 // 5 cm, bias within 2%).
 class DynamicLibraryTest : public ::testing::TestWithParam<std::string> {};
@@ -262,7 +264,7 @@ TEST(DynamicLibraryTest, ReportTriangleFileIsTheBuiltInReportScenario) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Library, DynamicLibraryTest,
-                         ::testing::Values("hexagon-cycle", "ring-12"), TestName);
+                         ::testing::Values("hexagon-cycle", "ring-12", "stacked-pair"), TestName);
 
 // The benchmark team on the dynamic plant (3000 vehicles in shards of 4): 0.2 s of resting and
 // lifting off, to show that it builds and flies (a whole run: docs/performance.md).
