@@ -73,9 +73,9 @@ struct DynamicPlantConfig : DynamicPlantOptions {
 ///   velocity w = sum over the other vehicles i of DownwashVelocityMps(wake_i, d, r): d the
 ///   height of i's rotor-disc centre above j's, r their horizontal distance, wake_i i's actuator
 ///   disc (4 pi R^2) and its delivered thrust. The wakes are sampled at the start of each Step()
-///   and held over dt (a wake needs d / v_h, some 0.2 s per metre at the report airframe's
-///   hover induced velocity of 4.6 m/s, to reach a vehicle below), so the result does not depend
-///   on how the team is split into shards. Every pair is visited: O(N^2) per physics step.
+///   and held over dt (a wake needs about d / v_h to reach a vehicle below, 0.22 s per metre at
+///   the report airframe's hover induced velocity of 4.55 m/s), so the result does not depend on
+///   how the team is split into shards. Every pair is visited: O(N^2) per physics step.
 ///
 /// Faults (returned by Step(), and again by every later Step()): a vehicle upside down (tilt over
 /// 90 deg), touching the ground after its take-off, non-finite state, or any MuJoCo warning.
