@@ -44,6 +44,7 @@ add_library(formsim_sim
   sim/dynamic_params.cpp
   sim/safety_params.cpp
   sim/lagged_params.cpp
+  sim/wind_params.cpp
   sim/simulation.cpp
   sim/run_statistics.cpp
   sim/trajectory_recorder.cpp

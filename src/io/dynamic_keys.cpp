@@ -1,8 +1,8 @@
 #include "formsim/io/dynamic_keys.hpp"
 
-#include "formsim/io/param_yaml.hpp"
-
 #include <string>
+
+#include "formsim/io/param_yaml.hpp"
 
 namespace formsim {
 
@@ -12,12 +12,14 @@ void ReadDynamicKeys(YamlReader& r, const YAML::Node& node, const std::string& k
 }
 
 void WriteDynamicKeys(YAML::Emitter& out, const DynamicParams& p) {
-  // The air effects' switches are written only when on, as an optional block is only when given:
-  // a scenario without them resolves to a copy that names none of them.
+  // Keys written only away from their defaults, as an optional block is only when given: a
+  // scenario without them resolves to a copy that names none of them. The air effects' switches
+  // only when on; velocity_reference only when air.
   for (const auto& row : DynamicParamTable()) {
     const std::string key = row.key;
-    const bool air_effect = key == "ground_effect" || key == "downwash";
-    if (air_effect && !(key == "ground_effect" ? p.ground_effect : p.downwash)) continue;
+    if (key == "ground_effect" && !p.ground_effect) continue;
+    if (key == "downwash" && !p.downwash) continue;
+    if (key == "velocity_reference" && p.velocity_reference == VelocityReference::kGround) continue;
     WriteParamRow(out, row, p);
   }
 }

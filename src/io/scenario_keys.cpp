@@ -16,6 +16,7 @@
 #include "formsim/sim/lagged_params.hpp"
 #include "formsim/sim/safety_params.hpp"
 #include "formsim/sim/scenario.hpp"
+#include "formsim/sim/wind_params.hpp"
 
 namespace formsim {
 namespace {
@@ -91,6 +92,9 @@ std::vector<ScenarioKeyFamily> ScenarioKeyReference() {
   out.push_back(Family("dynamic", "The MuJoCo quadrotor plant (--plant dynamic); a gain key overrides its inner_loop preset's value.", DynamicParamTable()));
   out.push_back(Family("safety", "The barrier-certificate safety filter (written only when enabled).", SafetyParamTable()));
   out.push_back(Family("network", "Delay, loss and range of the links (absent: a perfect network).", NetworkParamTable()));
+  out.push_back(Family("wind", "The air's horizontal velocity on every plant (absent: still air; docs/air.md).", WindParamTable()));
+  out.push_back(Family("wind.sinusoid", "A sinusoid added to the mean wind.", WindSinusoidParamTable()));
+  out.push_back(Family("wind.gusts", "Dryden gusts added to the mean wind (absent: none), along the mean's direction (North when the mean is zero) and across it.", WindGustParamTable()));
   return out;
 }
 

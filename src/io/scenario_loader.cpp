@@ -409,6 +409,23 @@ void ReadEstimator(YamlReader& r, const YAML::Node& node, Scenario& s) {
   ReadParamValues(r, node, "estimator", TeamParamTable(), s.team);
 }
 
+// wind: its own row (mean_ne_mps) and two sub-blocks, sinusoid and gusts, each a table.
+WindKeys ReadWind(YamlReader& r, const YAML::Node& node) {
+  std::vector<std::string> keys = ParamKeys(WindParamTable());
+  keys.push_back("sinusoid");
+  keys.push_back("gusts");
+  r.ExpectMap(node, "wind", keys);
+  WindKeys w;
+  ReadParamValues(r, node, "wind", WindParamTable(), w);
+  if (const YAML::Node s = node["sinusoid"]) {
+    ReadParams(r, s, "wind.sinusoid", WindSinusoidParamTable(), w);
+  }
+  if (const YAML::Node g = node["gusts"]) {
+    ReadParams(r, g, "wind.gusts", WindGustParamTable(), w.gusts.emplace());
+  }
+  return w;
+}
+
 // Whether @p name is one of the presets @p available (any name when none are listed).
 bool IsOneOf(const std::string& name, const std::vector<std::string>& available) {
   return available.empty() || std::find(available.begin(), available.end(), name) != available.end();
@@ -451,7 +468,7 @@ Scenario ReadScenario(YamlReader& r, const YAML::Node& root, const ScenarioConte
   r.ExpectMap(root, "",
               {"name", "description", "duration_s", "dt_s", "vehicles", "graph", "formation",
                "controller", "estimator", "engagement", "measurement", "output", "lagged",
-               "dynamic", "safety", "network"});
+               "dynamic", "safety", "network", "wind"});
   Scenario s;
   s.vehicles.clear();
   ReadParamValues(r, root, "", ScenarioParamTable(), s);
@@ -490,6 +507,7 @@ Scenario ReadScenario(YamlReader& r, const YAML::Node& root, const ScenarioConte
   if (const YAML::Node d = root["dynamic"]) ReadDynamicKeys(r, d, "dynamic", s.dynamic);
   if (const YAML::Node b = root["safety"]) ReadParams(r, b, "safety", SafetyParamTable(), s.safety);
   if (const YAML::Node w = root["network"]) ReadParams(r, w, "network", NetworkParamTable(), s.network.emplace());
+  if (const YAML::Node w = root["wind"]) s.wind = ReadWind(r, w);
   CheckPreset(r, "dynamic.airframe", s.dynamic.airframe, context.airframes, "airframe", " in models/airframes");
   CheckPreset(r, "dynamic.inner_loop", s.dynamic.inner_loop, context.inner_loops, "inner-loop preset", "");
 

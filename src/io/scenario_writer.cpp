@@ -161,6 +161,26 @@ std::string ScenarioToYaml(const Scenario& s) {
     out << YAML::Comment("network.delay_s: " + FormatNumber(used.delay_s) + " s = " +
                          std::to_string(steps) + " steps of dt_s");
   }
+  if (s.wind) {  // only when given, likewise
+    const WindKeys& w = *s.wind;
+    out << YAML::Key << "wind" << YAML::Value << YAML::BeginMap;
+    WriteParams(out, WindParamTable(), w);
+    out << YAML::Key << "sinusoid" << YAML::Value << YAML::BeginMap;
+    WriteParams(out, WindSinusoidParamTable(), w);
+    out << YAML::EndMap;
+    if (w.gusts) {
+      out << YAML::Key << "gusts" << YAML::Value << YAML::BeginMap;
+      WriteParams(out, WindGustParamTable(), *w.gusts);
+      out << YAML::EndMap;
+    }
+    out << YAML::EndMap;
+    if (w.gusts) {
+      // The scales as flown (the intensity's at the altitude, unless given).
+      const LowAltitudeGusts scales = ResolvedGustScales(*w.gusts, s.dynamic.takeoff_altitude_m);
+      out << YAML::Comment("wind.gusts: sigma_mps " + FormatNumber(scales.sigma_mps) +
+                           ", length_scale_m " + FormatNumber(scales.length_scale_m) + " as flown");
+    }
+  }
 
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

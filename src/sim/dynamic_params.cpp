@@ -15,6 +15,10 @@ const ParamTable<DynamicParams, InnerLoopParams>& DynamicParamTable() {
     return Param<D, P>{key, member, f.unit, f.range, doc, f.field};
   };
   const ParamRange non_negative = ParamRange::Closed(0.0, 1e4);
+  // The member sits in the DynamicPlantOptions base: EnumOf would make a row of the base.
+  const ParamEnum<D> velocity_reference = {
+      [](const D& d) { return static_cast<int>(d.velocity_reference); },
+      [](D& d, int v) { d.velocity_reference = static_cast<VelocityReference>(v); }};
   // clang-format off
   static const ParamTable<D, P> table = {
     {"airframe", &D::airframe, "", ParamRange::Any(), "preset file models/airframes/<name>.yaml"},
@@ -40,6 +44,7 @@ const ParamTable<DynamicParams, InnerLoopParams>& DynamicParamTable() {
     {"ideal_attitude", &D::ideal_attitude, "", {}, "the commanded attitude is reached at once"},
     {"aerodynamic_drag", &D::aerodynamic_drag, "", {}, "quadratic drag on the airframe (and its compensation)"},
     {"gravity_estimate", &D::gravity_estimate, "", {}, "the report program's online gravity estimate, where the preset has one"},
+    {"velocity_reference", velocity_reference, "", ParamRange::OneOf({"ground", "air"}), "the inner loop's velocity feedback: ground (v) or air (v - wind; docs/air.md)"},
     // Air effects (docs/air.md); written to the resolved scenario only when on.
     {"ground_effect", &D::ground_effect, "", {}, "rotor thrust grows near the ground: T / T_inf = 1 / (1 - (R / 4z)^2), held below z = R / 2"},
     {"downwash", &D::downwash, "", {}, "a vehicle below another is pushed down by its rotor wake"},

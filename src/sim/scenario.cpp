@@ -207,7 +207,8 @@ void Scenario::Validate() const {
   const long pairs = n <= 10 ? static_cast<long>(n) * (n - 1) / 2 : m;
   const long columns = 2 + 12L * n + pairs + (n <= 10 ? m : 0) + (safety.enabled ? n : 0) +
                       (network ? 2 + (n <= 10 ? m : 0) : 0) +  // links_up, lambda2, link_up_j
-                      (team.law != FormationLawKind::kDisplacement || motion ? 6 : 0);  // law errors
+                      (team.law != FormationLawKind::kDisplacement || motion ? 6 : 0) +  // law errors
+                      (wind ? 2L * n : 0);  // wind_north_i, wind_east_i
   const long rows = step_count() / output.log_every + 1;
   Require(static_cast<double>(rows) * static_cast<double>(columns) <=
               static_cast<double>(RunLimits::kMaxLogCells),
@@ -240,6 +241,9 @@ void Scenario::Validate() const {
             "delay_s / dt_s x vehicles = " + Text(snapshots) +
                 " positions in the delay line; the limit (RunLimits::kMaxDelayLineRows) is " +
                 std::to_string(RunLimits::kMaxDelayLineRows));
+  }
+  if (wind) {
+    if (const auto bad = FirstInvalidWindKey(*wind)) throw ScenarioError(bad->first, bad->second);
   }
 }
 

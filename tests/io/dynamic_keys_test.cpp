@@ -61,7 +61,8 @@ std::string ValidValue(const Row& row) {
   if (std::holds_alternative<bool DynamicParams::*>(row.member)) {
     return formsim::testing::ParamMemberText(row, defaults) == "true" ? "false" : "true";
   }
-  if (std::holds_alternative<std::string DynamicParams::*>(row.member)) {
+  if (std::holds_alternative<std::string DynamicParams::*>(row.member) ||
+      std::holds_alternative<ParamEnum<DynamicParams>>(row.member)) {
     return row.range.choices.empty() ? "some-other-name" : row.range.choices.back();
   }
   const ParamRange& r = row.range;
@@ -84,6 +85,7 @@ std::vector<std::string> OutOfRangeValues(const Row& row) {
     if (row.range.choices.empty()) return {};
     return {"not-one-of-them"};
   }
+  if (std::holds_alternative<ParamEnum<DynamicParams>>(row.member)) return {"not-one-of-them"};
   const ParamRange& r = row.range;
   std::vector<std::string> out;
   if (std::isfinite(r.lo)) {
@@ -122,11 +124,13 @@ TEST(DynamicKeysTest, EveryRowRoundTripsThroughTheResolvedScenario) {
     const Scenario again = LoadScenarioText(resolved, "resolved.yaml");
     EXPECT_EQ(formsim::testing::ParamMemberText(row, again.dynamic), value) << "dynamic." << row.key << " in\n" << resolved;
     // An override not given is not written, so the resolved scenario keeps following its preset;
-    // an air effect's switch is written only when on (it is off by default).
+    // nor is a key at a default that is left out of the copy: an air effect's switch when off,
+    // velocity_reference at ground (the resolved copy it had without them).
     const bool written = plain.find(std::string("  ") + row.key + ":") != std::string::npos;
     const std::string key = row.key;
     const bool air_effect = key == "ground_effect" || key == "downwash";
-    EXPECT_EQ(written, !air_effect && formsim::testing::ParamMemberText(row, defaults) != "(empty)")
+    EXPECT_EQ(written, !air_effect && key != "velocity_reference" &&
+                           formsim::testing::ParamMemberText(row, defaults) != "(empty)")
         << "dynamic." << row.key;
     if (air_effect) {
       EXPECT_NE(resolved.find("  " + key + ": true"), std::string::npos) << resolved;

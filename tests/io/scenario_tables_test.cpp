@@ -27,6 +27,7 @@
 #include "formsim/io/scenario_loader.hpp"
 #include "formsim/sim/lagged_params.hpp"
 #include "formsim/sim/scenario.hpp"
+#include "formsim/sim/wind_params.hpp"
 
 namespace formsim {
 namespace {
@@ -137,10 +138,20 @@ std::pair<std::string, std::string> WithValue(Place place, const std::string& bl
   switch (place) {
     case Place::kTop:
       return {text + line + "\n", std::string(row.key) + entry};
-    case Place::kBlock:
-      // A safety block is written back only when enabled.
-      return {text + block + ":\n" + (block == "safety" ? "  enabled: true\n" : "") + "  " + line + "\n",
+    case Place::kBlock: {
+      // A safety block is written back only when enabled. A dotted block ("wind.gusts") is a
+      // mapping inside its parent's.
+      std::string head;
+      std::string indent;
+      for (size_t from = 0; from <= block.size();) {
+        const size_t dot = std::min(block.find('.', from), block.size());
+        head += indent + block.substr(from, dot - from) + ":\n";
+        indent += "  ";
+        from = dot + 1;
+      }
+      return {text + head + (block == "safety" ? "  enabled: true\n" : "") + indent + line + "\n",
               block + "." + row.key + entry};
+    }
     case Place::kVehicle: {
       const std::string first = "    initial_position_ne_m: [0, 0]\n    bias_ne_mps: [0.1, 0.1]\n";
       text.replace(text.find(first), first.size(),
@@ -230,6 +241,9 @@ TEST(ScenarioTablesTest, EveryRowIsRefusedJustOutsideItsRangeAndAcceptedInside) 
   CheckFamily(Place::kBlock, "dynamic", DynamicParamTable());
   CheckFamily(Place::kBlock, "safety", SafetyParamTable());
   CheckFamily(Place::kBlock, "network", NetworkParamTable());
+  CheckFamily(Place::kBlock, "wind", WindParamTable());
+  CheckFamily(Place::kBlock, "wind.sinusoid", WindSinusoidParamTable());
+  CheckFamily(Place::kBlock, "wind.gusts", WindGustParamTable());
 }
 
 TEST(ScenarioTablesTest, TheHighEndOfDurationIsItsRow) {
@@ -398,7 +412,12 @@ TEST(ScenarioTablesTest, TheKeyReferenceListsEveryKeyOnce) {
                           "lagged.velocity_time_constant_s", "dynamic.max_tilt_deg",
                           "safety.radius_m", "network.delay_s", "controller.law",
                           "formation.motion.velocity_ne_mps", "formation.motion.waypoints_ne_m",
-                          "formation.motion.leaders"}) {
+                          "formation.motion.leaders", "wind.mean_ne_mps",
+                          "wind.sinusoid.amplitude_ne_mps", "wind.sinusoid.period_s",
+                          "wind.gusts.model", "wind.gusts.intensity", "wind.gusts.sigma_mps",
+                          "wind.gusts.length_scale_m", "wind.gusts.altitude_m",
+                          "wind.gusts.airspeed_mps", "wind.gusts.correlation", "wind.gusts.seed",
+                          "dynamic.velocity_reference"}) {
     EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
   }
   EXPECT_NE(ScenarioKeysMarkdown().find("| `estimator.fuse_every` | steps | 1..1000000 | 10 |"),

@@ -16,7 +16,8 @@ void ReadDynamicKeys(YamlReader& reader, const YAML::Node& node, const std::stri
                      DynamicParams& params);
 
 /// Writes every dynamic key (as a mapping's entries) for the resolved scenario; an override only
-/// when it is given, an air effect's switch (ground_effect, downwash) only when it is on.
+/// when it is given, an air effect's switch (ground_effect, downwash) only when it is on,
+/// velocity_reference only when it is air.
 void WriteDynamicKeys(YAML::Emitter& out, const DynamicParams& params);
 
 }  // namespace formsim

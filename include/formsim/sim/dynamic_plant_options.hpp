@@ -7,6 +7,17 @@
 
 namespace formsim {
 
+/// What the inner loop's horizontal velocity feedback measures (`dynamic.velocity_reference`).
+enum class VelocityReference {
+  /// The velocity over the ground, v (GPS, motion capture): a wind w is a disturbance the loop
+  /// rejects, up to the drag it does not know (docs/air.md).
+  kGround,
+  /// The velocity through the air, v - w (a vehicle without ground-speed sensing): the loop holds
+  /// v - w at its set-point, so a steady wind adds w to the ground velocity, as the report's
+  /// bias does.
+  kAir,
+};
+
 struct DynamicPlantOptions {
   double physics_timestep_s = 0.002;  ///< MuJoCo timestep, s; the outer dt must be a multiple
   double takeoff_altitude_m = 4.0;    ///< altitude set-point of every vehicle, m
@@ -23,6 +34,9 @@ struct DynamicPlantOptions {
   /// Quadratic aerodynamic drag on the bodies (and its compensation in the inner loop); false
   /// removes both.
   bool aerodynamic_drag = true;
+  /// The inner loop's velocity feedback, and the velocity its drag compensation uses: ground
+  /// (v, knowing no wind: CDl v |v|) or air (v - w, which is what the drag acts on).
+  VelocityReference velocity_reference = VelocityReference::kGround;
 
   // Air effects, off by default as the report's program flew them (docs/air.md).
   /// Ground effect: each rotor's thrust is its command's times GroundEffectThrustFactor(z, R)

@@ -19,6 +19,7 @@
 #include "formsim/sim/dynamic_params.hpp"
 #include "formsim/sim/lagged_params.hpp"
 #include "formsim/sim/safety_params.hpp"
+#include "formsim/sim/wind_params.hpp"
 
 namespace formsim {
 
@@ -91,6 +92,9 @@ struct Scenario {
   /// The `formation.motion` block (core/reference_motion.hpp); empty: the target stays where the
   /// law puts it. The law itself is team.law (`controller.law`).
   std::optional<ReferenceMotionParams> motion;
+  /// The `wind:` block (sim/wind_params.hpp, docs/air.md); empty: still air, whose runs are those
+  /// without the block to the bit.
+  std::optional<WindKeys> wind;
 
   /// Number of steps of the run, round(duration_s / dt_s).
   long step_count() const;
