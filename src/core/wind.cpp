@@ -201,9 +201,10 @@ void WindField::Step() {
 }
 
 void WindField::Update() {
-  const Vector2d steady =
+  steady_ne_mps_ =
       params_.mean_ne_mps +
       params_.sinusoid_amplitude_ne_mps * std::sin(2.0 * kPi * time_s() / params_.sinusoid_period_s);
+  const Vector2d& steady = steady_ne_mps_;
   for (int i = 0; i < vehicle_count_; ++i) {
     Vector2d w = steady;
     if (!gusts_.empty()) {

@@ -208,6 +208,33 @@ nlohmann::json MakeSummary(const Simulation& sim, const RunOutcome& outcome,
     }
     j["formation_law"] = law;
   }
+  // Only with a wind block, so that runs without one keep their summary to the byte.
+  if (const WindField* wind = sim.wind()) {
+    const WindParams& wp = wind->params();
+    const std::optional<Vector2d> measured = stats.measured_gust_sigma_uv_mps();
+    const auto gust = [&](auto value) {
+      return wp.gusts ? nlohmann::json(value(*wp.gusts)) : nlohmann::json(nullptr);
+    };
+    nlohmann::json w = {
+        {"model", wp.gusts ? "dryden" : "none"},
+        {"mean_ne_mps", Pair(wp.mean_ne_mps)},
+        {"sinusoid_amplitude_ne_mps", Pair(wp.sinusoid_amplitude_ne_mps)},
+        {"sinusoid_period_s", wp.sinusoid_period_s},
+        {"longitudinal_axis_ne", Pair(wind->longitudinal_axis_ne())},
+        {"gust_sigma_mps", gust([](const DrydenParams& d) { return d.sigma_mps; })},
+        {"gust_length_scale_m", gust([](const DrydenParams& d) { return d.length_scale_m; })},
+        {"gust_airspeed_mps", gust([](const DrydenParams& d) { return d.airspeed_mps; })},
+        {"gust_sigma_measured_longitudinal_mps", measured ? nlohmann::json((*measured)(0)) : nlohmann::json(nullptr)},
+        {"gust_sigma_measured_lateral_mps", measured ? nlohmann::json((*measured)(1)) : nlohmann::json(nullptr)},
+        {"correlation", wp.gusts ? nlohmann::json(wp.correlation == GustCorrelation::kShared ? "shared" : "independent")
+                                 : nlohmann::json(nullptr)},
+        {"seed", wp.gusts ? nlohmann::json(s.wind->gusts->seed) : nlohmann::json(nullptr)}};
+    if (plant.name() == "dynamic") {
+      w["velocity_reference"] =
+          s.dynamic.velocity_reference == VelocityReference::kAir ? "air" : "ground";
+    }
+    j["wind"] = w;
+  }
   j["engagement"] = {{"min_time_s", s.team.engagement.min_time_s},
                      {"bias_rate_threshold_mps2", s.team.engagement.bias_rate_threshold_mps2}};
   return j;

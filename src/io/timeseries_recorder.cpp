@@ -133,6 +133,7 @@ struct RowShape {
   bool network_columns;
   bool safety_columns;
   int law_columns;
+  bool wind_columns;
 };
 
 // The formation law's columns (FormationLawStage): 3 under the distance or bearing law or with
@@ -210,6 +211,12 @@ void VisitRow(const StepView& v, const RowShape& shape, std::vector<double>& ext
       out.TailNumber(stage->reference_position_ne_m()(0));
       out.TailNumber(stage->reference_position_ne_m()(1));
       out.TailNumber(stage->centroid_error_ne_m().norm());
+    }
+  }
+  if (shape.wind_columns) {
+    for (int i = 0; i < n; ++i) {
+      out.TailNumber(v.wind_ne_mps(i, 0));
+      out.TailNumber(v.wind_ne_mps(i, 1));
     }
   }
   out.EndRow();
@@ -316,6 +323,13 @@ std::vector<std::string> TimeseriesColumnNames(const Scenario& scenario, const P
                                    "law_shape_error_m", "ref_north_m", "ref_east_m",
                                    "centroid_error_m"};
   for (int c = 0; c < law_columns; ++c) h.push_back(law_names[c]);
+  // Only with a wind block, likewise: the air's velocity at each vehicle, w(t_k).
+  if (scenario.wind) {
+    for (int i = 1; i <= n; ++i) {
+      h.push_back("wind_north_" + std::to_string(i));
+      h.push_back("wind_east_" + std::to_string(i));
+    }
+  }
   return h;
 }
 
@@ -331,7 +345,8 @@ TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& 
       per_edge_columns_(scenario.vehicles.size() <= 10),
       safety_columns_(scenario.team.safety.has_value()),
       network_columns_(scenario.network.has_value()),
-      law_columns_(LawColumns(scenario)) {
+      law_columns_(LawColumns(scenario)),
+      wind_columns_(scenario.wind.has_value()) {
   const int n = static_cast<int>(scenario.vehicles.size());
   {
     std::string h;
@@ -360,7 +375,8 @@ TimeseriesRecorder::TimeseriesRecorder(const std::string& path, const Scenario& 
   const std::size_t edges = scenario.edges.size();
   const std::size_t tail_cells = edges + (network_columns_ ? 2 + edges : 0) + extra_names.size() +
                                  (safety_columns_ ? static_cast<std::size_t>(n) : 0) +
-                                 static_cast<std::size_t>(law_columns_);
+                                 static_cast<std::size_t>(law_columns_) +
+                                 (wind_columns_ ? 2 * static_cast<std::size_t>(n) : 0);
   const std::size_t row_doubles = slots_.size() + static_cast<std::size_t>(n) + 1 + 2 * tail_cells;
   // 4096 doubles a block (about 75 rows of the report): small enough that the ring and its texts
   // touch few pages (the report run faults 417 pages, against 765 with 16384), large enough that
@@ -535,7 +551,7 @@ void TimeseriesRecorder::Commit() {
 
 void TimeseriesRecorder::WriteRow(const StepView& v) {
   BlockRow out{*current_};
-  VisitRow(v, {pairs_, per_edge_columns_, network_columns_, safety_columns_, law_columns_}, extras_, out);
+  VisitRow(v, {pairs_, per_edge_columns_, network_columns_, safety_columns_, law_columns_, wind_columns_}, extras_, out);
   ++rows_;
   last_logged_step_ = v.step;
   if (current_->size() >= block_fill_) HandOver();
@@ -559,11 +575,12 @@ TimeseriesTable::TimeseriesTable(const Scenario& scenario, const Plant& plant)
       per_edge_columns_(scenario.vehicles.size() <= 10),
       network_columns_(scenario.network.has_value()),
       safety_columns_(scenario.team.safety.has_value()),
-      law_columns_(LawColumns(scenario)) {}
+      law_columns_(LawColumns(scenario)),
+      wind_columns_(scenario.wind.has_value()) {}
 
 void TimeseriesTable::Append(const StepView& view) {
   TableRow out{columns_};
-  VisitRow(view, {pairs_, per_edge_columns_, network_columns_, safety_columns_, law_columns_}, extras_, out);
+  VisitRow(view, {pairs_, per_edge_columns_, network_columns_, safety_columns_, law_columns_, wind_columns_}, extras_, out);
   last_logged_step_ = view.step;
 }
 

@@ -126,6 +126,7 @@ void DynamicPlant::StepShard(Shard& shard, const TeamMatrix& v_ref_ne_mps, long 
   const int first = team.first_vehicle_index();
   InnerLoopSetpoint setpoint;
   const double h = team.timestep_s();
+  const bool air_referenced = config_.velocity_reference == VelocityReference::kAir;
   std::fill(shard.saturated.begin(), shard.saturated.end(), 0);
   for (long k = 0; k < substeps; ++k) {
     // The inner loop runs every control_every_ physics steps and its commands are held between
@@ -133,7 +134,9 @@ void DynamicPlant::StepShard(Shard& shard, const TeamMatrix& v_ref_ne_mps, long 
     const bool control_step = shard.physics_steps++ % control_every_ == 0;
     for (int j = 0; j < team.vehicle_count(); ++j) {
       if (control_step) {
-        const VehicleState state = team.state(j);
+        VehicleState state = team.state(j);
+        // An air-referenced loop measures its velocity through the air.
+        if (air_referenced) state.v_W_mps -= team.air_velocity_W_mps(j);
         setpoint.v_ref_W_xy_mps = XyFromNe(v_ref_ne_mps.row(first + j).transpose());
         setpoint.altitude_m = altitude_m(first + j);
         InnerLoop& loop = shard.loops[static_cast<size_t>(j)];
@@ -262,6 +265,20 @@ std::optional<PlantFault> DynamicPlant::Step(const TeamMatrix& v_ref_ne_mps, dou
   }
   UpdatePositions();
   return fault_;
+}
+
+void DynamicPlant::SetAirVelocities(const TeamMatrix& air_velocity_ne_mps) {
+  if (air_velocity_ne_mps.rows() != vehicle_count() || air_velocity_ne_mps.cols() != 2) {
+    throw std::invalid_argument("air_velocity_ne_mps: expected " + std::to_string(vehicle_count()) +
+                                " x 2");
+  }
+  for (auto& shard : shards_) {
+    QuadrotorTeam& team = shard->team;
+    for (int j = 0; j < team.vehicle_count(); ++j) {
+      const int i = team.first_vehicle_index() + j;
+      team.SetAirVelocity(j, EnuFromNe(air_velocity_ne_mps.row(i).transpose(), 0.0));
+    }
+  }
 }
 
 std::optional<std::vector<std::pair<int, int>>> DynamicPlant::vehicle_contacts() const {

@@ -45,6 +45,7 @@ QuadrotorTeam::QuadrotorTeam(const Airframe& airframe, const SceneOptions& optio
   // the activations of stateful actuators, which come last, in actuator order).
   if (m.na != m.nu) throw std::runtime_error("every rotor actuator must have motor dynamics");
   vehicles_.resize(static_cast<size_t>(n));
+  air_W_mps_.assign(static_cast<size_t>(n), Eigen::Vector3d::Zero());
   vehicle_of_geom_.assign(static_cast<size_t>(m.ngeom), -1);
   for (int i = 0; i < n; ++i) {
     Vehicle& v = vehicles_[static_cast<size_t>(i)];
@@ -75,6 +76,7 @@ QuadrotorTeam::QuadrotorTeam(const QuadrotorTeam& prototype,
       model_(prototype.model_),
       data_(MakeMjData(*model_)),
       vehicles_(prototype.vehicles_),
+      air_W_mps_(prototype.vehicles_.size(), Eigen::Vector3d::Zero()),
       vehicle_of_geom_(prototype.vehicle_of_geom_),
       ground_geom_(prototype.ground_geom_) {
   if (initial_positions_ne_m.rows() != vehicle_count() || initial_positions_ne_m.cols() != 2 ||
@@ -216,7 +218,8 @@ void QuadrotorTeam::ApplyDrag(int i, const VehicleState& s) {
   // of mass (the <inertial> sits at 0), then a moment in B. So qfrc_applied takes F_W and M_B as
   // they are: the same forces as xfrc_applied (F_W, R_WB M_B) at the centre of mass, without the
   // Jacobians MuJoCo would compute for every body with a non-zero xfrc_applied.
-  const Eigen::Vector3d F_W = -cd_linear * s.v_W_mps.cwiseProduct(s.v_W_mps.cwiseAbs());
+  const Eigen::Vector3d v_air_W = s.v_W_mps - air_W_mps_[static_cast<size_t>(i)];  // through the air
+  const Eigen::Vector3d F_W = -cd_linear * v_air_W.cwiseProduct(v_air_W.cwiseAbs());
   const Eigen::Vector3d M_B = -cd_angular * s.w_B_radps.cwiseProduct(s.w_B_radps.cwiseAbs());
   mjtNum* q = data_->qfrc_applied + vehicles_[static_cast<size_t>(i)].qvel;
   for (int a = 0; a < 3; ++a) {

@@ -25,13 +25,30 @@ std::optional<PlantFault> KinematicPlant::Step(const TeamMatrix& v_ref_ne_mps, d
   double* v_now = v_ne_mps_.data();
   const double* v = v_ref_ne_mps.data();
   double finite = 0.0;
-  for (Eigen::Index k = 0; k < size; ++k) {
-    v_now[k] = v[k];
-    p[k] += dt_s * v[k];
-    finite += p[k] - p[k];
+  if (air_ne_mps_.size() == 0) {
+    for (Eigen::Index k = 0; k < size; ++k) {
+      v_now[k] = v[k];
+      p[k] += dt_s * v[k];
+      finite += p[k] - p[k];
+    }
+  } else {
+    // The air carries the vehicle: its ground velocity is v_ref + w.
+    const double* w = air_ne_mps_.data();
+    for (Eigen::Index k = 0; k < size; ++k) {
+      v_now[k] = v[k] + w[k];
+      p[k] += dt_s * v_now[k];
+      finite += p[k] - p[k];
+    }
   }
   if (finite != 0.0) return PlantFault{"non-finite position", std::nullopt, "position"};
   return std::nullopt;
+}
+
+void KinematicPlant::SetAirVelocities(const TeamMatrix& air_velocity_ne_mps) {
+  if (air_velocity_ne_mps.rows() != p_ne_m_.rows() || air_velocity_ne_mps.cols() != 2) {
+    throw std::invalid_argument("KinematicPlant::SetAirVelocities: the air velocity must be N x 2");
+  }
+  air_ne_mps_ = air_velocity_ne_mps;
 }
 
 }  // namespace formsim

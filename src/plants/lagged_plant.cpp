@@ -20,10 +20,26 @@ std::optional<PlantFault> LaggedPlant::Step(const TeamMatrix& v_ref_ne_mps, doub
   const double a = std::exp(-dt_s / tau);
   TeamMatrix& dv = dv_ne_mps_;  // a member: a step allocates nothing
   dv = v_ne_mps_ - v_ref_ne_mps;
-  p_ne_m_ += dt_s * v_ref_ne_mps + tau * (1.0 - a) * dv;
+  if (air_ne_mps_.size() == 0) {
+    p_ne_m_ += dt_s * v_ref_ne_mps + tau * (1.0 - a) * dv;
+  } else {
+    p_ne_m_ += dt_s * (v_ref_ne_mps + air_ne_mps_) + tau * (1.0 - a) * dv;  // p_dot = v + w
+  }
   v_ne_mps_ = v_ref_ne_mps + a * dv;
   if (!p_ne_m_.allFinite()) return PlantFault{"non-finite position", std::nullopt, "position"};
   return std::nullopt;
+}
+
+TeamMatrix LaggedPlant::velocities_ne_mps() const {
+  if (air_ne_mps_.size() == 0) return v_ne_mps_;
+  return v_ne_mps_ + air_ne_mps_;
+}
+
+void LaggedPlant::SetAirVelocities(const TeamMatrix& air_velocity_ne_mps) {
+  if (air_velocity_ne_mps.rows() != p_ne_m_.rows() || air_velocity_ne_mps.cols() != 2) {
+    throw std::invalid_argument("LaggedPlant::SetAirVelocities: the air velocity must be N x 2");
+  }
+  air_ne_mps_ = air_velocity_ne_mps;
 }
 
 std::vector<std::string> LaggedPlant::ExtraColumnNames() const {

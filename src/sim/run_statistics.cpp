@@ -17,14 +17,28 @@ RunStatistics::RunStatistics(std::optional<double> airframe_span_m, int sample_e
   if (sample_every < 1) throw std::invalid_argument("sample_every: must be >= 1");
 }
 
-void RunStatistics::Sample(const StepView& view) {
+const TeamMatrix& RunStatistics::Disturbance(const StepView& view) {
+  if (view.wind == nullptr) return view.true_biases_ne_mps;
+  disturbance_ne_mps_ = view.true_biases_ne_mps + view.wind_ne_mps;
+  return disturbance_ne_mps_;
+}
+
+std::optional<Vector2d> RunStatistics::measured_gust_sigma_uv_mps() const {
+  if (gust_samples_ == 0) return std::nullopt;
+  const double count = static_cast<double>(gust_samples_);
+  const Vector2d mean = gust_sum_uv_ / count;
+  const Vector2d var = (gust_sum_sq_uv_ / count - mean.cwiseProduct(mean)).cwiseMax(0.0);
+  return Vector2d(var.cwiseSqrt());
+}
+
+void RunStatistics::Sample(const StepView& view, const TeamMatrix& d) {
   last_sampled_step_ = view.step;
   const FormationTeam& team = view.team;
   const int n = team.vehicle_count();
   peak_bias_errors_mps_.resize(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     if (!team.engage_time_s(i)) continue;  // latched: engaged now means engaged at or before t
-    const double error = (team.bias_estimates_ne_mps().row(i) - view.true_biases_ne_mps.row(i))
+    const double error = (team.bias_estimates_ne_mps().row(i) - d.row(i))
                              .cwiseAbs()
                              .maxCoeff();
     std::optional<double>& peak = peak_bias_errors_mps_[static_cast<size_t>(i)];
@@ -50,11 +64,22 @@ void RunStatistics::Sample(const StepView& view) {
 
 void RunStatistics::OnFinish(const StepView& last, const RunOutcome&) {
   last_true_biases_ne_mps_ = last.true_biases_ne_mps;
-  if (last.step != last_sampled_step_) Sample(last);
+  if (last.step != last_sampled_step_) Sample(last, Disturbance(last));
 }
 
 void RunStatistics::OnStep(const StepView& view) {
   const int n = view.team.vehicle_count();
+  const TeamMatrix& d = Disturbance(view);
+  if (view.wind != nullptr && view.wind->params().gusts) {
+    const WindField& w = *view.wind;
+    for (int i = 0; i < n; ++i) {
+      const Vector2d g = view.wind_ne_mps.row(i).transpose() - w.steady_ne_mps();
+      const Vector2d uv(g.dot(w.longitudinal_axis_ne()), g.dot(w.lateral_axis_ne()));
+      gust_sum_uv_ += uv;
+      gust_sum_sq_uv_ += uv.cwiseProduct(uv);
+    }
+    gust_samples_ += n;
+  }
   if (engage_bias_errors_ne_mps_.size() != static_cast<size_t>(n)) {
     engage_bias_errors_ne_mps_.assign(static_cast<size_t>(n), std::nullopt);
     engage_bias_error_ratios_.assign(static_cast<size_t>(n), std::nullopt);
@@ -64,14 +89,13 @@ void RunStatistics::OnStep(const StepView& view) {
   for (int i = 0; i < n && engagements_seen_ < n; ++i) {
     std::optional<Vector2d>& at_engage = engage_bias_errors_ne_mps_[static_cast<size_t>(i)];
     if (!at_engage && view.team.engage_time_s(i)) {
-      at_engage = (view.team.bias_estimates_ne_mps().row(i) - view.true_biases_ne_mps.row(i))
-                      .transpose();
-      const double b = view.true_biases_ne_mps.row(i).norm();
+      at_engage = (view.team.bias_estimates_ne_mps().row(i) - d.row(i)).transpose();
+      const double b = d.row(i).norm();
       if (b > 0.0) engage_bias_error_ratios_[static_cast<size_t>(i)] = at_engage->norm() / b;
       ++engagements_seen_;
     }
   }
-  if (view.step % sample_every_ == 0) Sample(view);
+  if (view.step % sample_every_ == 0) Sample(view, d);
   const TeamMatrix& p = view.plant.positions_ne_m();
   if (n >= 2) {
     // One sweep gives the closest pair and, with a span, every pair below it.
@@ -101,7 +125,7 @@ void RunStatistics::OnStep(const StepView& view) {
   if (view.team.fused_this_step()) {
     nis_sum_.resize(static_cast<size_t>(n), 0.0);
     nees_sum_.resize(static_cast<size_t>(n), 0.0);
-    view.team.filters().Nees(p, view.true_biases_ne_mps, nees_);
+    view.team.filters().Nees(p, d, nees_);
     for (int i = 0; i < n; ++i) {
       nis_sum_[static_cast<size_t>(i)] += view.team.last_nis()[static_cast<size_t>(i)];
       nees_sum_[static_cast<size_t>(i)] += nees_[static_cast<size_t>(i)];

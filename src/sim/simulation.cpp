@@ -81,6 +81,12 @@ Simulation::Simulation(const Scenario& scenario, std::unique_ptr<Plant> plant)
     throw std::invalid_argument("the plant's team size differs from the scenario's");
   }
   for (const VehicleSpec& v : scenario_.vehicles) biases_.emplace_back(v.bias);
+  const int n = plant_->vehicle_count();
+  still_air_ = TeamMatrix::Zero(n, 2);
+  if (scenario_.wind) {
+    wind_.emplace(ResolveWind(*scenario_.wind, scenario_.dynamic.takeoff_altitude_m), n,
+                  scenario_.dt_s);
+  }
 }
 
 RunOutcome Simulation::Run(const std::atomic<bool>* stop) {
@@ -94,6 +100,7 @@ void Simulation::Start() {
   const int n = plant_->vehicle_count();
   sensor_.Reset();
   for (BiasProcess& b : biases_) b.Reset();
+  if (wind_) wind_->Reset();
   team_.Reset(scenario_.initial_positions_ne_m());
   true_biases_.resize(n, 2);
   measured_.resize(n, 2);
@@ -123,6 +130,7 @@ void Simulation::ObserveStep() {
     b[i] = process.value_ne_mps()(0);
     b[i + n] = process.value_ne_mps()(1);
   }
+  if (wind_ && k > 0) wind_->Step();  // w(t_k)
   sensor_.Measure(plant_->positions_ne_m(), measured_);
   // v_ref = u + b.
   const double* u = team_.Command(k, t, measured_).data();
@@ -252,6 +260,7 @@ long Simulation::Advance(long max_steps, const std::atomic<bool>* stop) {
     if (stop != nullptr && stop->load(std::memory_order_relaxed)) break;
     team_.Predict(dt);
     ++taken;
+    if (wind_) plant_->SetAirVelocities(wind_->air_velocity_ne_mps());  // w(t_k), held over dt
     if (std::optional<PlantFault> fault = plant_->Step(v_ref_, dt)) {
       // The plant is now at t + dt: the last instant observers see (OnFinish) is that one.
       ++k_;

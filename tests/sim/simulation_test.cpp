@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include "formsim/plants/kinematic_plant.hpp"
+#include "formsim/plants/lagged_plant.hpp"
 #include "support/linalg_reference.hpp"
 #include "test_util.hpp"
 
@@ -261,6 +262,99 @@ TEST(SimulationTest, AStopFlagPausesAdvanceAndFinishEndsTheRunAsInterrupted) {
   EXPECT_EQ(o.steps, 350);
   EXPECT_NEAR(o.sim_time_s, 3.5, 1e-12);
   EXPECT_EQ(observer.finished_at_, 350);
+}
+
+}  // namespace
+}  // namespace formsim
+
+namespace formsim {
+namespace {
+
+// Records what observers see of the air, and checks on the kinematic plant that each step flew
+// p(k+1) = p(k) + dt (v_ref(k) + w(t_k)).
+class WindProbe final : public StepObserver {
+ public:
+  explicit WindProbe(double dt_s) : dt_s_(dt_s) {}
+  void OnStep(const StepView& v) override {
+    has_field = has_field && v.wind != nullptr;
+    if (v.step > 0 && v.plant.name() == "kinematic") {
+      const TeamMatrix flown = prev_p_ + dt_s_ * (prev_v_ref_ + prev_w_);
+      // The same sum the plant forms, in the same order: equal to the bit.
+      max_step_error = std::max(max_step_error, (v.plant.positions_ne_m() - flown).cwiseAbs().maxCoeff());
+    }
+    prev_p_ = v.plant.positions_ne_m();
+    prev_v_ref_ = v.v_ref_ne_mps;
+    prev_w_ = v.wind_ne_mps;
+    winds.push_back(v.wind_ne_mps);
+  }
+  std::vector<TeamMatrix> winds;
+  bool has_field = true;
+  double max_step_error = 0.0;
+
+ private:
+  double dt_s_;
+  TeamMatrix prev_p_, prev_v_ref_, prev_w_;
+};
+
+Scenario FourOnAPathInWind(GustCorrelation correlation) {
+  Scenario s = FourOnAPath(true);
+  s.duration_s = 5.0;
+  WindKeys w;
+  w.mean_ne_mps = Vector2d(0.3, -0.4);
+  w.sinusoid_amplitude_ne_mps = Vector2d(0.05, 0.1);
+  w.sinusoid_period_s = 2.0;
+  WindGustKeys g;
+  g.sigma_mps = 0.5;
+  g.length_scale_m = 3.0;
+  g.correlation = correlation;
+  g.seed = 7;
+  w.gusts = g;
+  s.wind = w;
+  return s;
+}
+
+TEST(SimulationWindTest, ObserversSeeTheWindFieldAtEachOuterStepOnEveryPlant) {
+  for (const GustCorrelation c : {GustCorrelation::kIndependent, GustCorrelation::kShared}) {
+    const Scenario s = FourOnAPathInWind(c);
+    // The field on its own, stepped as the loop steps it: w(t_k), k = 0 .. K.
+    WindField field(ResolveWind(*s.wind, s.dynamic.takeoff_altitude_m), 4, s.dt_s);
+    std::vector<TeamMatrix> expected;
+    for (long k = 0; k <= s.step_count(); ++k) {
+      if (k > 0) field.Step();
+      expected.push_back(field.air_velocity_ne_mps());
+    }
+    std::vector<std::unique_ptr<Plant>> plants;
+    plants.push_back(std::make_unique<KinematicPlant>(s.initial_positions_ne_m()));
+    plants.push_back(std::make_unique<LaggedPlant>(s.initial_positions_ne_m(), LaggedParams{1.0}));
+    for (auto& plant : plants) {
+      const std::string name = plant->name();
+      Simulation sim(s, std::move(plant));
+      WindProbe probe(s.dt_s);
+      sim.AddObserver(&probe);
+      sim.Run();
+      ASSERT_EQ(probe.winds.size(), expected.size()) << name;
+      EXPECT_TRUE(probe.has_field) << name;
+      for (size_t k = 0; k < expected.size(); ++k) {
+        ASSERT_TRUE(MatricesNear(expected[k], probe.winds[k], 0.0)) << name << " at step " << k;
+      }
+      if (name == "kinematic") {
+        EXPECT_EQ(probe.max_step_error, 0.0);
+      }
+    }
+    // Shared: every vehicle feels the same gust; independent: they differ.
+    const TeamMatrix& last = expected.back();
+    const bool same = (last.rowwise() - last.row(0)).cwiseAbs().maxCoeff() == 0.0;
+    EXPECT_EQ(same, c == GustCorrelation::kShared);
+  }
+}
+
+TEST(SimulationWindTest, WithoutAWindBlockTheAirIsStillAndNoFieldIsBuilt) {
+  const Scenario s = FourOnAPath(true);
+  Simulation sim(s, std::make_unique<KinematicPlant>(s.initial_positions_ne_m()));
+  EXPECT_EQ(sim.wind(), nullptr);
+  sim.Start();
+  EXPECT_EQ(sim.view().wind, nullptr);
+  EXPECT_TRUE(MatricesNear(TeamMatrix::Zero(4, 2), sim.view().wind_ne_mps, 0.0));
 }
 
 }  // namespace

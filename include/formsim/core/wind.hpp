@@ -187,8 +187,11 @@ class WindField {
   const TeamMatrix& air_velocity_ne_mps() const { return air_ne_mps_; }
   /// t_k = k dt, s.
   double time_s() const { return static_cast<double>(step_) * dt_s_; }
-  /// e_u, the gusts' longitudinal axis.
+  /// e_u, the gusts' longitudinal axis, and e_v, the lateral one.
   const Vector2d& longitudinal_axis_ne() const { return axis_u_ne_; }
+  const Vector2d& lateral_axis_ne() const { return axis_v_ne_; }
+  /// mean + A sin(2 pi t_k / P): w at t_k without the gusts, m/s.
+  const Vector2d& steady_ne_mps() const { return steady_ne_mps_; }
   const WindParams& params() const { return params_; }
 
  private:
@@ -201,6 +204,7 @@ class WindField {
   Vector2d axis_v_ne_;
   std::vector<DrydenGust> gusts_;  ///< none, one (shared) or one per vehicle
   long long step_ = 0;
+  Vector2d steady_ne_mps_ = Vector2d::Zero();
   TeamMatrix air_ne_mps_;
 };
 

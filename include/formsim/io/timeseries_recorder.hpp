@@ -31,8 +31,10 @@ std::vector<std::string> TimeseriesColumnNames(const Scenario& scenario, const P
 /// engaged_i`; `V`; `d_i_j` for LoggedPairs(); per vehicle: `vref_north_i, vref_east_i,
 /// bias_rate_i` (empty until known), `b_north_i, b_east_i` (true bias); per edge j (teams of up to
 /// 10): `enorm_j`; then the plant's ExtraColumnNames(); then, only when the scenario's team has a
-/// safety stage, per vehicle `safety_active_i` (1: a barrier row was active). u is u_sent, the command after bias
-/// compensation. Rows are flushed to "<path>.partial" as the run goes and renamed at the end.
+/// safety stage, per vehicle `safety_active_i` (1: a barrier row was active); then the formation
+/// law's columns (another law or motion); then, only with a wind block, per vehicle
+/// `wind_north_i, wind_east_i` (w(t_k), the air's velocity at the vehicle, m/s). u is u_sent, the
+/// command after bias compensation. Rows are flushed to "<path>.partial" as the run goes and renamed at the end.
 ///
 /// The stepping thread only copies a row's numbers into a block of doubles; the text is made
 /// from full blocks by a writer thread (when the process may use 2 CPUs or more; else by the
@@ -120,6 +122,7 @@ class TimeseriesRecorder final : public StepObserver {
   bool safety_columns_;
   bool network_columns_;  ///< links_up, lambda2 and link_up_j (scenario with a network block)
   int law_columns_;  ///< 3 under another law (law_* columns), 6 with motion (and ref_*, centroid)
+  bool wind_columns_;  ///< wind_north_i, wind_east_i (scenario with a wind block)
   long last_logged_step_ = -1;
   long rows_ = 0;
   std::vector<double> extras_;
@@ -175,6 +178,7 @@ class TimeseriesTable final : public StepObserver {
   bool network_columns_;
   bool safety_columns_;
   int law_columns_;
+  bool wind_columns_;
   long last_logged_step_ = -1;
   std::vector<double> extras_;
 };

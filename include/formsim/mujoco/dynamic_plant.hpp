@@ -77,6 +77,11 @@ struct DynamicPlantConfig : DynamicPlantOptions {
 ///   the report airframe's hover induced velocity of 4.55 m/s), so the result does not depend on
 ///   how the team is split into shards. Every pair is visited: O(N^2) per physics step.
 ///
+/// In moving air (SetAirVelocities: w_i, held over each Step()) the drag acts on the velocity
+/// through the air, v - w (QuadrotorTeam), and velocity_reference chooses what the inner loop
+/// feeds back: ground, v (its drag compensation CDl v |v|, knowing no wind), or air, v - w (its
+/// compensation CDl (v - w) |v - w|, the drag itself). docs/air.md has the steady states.
+///
 /// Faults (returned by Step(), and again by every later Step()): a vehicle upside down (tilt over
 /// 90 deg), touching the ground after its take-off, non-finite state, or any MuJoCo warning.
 ///
@@ -103,6 +108,7 @@ class DynamicPlant final : public Plant {
   TeamMatrix velocities_ne_mps() const override;
   /// @throws std::invalid_argument if dt_s is not a whole multiple of the physics timestep.
   std::optional<PlantFault> Step(const TeamMatrix& v_ref_ne_mps, double dt_s) override;
+  void SetAirVelocities(const TeamMatrix& air_velocity_ne_mps) override;
   std::optional<double> airframe_span_m() const override { return config_.airframe.span_m(); }
   /// Whether vehicle @p i's inner loop, at one of its updates in the last Step(), asked for the
   /// tilt limit (InnerLoopParams::max_tilt_deg: the horizontal thrust cut back) or its mixer had

@@ -25,8 +25,9 @@ namespace formsim {
 /// name and index the large team's vehicle first_vehicle_index() + i.
 ///
 /// Step(): the quadratic drag of the airframe (airframe.hpp), a force and a moment at the centre of
-/// mass,
-///   F_W = -CDl v_W |v_W| (per world axis),  M_B = -CDr w_B |w_B| (per body axis),
+/// mass, on the velocity through the air v_W - w_W (w_W: the air's velocity at the vehicle,
+/// SetAirVelocity(); zero in still air),
+///   F_W = -CDl (v_W - w_W) |v_W - w_W| (per world axis),  M_B = -CDr w_B |w_B| (per body axis),
 /// is written to the free joint's qfrc_applied (whose dofs take F_W and M_B as they are), and then
 /// mj_step advances one timestep (Euler). The rotor thrust
 /// commands set with SetRotorCommands() hold until changed.
@@ -69,6 +70,14 @@ class QuadrotorTeam {
   void SetAttitude(int i, const Eigen::Matrix3d& R_WB);
   /// The motors' present thrust (activations), N.
   Eigen::Vector4d rotor_thrusts_n(int i) const;
+  /// The air's velocity at vehicle i in W (m/s), which its drag acts against; held until set
+  /// again, zero until then.
+  void SetAirVelocity(int i, const Eigen::Vector3d& air_W_mps) {
+    air_W_mps_[static_cast<size_t>(i)] = air_W_mps;
+  }
+  const Eigen::Vector3d& air_velocity_W_mps(int i) const {
+    return air_W_mps_[static_cast<size_t>(i)];
+  }
 
   /// Drag of every vehicle (ApplyDrag with its present state), then one mj_step.
   void Step();
@@ -128,6 +137,7 @@ class QuadrotorTeam {
   std::shared_ptr<const mjModel> model_;
   MjDataPtr data_;
   std::vector<Vehicle> vehicles_;
+  std::vector<Eigen::Vector3d> air_W_mps_;  ///< per vehicle, the air's velocity in W
   std::vector<int> vehicle_of_geom_;  ///< -1 for geoms of no vehicle
   int ground_geom_ = -1;
   std::array<int, mjNWARNING> warnings_at_start_{};

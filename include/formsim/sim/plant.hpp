@@ -4,6 +4,7 @@
 
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -69,6 +70,13 @@ class Plant {
   /// Advances the plant by dt_s holding v_ref (N x 2, m/s); returns a fault if the physics broke.
   virtual std::optional<PlantFault> Step(const TeamMatrix& v_ref_ne_mps, double dt_s) = 0;
 
+  /// The air's horizontal velocity at each vehicle (N x 2, m/s; where the air goes), held over
+  /// the following Step() calls until set again; still air (zero) until it is first set. How the
+  /// air moves a vehicle is the plant's physics (docs/air.md). The simulation calls it only for a
+  /// scenario with a wind block. A plant without a model of the air refuses it:
+  /// @throws std::logic_error by default.
+  virtual void SetAirVelocities(const TeamMatrix& air_velocity_ne_mps);
+
   /// Whether vehicle @p vehicle was held back by its own limits during the last Step() (the
   /// dynamic plant: its inner loop at the tilt limit or its rotors at their thrust limits). The
   /// planar plants have none: false.
@@ -96,5 +104,9 @@ class Plant {
   /// Appends the current values of ExtraColumnNames(), in the same order.
   virtual void AppendExtraColumns(std::vector<double>& /*row*/) const {}
 };
+
+inline void Plant::SetAirVelocities(const TeamMatrix& /*air_velocity_ne_mps*/) {
+  throw std::logic_error("the " + name() + " plant has no model of the air");
+}
 
 }  // namespace formsim

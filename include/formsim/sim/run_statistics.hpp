@@ -24,6 +24,11 @@ namespace formsim {
 /// merit `formsim compare` computes from the recorded trajectory (ComputeMetrics, same
 /// definitions): the peak |b_hat - b| (largest axis) from each vehicle's engagement on, and the
 /// first instant from which every edge error stays within kFormedEdgeTolerance_m.
+///
+/// The bias errors and NEES are against the velocity disturbance d = b + w(t_k) of the report's
+/// model p_dot = u + d: the true bias b, plus the wind w with a wind block (docs/air.md). That is
+/// what the filter estimates on the kinematic plant; on a plant whose velocity loop rejects the
+/// wind (the dynamic plant's ground reference) the error then says how much of w it rejects.
 class RunStatistics final : public StepObserver {
  public:
   /// @param airframe_span_m rotor tip to rotor tip (m): two vehicles whose horizontal centre
@@ -78,9 +83,15 @@ class RunStatistics final : public StepObserver {
   };
   const SafetyTotals& safety() const { return safety_; }
 
+  /// The gusts' standard deviation measured over every observed step and vehicle (pooled), along
+  /// the wind field's longitudinal and lateral axes: [sigma_u, sigma_v], m/s. Empty without gusts.
+  std::optional<Vector2d> measured_gust_sigma_uv_mps() const;
+
  private:
-  /// Updates the sampled metrics at the instant @p view.
-  void Sample(const StepView& view);
+  /// d = b + w at @p view (b alone without wind).
+  const TeamMatrix& Disturbance(const StepView& view);
+  /// Updates the sampled metrics at the instant @p view, with @p d its disturbance.
+  void Sample(const StepView& view, const TeamMatrix& d);
 
   std::optional<double> airframe_span_m_;
   SeparationTracker tracker_;
@@ -103,6 +114,10 @@ class RunStatistics final : public StepObserver {
   std::vector<std::optional<double>> peak_bias_errors_mps_;
   std::optional<double> formed_time_s_;
   SafetyTotals safety_;
+  TeamMatrix disturbance_ne_mps_;  ///< scratch: b + w
+  long gust_samples_ = 0;
+  Vector2d gust_sum_uv_ = Vector2d::Zero();
+  Vector2d gust_sum_sq_uv_ = Vector2d::Zero();
 };
 
 /// The one-line warning a run prints when it has airframe contacts, e.g. "2 airframe contacts

@@ -13,6 +13,7 @@
 #include "formsim/core/bias_profile.hpp"
 #include "formsim/core/position_sensor.hpp"
 #include "formsim/core/team.hpp"
+#include "formsim/core/wind.hpp"
 #include "formsim/sim/plant.hpp"
 #include "formsim/sim/scenario.hpp"
 
@@ -66,6 +67,11 @@ struct StepView {
   const TeamMatrix& measured_positions_ne_m;
   const TeamMatrix& true_biases_ne_mps;
   const TeamMatrix& v_ref_ne_mps;  ///< u_sent + b: what each actuator receives
+  /// w(t_k): the air's velocity at each vehicle (N x 2, m/s), which the plant holds over
+  /// [t, t + dt]; zeros without a wind block.
+  const TeamMatrix& wind_ne_mps;
+  /// The wind field sampled at t_k (its steady part, its axes); null without a wind block.
+  const WindField* wind = nullptr;
 };
 
 /// Watches a run: recorders, statistics, renderers. Called from the simulation loop's thread.
@@ -78,8 +84,11 @@ class StepObserver {
 };
 
 /// Runs a scenario on a plant. The loop, for k = 0 .. K (K = step_count()):
-///   true biases b(t_k); y = sensor(plant positions); u_sent = team.Command(k, t_k, y);
-///   v_ref = u_sent + b; observers see step k; if k < K: team.Predict(dt), plant.Step(v_ref, dt).
+///   true biases b(t_k); wind w(t_k); y = sensor(plant positions); u_sent = team.Command(k, t_k, y);
+///   v_ref = u_sent + b; observers see step k; if k < K: team.Predict(dt),
+///   plant.SetAirVelocities(w) (with a wind block only), plant.Step(v_ref, dt).
+/// The wind is one series for the scenario (ResolveWind, sim/wind_params.hpp), sampled at the
+/// outer steps whatever the plant, so the same seed gives the same gusts on every plant.
 /// So observers see K + 1 instants, t = 0 .. duration, and the plant takes K steps.
 ///
 /// Run() flies the whole loop. The same loop in pieces, for callers that step it themselves (the
@@ -124,13 +133,17 @@ class Simulation {
   double t_s() const { return static_cast<double>(k_) * scenario_.dt_s; }
   /// What observers saw at the current step (valid after Start()).
   StepView view() const {
-    return StepView{k_, t_s(), *plant_, team_, measured_, true_biases_, v_ref_};
+    return StepView{k_,     t_s(),  *plant_,     team_, measured_, true_biases_,
+                    v_ref_, wind_ ? wind_->air_velocity_ne_mps() : still_air_,
+                    wind_ ? &*wind_ : nullptr};
   }
   const RunOutcome& outcome() const { return outcome_; }
 
   const Scenario& scenario() const { return scenario_; }
   const Plant& plant() const { return *plant_; }
   const FormationTeam& team() const { return team_; }
+  /// The wind field (at the current step); null without a wind block.
+  const WindField* wind() const { return wind_ ? &*wind_ : nullptr; }
 
  private:
   /// The first half of step k_: biases, measurement, command, observers, the health checks.
@@ -146,6 +159,8 @@ class Simulation {
   FormationTeam team_;
   PositionSensor sensor_;
   std::vector<BiasProcess> biases_;
+  std::optional<WindField> wind_;  ///< with a wind block only
+  TeamMatrix still_air_;           ///< N x 2 zeros: StepView::wind_ne_mps without one
   std::vector<StepObserver*> observers_;
   // The loop's state between Start() and Finish().
   long k_ = 0;
