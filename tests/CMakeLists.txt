@@ -90,6 +90,7 @@ formsim_add_test(mujoco_test
           mujoco/export_model_test.cpp mujoco/sharded_plant_test.cpp
           mujoco/physics_test.cpp mujoco/safety_lag_test.cpp mujoco/mj_vehicle_test.cpp
           mujoco/air_effects_test.cpp
+          mujoco/wind_plant_test.cpp
   LIBS formsim_mujoco formsim_io formsim_app  # app: the scenario-level runs build their plant there
   WHOLE_SUITES ReportScenarioTest)  # five tests of the same three 400 s runs
 add_dependencies(mujoco_test formsim)  # the export-model test runs the binary
@@ -142,7 +143,7 @@ add_dependencies(render_test formsim)
 # kinematic, lagged and dynamic plants (about 8 s of CPU for the two MuJoCo runs).
 formsim_add_test(scenario_library_test
   SOURCES app/scenario_library_test.cpp app/safety_scenarios_test.cpp app/network_run_test.cpp
-          app/formation_laws_scenarios_test.cpp
+          app/formation_laws_scenarios_test.cpp app/wind_run_test.cpp
   LIBS formsim_app)
 
 # The figures' Python package (scripts/formsim_plots), run by Debian's interpreter as formsim

@@ -79,6 +79,9 @@ const std::map<std::string, Expectation>& Expectations() {
       {"report-triangle-safe", {K::kConverges, 1e-8}},
       // Two vehicles stacked (the kinematic plant ignores the altitudes): observed 4.4e-10 m/s.
       {"stacked-pair", {K::kConverges, 1e-8}},
+      // No bias, a steady wind of 0.1 m/s: the estimates converge to the wind (the kinematic
+      // run is report-triangle's to the bit: observed 1.3e-10 m/s).
+      {"report-triangle-wind", {K::kConverges, 1e-8}},
       // 2 s of 3000 filtered vehicles (the file's 20 s are for timing, docs/safety.md).
       {"ring-3000-safe", {K::kRuns, 0.0, {"duration_s=2", "output.log_every=1000"}}},
   };
@@ -115,8 +118,9 @@ class Probe final : public StepObserver {
       centroid_ = v.plant.positions_ne_m().colwise().mean().transpose();
     }
   }
+  // What the filters estimate: the bias plus the wind (docs/air.md; the bias alone in still air).
   void OnFinish(const StepView& last, const RunOutcome&) override {
-    final_true_biases_ = last.true_biases_ne_mps;
+    final_true_biases_ = last.true_biases_ne_mps + last.wind_ne_mps;
   }
   double centroid_time_s_;
   bool track_separation_;
