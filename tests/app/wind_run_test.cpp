@@ -143,5 +143,28 @@ TEST(WindRunTest, OnTheMujocoPlantTheGroundReferencedLoopRejectsMostOfTheWind) {
   }
 }
 
+// summary.json's measured gust sigma (RunStatistics: every outer step and vehicle, along the
+// mean's direction and across it) against the sigma asked for. sigma 0.5 m/s, L / V = 1 s, 2000 s,
+// three independent vehicles. For a stationary process the sample variance's relative standard
+// deviation is about sqrt(2 T_c / T) with T_c = 2 integral of rho^2 (rho the autocorrelation over
+// sigma^2): T_c = 1 s for the first-order form, 0.625 s for the second-order one. That is 3.2%
+// (and less) per vehicle, 1.8% over three, 0.9% on sigma; the tolerance, 5%, is more than 5 of
+// those (observed: 0.4998 and 0.4995 m/s). The axis is the mean's direction.
+TEST(WindRunTest, TheSummarysMeasuredGustSigmaIsTheSigmaAskedFor) {
+  const RunResult r = FlyInMemory("report-triangle-wind.yaml", "kinematic",
+                                  {"duration_s=2000", "output.log_every=1000",
+                                   "wind.mean_ne_mps=[0.3,-0.4]", "wind.gusts.sigma_mps=0.5",
+                                   "wind.gusts.length_scale_m=1", "wind.gusts.airspeed_mps=1"});
+  ASSERT_EQ(r.outcome.status, RunStatus::kCompleted) << r.outcome.message;
+  const nlohmann::json& w = r.summary["wind"];
+  EXPECT_EQ(w["model"], "dryden");
+  EXPECT_EQ(w["correlation"], "independent");
+  EXPECT_DOUBLE_EQ(w["gust_sigma_mps"].get<double>(), 0.5);
+  EXPECT_NEAR(w["gust_sigma_measured_longitudinal_mps"].get<double>(), 0.5, 0.05 * 0.5);
+  EXPECT_NEAR(w["gust_sigma_measured_lateral_mps"].get<double>(), 0.5, 0.05 * 0.5);
+  EXPECT_NEAR(w["longitudinal_axis_ne"][0].get<double>(), 0.6, 1e-15);
+  EXPECT_NEAR(w["longitudinal_axis_ne"][1].get<double>(), -0.8, 1e-15);
+}
+
 }  // namespace
 }  // namespace formsim
