@@ -106,8 +106,8 @@ TEST(WindRunTest, OnTheKinematicPlantASteadyWindIsTheReportsBias) {
 // v_dot = (v_ref + w - v) / tau_v: the wind enters where the report's bias does, before the lag.
 // The estimates end within 3% of 0.1 m/s (observed 0.5%, 0.1005 m/s), the triangle forms (edge
 // errors below 5 cm; observed 2.6 mm), and each vehicle engages when it does in the report's run
-// with the bias (observed 46.2 s in both): the two runs differ only in what the vehicles do on
-// the ground before they lift off (the wind's drag there, held by the ground contact).
+// with the bias (observed 46.2 s in both; the runs are not the same to the bit: the edges come
+// within 5 cm at 240.6 and 240.8 s).
 TEST(WindRunTest, OnTheMujocoPlantTheAirReferencedLoopMakesTheWindTheBias) {
   const RunResult wind = FlyInMemory("report-triangle-wind.yaml", "dynamic");
   const RunResult bias = FlyInMemory("report-triangle.yaml", "dynamic");
