@@ -222,6 +222,7 @@ void DynamicPlant::AddAirEffects(QuadrotorTeam& team, int j) const {
 
 std::optional<PlantFault> DynamicPlant::Step(const TeamMatrix& v_ref_ne_mps, double dt_s) {
   if (fault_) return fault_;
+  stepped_ = true;
   const double h = shards_.front()->team.timestep_s();
   const long substeps = std::lround(dt_s / h);
   if (substeps < 1 || std::abs(static_cast<double>(substeps) * h - dt_s) > 1e-9 * dt_s) {
@@ -272,11 +273,17 @@ void DynamicPlant::SetAirVelocities(const TeamMatrix& air_velocity_ne_mps) {
     throw std::invalid_argument("air_velocity_ne_mps: expected " + std::to_string(vehicle_count()) +
                                 " x 2");
   }
+  const bool start_in_air_hover = !stepped_ && config_.initial_altitude_m.has_value() &&
+                                  config_.velocity_reference == VelocityReference::kAir;
   for (auto& shard : shards_) {
     QuadrotorTeam& team = shard->team;
     for (int j = 0; j < team.vehicle_count(); ++j) {
       const int i = team.first_vehicle_index() + j;
-      team.SetAirVelocity(j, EnuFromNe(air_velocity_ne_mps.row(i).transpose(), 0.0));
+      const Eigen::Vector3d w_W = EnuFromNe(air_velocity_ne_mps.row(i).transpose(), 0.0);
+      team.SetAirVelocity(j, w_W);
+      // An air-referenced loop's hover is at rest in the air: a vehicle starting in it moves with
+      // the air over the ground.
+      if (start_in_air_hover) team.SetVelocity(j, w_W);
     }
   }
 }

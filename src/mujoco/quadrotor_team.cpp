@@ -204,6 +204,12 @@ void QuadrotorTeam::SetAltitude(int i, double z_m) {
   Settle();
 }
 
+void QuadrotorTeam::SetVelocity(int i, const Eigen::Vector3d& v_W_mps) {
+  const Vehicle& v = vehicles_[static_cast<size_t>(i)];
+  for (int a = 0; a < 3; ++a) data_->qvel[v.qvel + a] = v_W_mps[a];
+  Settle();
+}
+
 Eigen::Vector4d QuadrotorTeam::rotor_thrusts_n(int i) const {
   const Vehicle& v = vehicles_[static_cast<size_t>(i)];
   Eigen::Vector4d f;

@@ -114,5 +114,25 @@ TEST_F(WindPlantTest, StillAirLeavesBothReferencesAsTheyWere) {
   EXPECT_EQ(plain.velocities_ne_mps(), air.velocities_ne_mps());
 }
 
+// A team that starts airborne starts in its loop's hover: with the air reference that is at rest
+// in the air, so the first wind given before the first step sets the ground velocity to w exactly
+// (and the loop sees v - w = 0); with the ground reference it stays at rest over the ground. A
+// later wind changes only the air, not the vehicle's velocity.
+TEST_F(WindPlantTest, AnAirReferencedTeamStartsAtRestInTheAir) {
+  const Vector2d w(0.1, -0.05);
+  TeamMatrix air(1, 2);
+  air.row(0) = w.transpose();
+  for (VelocityReference reference : {VelocityReference::kAir, VelocityReference::kGround}) {
+    DynamicPlant plant(Hovering(reference), TeamMatrix::Zero(1, 2));
+    plant.SetAirVelocities(air);
+    const Vector2d expected = reference == VelocityReference::kAir ? w : Vector2d::Zero();
+    EXPECT_EQ(plant.velocities_ne_mps().row(0).transpose(), expected);
+    ASSERT_FALSE(plant.Step(TeamMatrix::Zero(1, 2), 0.01));
+    const Vector2d after_step = plant.velocities_ne_mps().row(0).transpose();
+    plant.SetAirVelocities(2.0 * air);
+    EXPECT_EQ(plant.velocities_ne_mps().row(0).transpose(), after_step);
+  }
+}
+
 }  // namespace
 }  // namespace formsim

@@ -80,7 +80,11 @@ struct DynamicPlantConfig : DynamicPlantOptions {
 /// In moving air (SetAirVelocities: w_i, held over each Step()) the drag acts on the velocity
 /// through the air, v - w (QuadrotorTeam), and velocity_reference chooses what the inner loop
 /// feeds back: ground, v (its drag compensation CDl v |v|, knowing no wind), or air, v - w (its
-/// compensation CDl (v - w) |v - w|, the drag itself). docs/air.md has the steady states.
+/// compensation CDl (v - w) |v - w|, the drag itself). docs/air.md has the steady states. A team
+/// that starts airborne (initial_altitude_m) with the air reference starts in the hover that loop
+/// holds, at rest in the air: the first SetAirVelocities() before the first Step() gives each
+/// vehicle the velocity w_i(0) over the ground. With the ground reference it starts at rest over
+/// the ground.
 ///
 /// Faults (returned by Step(), and again by every later Step()): a vehicle upside down (tilt over
 /// 90 deg), touching the ground after its take-off, non-finite state, or any MuJoCo warning.
@@ -190,6 +194,7 @@ class DynamicPlant final : public Plant {
   TeamMatrix p_ne_m_;
   std::optional<PlantFault> fault_;
   bool any_saturated_ = false;  ///< saturated(i) for some i, over the last Step()
+  bool stepped_ = false;        ///< Step() has run
   std::vector<WakeSource> wakes_;  ///< with downwash: every vehicle's, at the start of Step()
 };
 

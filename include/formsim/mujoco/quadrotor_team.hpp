@@ -106,6 +106,9 @@ class QuadrotorTeam {
   /// Moves vehicle i, at rest, to height @p z_m (its centre of mass), keeping x, y and attitude;
   /// for a start in the air before the first step.
   void SetAltitude(int i, double z_m);
+  /// Sets vehicle i's linear velocity (W, m/s), keeping its pose and angular velocity; for a start
+  /// in the air before the first step.
+  void SetVelocity(int i, const Eigen::Vector3d& v_W_mps);
   /// One mj_step with the drag and commands as they are.
   void StepPhysics() { mj_step(model_.get(), data_.get()); }
 
