@@ -7,7 +7,7 @@ scripts/summarize_compare.py prints a comparison folder's table (summary.main).
   style         figure size, matplotlib style, inks, the vehicle palette, labels
   figure        Figure(name, draw, min_vehicles), write_figures, and the helpers figures share
   cli           the entry points' output and exit-status conventions
-  trajectories, bias, side_lengths, lyapunov, separation
+  trajectories, bias, side_lengths, lyapunov, separation, network, formation_error, wind
                 the figure families of one run, each with its FIGURES
   run           the run's figures: FAMILIES in order
   compare       the comparison overlays and their FIGURES

@@ -205,6 +205,28 @@ def load_summary(path):
             "motion": s.get(law, "motion", "formation_law.motion", "dict", required=False),
         }
 
+    # Only runs with a `wind:` block have it (docs/outputs.md).
+    out["wind"] = None
+    wind = s.get(data, "wind", "wind", "dict", required=False)
+    if wind is not None:
+        out["wind"] = {
+            "model": s.get(wind, "model", "wind.model", "str"),
+            "mean_ne_mps": s.get(wind, "mean_ne_mps", "wind.mean_ne_mps", "vec2"),
+            "sinusoid_amplitude_ne_mps": s.get(wind, "sinusoid_amplitude_ne_mps",
+                                               "wind.sinusoid_amplitude_ne_mps", "vec2"),
+            "sinusoid_period_s": s.get(wind, "sinusoid_period_s", "wind.sinusoid_period_s",
+                                       "number"),
+            "gust_sigma_mps": s.get(wind, "gust_sigma_mps", "wind.gust_sigma_mps", "number",
+                                    nullable=True),
+            "gust_sigma_measured_longitudinal_mps": s.get(
+                wind, "gust_sigma_measured_longitudinal_mps",
+                "wind.gust_sigma_measured_longitudinal_mps", "number", nullable=True),
+            "gust_sigma_measured_lateral_mps": s.get(
+                wind, "gust_sigma_measured_lateral_mps", "wind.gust_sigma_measured_lateral_mps",
+                "number", nullable=True),
+            "correlation": s.get(wind, "correlation", "wind.correlation", "str", nullable=True),
+        }
+
     if len(ids) <= ALL_PAIRS_MAX_VEHICLES:
         pairs = [(a, b) for n, a in enumerate(sorted(ids)) for b in sorted(ids)[n + 1:]]
     else:
@@ -237,6 +259,9 @@ def required_columns(summary):
         names += ["links_up", "lambda2"]
         if len(summary["vehicles"]) <= ALL_PAIRS_MAX_VEHICLES:
             names += [f"link_up_{j}" for j in range(1, len(summary["edges"]) + 1)]
+    if summary.get("wind") is not None:
+        for v in summary["vehicles"]:
+            names += [f"wind_north_{v['id']}", f"wind_east_{v['id']}"]
     if summary.get("formation_law") is not None:
         names += list(LAW_COLUMNS)
         if summary["formation_law"]["motion"] is not None:
@@ -359,7 +384,8 @@ class Run:
 
     Attributes: dir, summary (see load_summary), t (s), ids, n, and per-vehicle arrays by id:
     p_n, p_e, bhat_n, bhat_e, b_n, b_e, rate, engaged; V; d[(i, j)]; enorm[j] (1-based);
-    with a network block links_up, lambda2 and link_up[j] (else None / empty).
+    with a network block links_up, lambda2 and link_up[j] (else None / empty); with a wind
+    block wind_n, wind_e (else empty).
     """
 
     def __init__(self, run_dir):
@@ -386,6 +412,9 @@ class Run:
         self.lambda2 = cols.get("lambda2")
         self.link_up = {j: cols[f"link_up_{j}"] for j in range(1, len(s["edges"]) + 1)
                         if f"link_up_{j}" in cols}
+        # The air's velocity at each vehicle, w(t_k) (empty dicts without a wind block).
+        self.wind_n = {i: cols[f"wind_north_{i}"] for i in self.ids if f"wind_north_{i}" in cols}
+        self.wind_e = {i: cols[f"wind_east_{i}"] for i in self.ids if f"wind_east_{i}" in cols}
         # The formation law's columns (empty without another law or motion).
         self.law = {c: cols[c] for c in LAW_COLUMNS + MOTION_COLUMNS if c in cols}
 

@@ -8,8 +8,9 @@
   separation.png      minimum pairwise separation, airframe span marked        (separation)
   network.png         links up and lambda_2 of the up links (network: block)   (network)
   formation_error.png each law's error, centroid tracking (another law, motion) (formation_error)
+  wind.png            the air's velocity at each vehicle, the steady wind (wind: block) (wind)
 
-For a one-vehicle team only the first three are written. Each PNG is written as NAME.png.partial
+For a one-vehicle team only the first three are written (and wind.png with a wind block). Each PNG is written as NAME.png.partial
 in RUN_DIR and renamed when complete, like every other file formsim writes (so `formsim run
 --force` sweeps one left by a killed plot). All input is read and checked before the first
 figure is drawn, so bad input leaves no PNG behind.
@@ -18,7 +19,7 @@ figure is drawn, so bad input leaves no PNG behind.
 import sys
 
 from . import (bias, cli, formation_error, lyapunov, network, separation, side_lengths,
-               trajectories)
+               trajectories, wind)
 from .data import load_run
 from .figure import write_figures
 from .style import load_palette
@@ -38,6 +39,8 @@ def plot_run(run_dir):
     figures = FIGURES + (network.FIGURES if run.summary["network"] is not None else ())
     if run.summary["formation_law"] is not None:
         figures += formation_error.FIGURES
+    if run.summary["wind"] is not None:
+        figures += wind.FIGURES
     return write_figures(figures, run, run.n, colours, run_dir)
 
 

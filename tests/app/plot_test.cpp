@@ -722,5 +722,30 @@ TEST(PlotNetworkRunTest, ARunWithANetworkGetsTheNetworkFigure) {
   ExpectColours(dir / "trajectories.png", 0, 6, 500);  // the hexagon's six vehicles
 }
 
+// A run with a wind block gets wind.png besides the six, from the real binary: gusty-hexagon.yaml
+// for 20 s on the kinematic plant. Its curves are the six vehicles' air velocities, in their
+// palette colours (tests/scripts/formsim_plots/figure_test.py checks that the curves are the
+// CSV's columns); without the wind block the same run has no wind.png.
+TEST(PlotWindRunTest, ARunWithWindGetsTheWindFigureInTheVehiclesColours) {
+  TempDir temp;
+  const std::string scenario = std::string(FORMSIM_SOURCE_DIR) + "/scenarios/gusty-hexagon.yaml";
+  const fs::path dir = temp.path() / "run";
+  const reliability::ProcessResult r = reliability::RunFormsim(
+      {"run", scenario, "--out", dir.string(), "--set", "duration_s=20"}, temp.path().string());
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  std::set<std::string> expected = kRunFigures;
+  expected.insert("wind.png");
+  ExpectFigures(dir, expected, {"summary.json", "timeseries.csv", "scenario.resolved.yaml"});
+  ExpectColours(dir / "wind.png", 0, 6, 500);
+
+  const fs::path still = temp.path() / "still";
+  const reliability::ProcessResult calm = reliability::RunFormsim(
+      {"run", scenario, "--out", still.string(), "--set", "duration_s=20", "--set", "wind=null"},
+      temp.path().string());
+  ASSERT_EQ(calm.exit_status, 0) << calm.err;
+  EXPECT_TRUE(fs::exists(still / "trajectories.png"));
+  EXPECT_FALSE(fs::exists(still / "wind.png"));
+}
+
 }  // namespace
 }  // namespace formsim

@@ -11,7 +11,9 @@
 namespace formsim {
 
 /// Writes the run's figures into @p run_dir (trajectories, bias estimates, bias rate, side
-/// lengths, Lyapunov value and edge errors, separation; each 1500 x 900 px) through
+/// lengths, Lyapunov value and edge errors, separation; with a network block the network, under
+/// another law the formation errors, with a wind block the air's velocity at each vehicle; each
+/// 1500 x 900 px) through
 /// `scripts/plot_run.py` (the formsim_plots package); returns the paths written.
 /// @throws std::runtime_error with the script's one-line message (naming the file and, for the
 ///         CSV, the 1-based line) when the input is bad or the script fails; no PNG is then

@@ -13,8 +13,11 @@ import numpy as np
 sys.dont_write_bytecode = True
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), *[os.pardir] * 3,
                                 "scripts"))
-from formsim_plots import bias, compare, run, side_lengths, trajectories  # noqa: E402
+from formsim_plots import bias, compare, run, side_lengths, trajectories, wind  # noqa: E402
 from formsim_plots.data import load_run  # noqa: E402
+from formsim_plots.errors import InputError  # noqa: E402
+
+import matplotlib.pyplot  # noqa: E402  (formsim_plots.style selected the backend)
 from formsim_plots.figure import Figure, new_figure, write_figures  # noqa: E402
 from formsim_plots.style import FIG_DPI, FIG_HEIGHT_IN, FIG_WIDTH_IN, load_palette  # noqa: E402
 
@@ -52,9 +55,18 @@ class WriteFiguresTest(unittest.TestCase):
         self.assertEqual(os.listdir(self.temp.name), ["taken.png"])
 
 
-def write_run_folder(folder, n=3, rows=40):
+# The wind block of write_run_folder(wind=True): a mean, a sinusoid and gusts.
+WIND = {"model": "dryden", "mean_ne_mps": [0.1, -0.05], "sinusoid_amplitude_ne_mps": [0.04, 0.02],
+        "sinusoid_period_s": 8.0, "longitudinal_axis_ne": [0.894427190999916, -0.447213595499958],
+        "gust_sigma_mps": 0.5, "gust_length_scale_m": 30.0, "gust_airspeed_mps": 1.0,
+        "gust_sigma_measured_longitudinal_mps": 0.4321, "gust_sigma_measured_lateral_mps": 0.5432,
+        "correlation": "independent", "seed": 1}
+
+
+def write_run_folder(folder, n=3, rows=40, wind=False):
     """A kinematic run folder as the writers make it: vehicles on a line drifting apart, path
-    graph 2-1, 3-2, ..., each column a distinct function of t. Returns the columns written."""
+    graph 2-1, 3-2, ..., each column a distinct function of t; with @p wind the wind block WIND
+    and the columns wind_north_i, wind_east_i. Returns the columns written."""
     t = np.arange(rows) * 0.5
     cols = {"t_s": t}
     for i in range(1, n + 1):
@@ -75,6 +87,10 @@ def write_run_folder(folder, n=3, rows=40):
                      f"b_north_{i}": 0 * t + 0.1, f"b_east_{i}": 0 * t + 0.05 * i})
     for j, (tail, head) in enumerate(edges, start=1):
         cols[f"enorm_{j}"] = np.exp(-0.05 * j * t)
+    if wind:
+        for i in range(1, n + 1):
+            cols[f"wind_north_{i}"] = 0.1 + 0.3 * np.sin(0.7 * i * t)
+            cols[f"wind_east_{i}"] = -0.05 + 0.2 * np.cos(0.3 * i * t + i)
     with open(os.path.join(folder, "timeseries.csv"), "w") as f:
         f.write(",".join(cols) + "\n")
         for r in range(rows):
@@ -96,6 +112,8 @@ def write_run_folder(folder, n=3, rows=40):
         "engagement": {"min_time_s": 5.0, "bias_rate_threshold_mps2": 1e-4},
         "airframe_span_m": None,
     }
+    if wind:
+        summary["wind"] = WIND
     with open(os.path.join(folder, "summary.json"), "w") as f:
         json.dump(summary, f)
     return cols
@@ -155,11 +173,70 @@ class DrawnDataTest(unittest.TestCase):
                                  1, f"{name}_{i}")
 
 
+class WindFigureTest(unittest.TestCase):
+    """wind.png's curves are the CSV's wind_north_i and wind_east_i against t_s, in the vehicles'
+    colours; its dashed reference is the steady wind mean + A sin(2 pi t / P) of the summary's
+    wind block; the gusts' sigmas are in the legend; only a run with a wind block gets it."""
+
+    def setUp(self):
+        self.temp = tempfile.TemporaryDirectory()
+        self.cols = write_run_folder(self.temp.name, wind=True)
+        self.run = load_run(self.temp.name)
+        self.colours = load_palette()
+
+    def tearDown(self):
+        self.temp.cleanup()
+
+    def test_the_curves_are_the_wind_columns_and_the_reference_the_steady_wind(self):
+        fig = wind.plot_wind(self.run, self.colours)
+        try:
+            t = self.cols["t_s"]
+            for axis, name in ((0, "wind_north"), (1, "wind_east")):
+                ax = fig.axes[axis]
+                lines = [line for line in ax.get_lines() if len(line.get_xdata()) > 1]
+                for k, i in enumerate((1, 2, 3)):
+                    found = [line for line in lines
+                             if matplotlib.colors.to_hex(line.get_color()) ==
+                             self.colours[k].lower()
+                             and np.array_equal(np.asarray(line.get_ydata(), float),
+                                                self.cols[f"{name}_{i}"])]
+                    self.assertEqual(len(found), 1, f"{name}_{i}")
+                    np.testing.assert_array_equal(np.asarray(found[0].get_xdata(), float), t)
+                dashed = [line for line in lines if line.get_linestyle() == "--"]
+                self.assertEqual(len(dashed), 1)
+                steady = WIND["mean_ne_mps"][axis] + \
+                    WIND["sinusoid_amplitude_ne_mps"][axis] * np.sin(2.0 * np.pi * t / 8.0)
+                np.testing.assert_allclose(np.asarray(dashed[0].get_ydata(), float), steady,
+                                           rtol=0.0, atol=1e-15)
+                labels = [text.get_text() for text in ax.get_legend().get_texts()]
+                self.assertTrue(any("σ = 0.5 m/s" in x and "0.432" in x and "0.543" in x
+                                    for x in labels), labels)
+        finally:
+            matplotlib.pyplot.close(fig)
+
+    def test_only_a_run_with_wind_gets_wind_png(self):
+        self.assertIn(os.path.join(self.temp.name, "wind.png"), run.plot_run(self.temp.name))
+        with tempfile.TemporaryDirectory() as calm:
+            write_run_folder(calm)
+            self.assertNotIn(os.path.join(calm, "wind.png"), run.plot_run(calm))
+            self.assertFalse(os.path.exists(os.path.join(calm, "wind.png")))
+
+    def test_a_wind_block_without_its_columns_names_the_missing_column(self):
+        os.unlink(os.path.join(self.temp.name, "timeseries.csv"))
+        with tempfile.TemporaryDirectory() as calm:
+            write_run_folder(calm)
+            os.replace(os.path.join(calm, "timeseries.csv"),
+                       os.path.join(self.temp.name, "timeseries.csv"))
+        with self.assertRaisesRegex(InputError, r"timeseries.csv:1: missing columns wind_north_1"):
+            load_run(self.temp.name)
+
+
 class FamiliesTest(unittest.TestCase):
     def test_every_figure_has_its_own_file_name(self):
-        names = [f.name for f in run.FIGURES + compare.FIGURES + compare.LAW_FIGURES]
+        figures = run.FIGURES + compare.FIGURES + compare.LAW_FIGURES + wind.FIGURES
+        names = [f.name for f in figures]
         self.assertEqual(len(set(names)), len(names), names)
-        for f in run.FIGURES + compare.FIGURES + compare.LAW_FIGURES:
+        for f in figures:
             self.assertIsInstance(f, Figure)
             self.assertTrue(f.name.endswith(".png") and callable(f.draw), f)
 
