@@ -8,6 +8,7 @@
 
 #include "formsim/app/plant_factory.hpp"
 #include "formsim/core/formation.hpp"
+#include "formsim/sim/wind_params.hpp"
 
 namespace fs = std::filesystem;
 
@@ -137,6 +138,20 @@ TeamRendererConfig VideoRendererConfig(const Scenario& scenario, const std::stri
   box.center_ne_m.x() += 0.12 * box.half_size_ne_m.x();
   box.half_size_ne_m.x() *= 1.25;
   config.framing = box;
+
+  // The air (docs/rendering.md): the steady wind's arrow is at most a fifth of the view's smaller
+  // half size long (at |mean| + |A|, the most the steady wind reaches), a gust of two sigma is
+  // about twice the airframe's span or a twentieth of the view, whichever is longer.
+  if (scenario.wind) {
+    const WindParams wind = ResolveWind(*scenario.wind, scenario.dynamic.takeoff_altitude_m);
+    const double steady_max_mps = wind.mean_ne_mps.norm() + wind.sinusoid_amplitude_ne_mps.norm();
+    const double sigma_mps = wind.gusts ? wind.gusts->sigma_mps : 0.0;
+    const double half_m = box.half_size_ne_m.minCoeff();
+    config.wind = true;
+    config.wind_arrow_m_per_mps = 0.2 * half_m / std::max(steady_max_mps, 1e-3);
+    config.gust_arrow_m_per_mps =
+        std::max(2.0 * config.airframe.span_m(), 0.1 * half_m) / std::max(2.0 * sigma_mps, 1e-3);
+  }
 
   if (track_out != nullptr) *track_out = track;
   return config;

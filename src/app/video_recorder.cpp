@@ -51,6 +51,10 @@ void FillTeamFrame(const StepView& view, const TeamRendererConfig& config,
   }
   frame.safety_active.clear();
   if (const SafetyFilter* f = view.team.safety_filter()) frame.safety_active = f->active();
+  if (config.wind) {
+    frame.wind_ne_mps = view.wind_ne_mps;
+    frame.steady_wind_ne_mps = view.wind != nullptr ? view.wind->steady_ne_mps() : Vector2d::Zero();
+  }
   frame.contacts.clear();
   if (n >= 2) contact_sweep.Sweep(view.plant.positions_ne_m(), config.airframe.span_m(), frame.contacts);
 }

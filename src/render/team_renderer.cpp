@@ -103,6 +103,12 @@ void TeamRendererConfig::Validate() const {
   if (ghost_count < 0) throw std::invalid_argument("ghost_count: must be >= 0");
   if (!(trail_window_s > 0.0)) throw std::invalid_argument("trail_window_s: must be > 0");
   if (plot_every_frames < 1) throw std::invalid_argument("plot_every_frames: must be >= 1");
+  if (wind && !(std::isfinite(wind_arrow_m_per_mps) && wind_arrow_m_per_mps > 0.0)) {
+    throw std::invalid_argument("wind_arrow_m_per_mps: must be > 0");
+  }
+  if (wind && !(std::isfinite(gust_arrow_m_per_mps) && gust_arrow_m_per_mps > 0.0)) {
+    throw std::invalid_argument("gust_arrow_m_per_mps: must be > 0");
+  }
 }
 
 TeamRenderer::TeamRenderer(const TeamRendererConfig& config)
@@ -116,7 +122,7 @@ TeamRenderer::TeamRenderer(const TeamRendererConfig& config)
     throw std::invalid_argument("no camera '" + config_.camera.name + "' (cameras: " + names + ")");
   }
   const int max_geoms = 500 + scene_.model().ngeom + n * (TrailPointsFor(n) + 8) +
-                        3 * static_cast<int>(config_.edges.size());
+                        3 * static_cast<int>(config_.edges.size()) + (config_.wind ? 3 * n + 3 : 0);
   // Costs on llvmpipe at 1280x720 (measured): 4x multisampling doubles the time of a frame, the
   // ground's reflection adds a second pass, and a 4096^2 shadow map more again. A top view needs
   // none of them; perspective views keep shadows, which show the altitude.
@@ -249,6 +255,109 @@ void TeamRenderer::CopyPanel(RgbImage& image, bool to_cache) {
   }
 }
 
+namespace {
+
+// Half the team's size: the largest horizontal distance of a vehicle from the centroid, at least
+// the airframe's span.
+double TeamRadiusM(const std::vector<VehiclePose>& poses, const Eigen::Vector3d& centroid, double span_m) {
+  double r = span_m;
+  for (const VehiclePose& p : poses) r = std::max(r, (p.p_W - centroid).head<2>().norm());
+  return r;
+}
+
+}  // namespace
+
+Eigen::Vector3d TeamRenderer::WindArrowTail(const TeamFrame& frame) const {
+  const double up_m = 2.0 * RestingHeightM(config_.airframe);
+  if (config_.camera.kind != CameraChoice::Kind::kTop) {
+    // Seen in perspective the framing's corner may be far off screen: the arrow starts at the
+    // team's centroid, a span above the airframes.
+    return Centroid(frame.poses_W) + Eigen::Vector3d(0.0, 0.0, up_m + config_.airframe.span_m());
+  }
+  const GroundBox& box = config_.framing;
+  const Vector2d corner_ne = box.center_ne_m + 0.62 * box.half_size_ne_m;
+  return EnuFromNe(corner_ne, config_.nominal_altitude_m + up_m);
+}
+
+double TeamRenderer::WindArrowShrink(const TeamFrame& frame) const {
+  if (config_.camera.kind == CameraChoice::Kind::kTop) return 1.0;
+  const double extent_m = config_.framing.half_size_ne_m.minCoeff();
+  const double radius_m = TeamRadiusM(frame.poses_W, Centroid(frame.poses_W), config_.airframe.span_m());
+  return std::min(1.0, radius_m / extent_m);
+}
+
+double TeamRenderer::WindArrowMPerMps(const TeamFrame& frame) const {
+  return config_.wind_arrow_m_per_mps * WindArrowShrink(frame);
+}
+
+Eigen::Vector3d TeamRenderer::GustArrowTail(const Eigen::Vector3d& p_W) const {
+  return p_W + Eigen::Vector3d(0.0, 0.0, 2.0 * RestingHeightM(config_.airframe) + 0.05);
+}
+
+namespace {
+
+// An arrow of lines from @p tail to @p head: the shaft and two barbs of a third of its length
+// (at least @p min_barb_m), 25 degrees off the shaft. Nothing for an arrow shorter than 1 um.
+void AppendArrow(mjvScene& scene, const Eigen::Vector3d& tail, const Eigen::Vector3d& head, double width_px,
+                 double min_barb_m, const Eigen::Vector4f& rgba) {
+  const Eigen::Vector3d along = head - tail;
+  const double length = along.norm();
+  if (length < 1e-6) return;
+  AppendConnector(scene, mjGEOM_LINE, width_px, tail, head, rgba);
+  const Eigen::Vector3d back = -along / length * std::max(length / 3.0, min_barb_m);
+  const double c = std::cos(25.0 * M_PI / 180.0), s = std::sin(25.0 * M_PI / 180.0);
+  for (const double side : {1.0, -1.0}) {  // turned about the vertical
+    const Eigen::Vector3d barb(c * back.x() - side * s * back.y(), side * s * back.x() + c * back.y(), back.z());
+    AppendConnector(scene, mjGEOM_LINE, width_px, head, head + barb, rgba);
+  }
+}
+
+}  // namespace
+
+void TeamRenderer::AddWindGeoms(const TeamFrame& frame) {
+  mjvScene& scn = *renderer_->scene();
+  const double line_px = std::max(2.0, 4.0 * config_.height / 720.0);
+  const double extent_m = config_.framing.half_size_ne_m.maxCoeff();
+  const Eigen::Vector3d tail = WindArrowTail(frame);
+  const Vector2d& w = frame.steady_wind_ne_mps;
+  AppendArrow(scn, tail, tail + WindArrowMPerMps(frame) * EnuFromNe(w, 0.0), 1.5 * line_px,
+              0.03 * extent_m * WindArrowShrink(frame),
+              Eigen::Vector4f(1.0f, 1.0f, 1.0f, 1.0f));
+  if (frame.wind_ne_mps.rows() != static_cast<Eigen::Index>(frame.poses_W.size())) return;
+  const Eigen::Vector4f gust_blue(0.7f, 0.88f, 1.0f, 1.0f);
+  const double gust_m_per_mps = config_.gust_arrow_m_per_mps * WindArrowShrink(frame);
+  for (size_t i = 0; i < frame.poses_W.size(); ++i) {
+    const Vector2d gust = frame.wind_ne_mps.row(static_cast<Eigen::Index>(i)).transpose() - w;
+    const Eigen::Vector3d from = GustArrowTail(frame.poses_W[i].p_W);
+    AppendArrow(scn, from, from + gust_m_per_mps * EnuFromNe(gust, 0.0), line_px, 0.01 * extent_m * WindArrowShrink(frame),
+                gust_blue);
+  }
+}
+
+void TeamRenderer::DrawWindLabel(const TeamFrame& frame, RgbImage& image) const {
+  // "wind 0.14 m/s" under the arrow's tail (where the camera of the 3-D view sees it), white on
+  // a dark outline, when it fits inside the view.
+  const std::optional<Eigen::Vector2d> px = ProjectToPixel(gl_camera_, scene_viewport_, config_.height, WindArrowTail(frame));
+  if (!px) return;
+  char text[64];
+  std::snprintf(text, sizeof(text), "wind %.2f m/s", frame.steady_wind_ne_mps.norm());
+  const int width = font_->width_px(text);
+  const int x = static_cast<int>(std::lround(px->x() - 0.5 * width));
+  const int baseline = static_cast<int>(std::lround(px->y())) + 2 * font_->ascent_px();
+  const int top_row = config_.height - scene_viewport_.bottom - scene_viewport_.height;
+  if (x < scene_viewport_.left + 1 || x + width + 1 > scene_viewport_.left + scene_viewport_.width ||
+      baseline - font_->ascent_px() - 1 < top_row || baseline + font_->descent_px() + 1 > top_row + scene_viewport_.height) {
+    return;
+  }
+  const Eigen::Vector3f white(1.0f, 1.0f, 1.0f), dark(0.05f, 0.05f, 0.06f);
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (dx != 0 || dy != 0) font_->DrawLine(image, x + dx, baseline + dy, text, dark);
+    }
+  }
+  font_->DrawLine(image, x, baseline, text, white);
+}
+
 void TeamRenderer::AddOverlayGeoms(const TeamFrame& frame) {
   mjvScene& scn = *renderer_->scene();
   const int n = scene_.vehicle_count();
@@ -331,6 +440,7 @@ void TeamRenderer::AddOverlayGeoms(const TeamFrame& frame) {
   for (int i = 0; i < n; ++i) {
     trails_[static_cast<size_t>(i)].Draw(scn, colour(i), line_px, frame.t_s, tolerance_m);
   }
+  if (config_.wind) AddWindGeoms(frame);
   // Vehicles whose safety constraint is active: an amber ring of radius one span around the
   // airframe (inside a contact's red ring, outside the colour disc). Last, so that a full scene
   // drops these before the trails.
@@ -401,6 +511,13 @@ TeamRenderer::TextLayout TeamRenderer::LayOutText(const TeamFrame& frame) const 
   if (config_.ghost_count > 0 && !config_.ghost_label.empty()) {
     legend.push_back("faint airframes: " + config_.ghost_label);
   }
+  if (config_.wind) {
+    bool gusts = false;
+    for (Eigen::Index i = 0; i < frame.wind_ne_mps.rows(); ++i) {
+      gusts = gusts || frame.wind_ne_mps.row(i) != frame.steady_wind_ne_mps.transpose();
+    }
+    legend.push_back(gusts ? "white arrow: steady wind   pale blue arrows: gusts" : "white arrow: wind");
+  }
   if (!frame.contacts.empty()) legend.push_back("red ring: airframes touching");
   if (std::any_of(frame.safety_active.begin(), frame.safety_active.end(),
                   [](unsigned char a) { return a != 0; })) {
@@ -458,6 +575,7 @@ TeamRenderer::TextLayout TeamRenderer::LayOutText(const TeamFrame& frame) const 
 
 void TeamRenderer::DrawText(const TeamFrame& frame, RgbImage& image) {
   DrawLabels(frame, image);
+  if (config_.wind) DrawWindLabel(frame, image);
   const TextLayout text = LayOutText(frame);
   // MuJoCo's font, drawn on the CPU (bitmap_font.hpp: mjr_overlay costs a fifth of a frame).
   const PixelRect area{0, 0, scene_viewport_.width, scene_viewport_.height};

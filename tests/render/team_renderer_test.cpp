@@ -382,6 +382,109 @@ TEST(TeamRendererTest, ALinkThatIsDownIsDrawnFadedAndGrey) {
   EXPECT_NE(up.rgb, down.rgb);
 }
 
+// The pixels a frame with the air drawn has that the same frame without it lacks: changed by
+// more than 60 in a channel and light (every channel above 150: the arrows are white and pale
+// blue, the ground and the airframes' discs darker or saturated).
+std::vector<Eigen::Vector2d> ArrowPixels(const RgbImage& with, const RgbImage& without) {
+  std::vector<Eigen::Vector2d> out;
+  for (int y = 0; y < with.height; ++y) {
+    for (int x = 0; x < with.width; ++x) {
+      const Eigen::Vector3i a = with.at(x, y), b = without.at(x, y);
+      if ((a - b).cwiseAbs().maxCoeff() > 60 && a.minCoeff() > 150) out.emplace_back(x + 0.5, y + 0.5);
+    }
+  }
+  return out;
+}
+
+double AngleBetweenDeg(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+  return std::abs(std::atan2(u.x() * v.y() - u.y() * v.x(), u.dot(v))) * 180.0 / M_PI;
+}
+
+// The steady wind's arrow points along the wind: in the top view North is up and East right, so
+// a wind of bearing a (from North towards East) is drawn along (sin a, -cos a) in pixels, from
+// WindArrowTail(frame)'s projection, wind_arrow_m_per_mps |w| long (about 40 px). Checked at twelve
+// bearings: the arrow's farthest pixel from the tail lies along that direction within 4 deg and
+// at the projected length within 2 px, and the centroid of its pixels within 2 deg (the barbs
+// pull it back along the shaft, not across it). Observed: at most 1.26 deg, 0.56 px and 0.41 deg
+// (a pixel's width is 1.4 deg at 40 px).
+TEST(TeamRendererTest, TheWindArrowPointsAlongTheWind) {
+  TeamRendererConfig c = KnownConfig(480, 360);
+  TeamRendererConfig calm = c;
+  c.wind = true;
+  c.wind_arrow_m_per_mps = 6.0;  // 0.2 m/s: 1.2 m, about 40 px here
+  TeamRenderer without(calm);
+  RgbImage still;
+  without.Render(FrameAt(calm, 0.0), still);
+  for (int k = 0; k < 12; ++k) {
+    const double bearing = 2.0 * M_PI * k / 12.0 + 0.2;
+    TeamFrame f = FrameAt(c, 0.0);
+    f.steady_wind_ne_mps = 0.2 * Vector2d(std::cos(bearing), std::sin(bearing));
+    f.wind_ne_mps = f.steady_wind_ne_mps.transpose().replicate(3, 1);  // no gusts
+    TeamRenderer renderer(c);
+    RgbImage image;
+    renderer.Render(f, image);
+    const std::vector<Eigen::Vector2d> pixels = ArrowPixels(image, still);
+    ASSERT_GT(pixels.size(), 40u) << "no arrow at bearing " << bearing;
+    const Eigen::Vector3d tail_W = renderer.WindArrowTail(f);
+    ASSERT_EQ(renderer.WindArrowMPerMps(f), 6.0);  // the top view: the config's scale
+    const Eigen::Vector3d head_W = tail_W + 6.0 * EnuFromNe(f.steady_wind_ne_mps, 0.0);
+    const Eigen::Vector2d tail = *ProjectToPixel(renderer.gl_camera(), renderer.scene_viewport(), c.height, tail_W);
+    const Eigen::Vector2d head = *ProjectToPixel(renderer.gl_camera(), renderer.scene_viewport(), c.height, head_W);
+    const Eigen::Vector2d expected(std::sin(bearing), -std::cos(bearing));  // closed form of the top view
+    EXPECT_LT(AngleBetweenDeg(head - tail, expected), 0.5) << "the projection itself, bearing " << bearing;
+    Eigen::Vector2d farthest = tail, sum = Eigen::Vector2d::Zero();
+    for (const Eigen::Vector2d& p : pixels) {
+      if ((p - tail).norm() > (farthest - tail).norm()) farthest = p;
+      sum += p;
+    }
+    const Eigen::Vector2d centroid = sum / static_cast<double>(pixels.size());
+    EXPECT_LT(AngleBetweenDeg(farthest - tail, expected), 4.0) << "bearing " << bearing;
+    EXPECT_NEAR((farthest - tail).norm(), (head - tail).norm(), 2.0) << "bearing " << bearing;
+    EXPECT_LT(AngleBetweenDeg(centroid - tail, expected), 2.0) << "bearing " << bearing;
+  }
+}
+
+// Each vehicle's gust (its air velocity minus the steady wind) is a small arrow from the vehicle:
+// vehicle 1 in a gust towards the East, 0.1 m/s at 10 m per m/s, the others in the steady wind.
+// The pixels that gust adds lie East of vehicle 1 (their centroid in pixel direction (1, 0)
+// within 2 deg), reach 1 m from it (its projection, about 45 px, within 2 px), and none are near
+// the other two. Observed: 0.24 deg and 0.65 px.
+TEST(TeamRendererTest, AVehiclesGustIsAnArrowFromItAlongTheGust) {
+  TeamRendererConfig c = KnownConfig(480, 360);
+  c.wind = true;
+  c.wind_arrow_m_per_mps = 6.0;
+  c.gust_arrow_m_per_mps = 10.0;
+  TeamFrame f = FrameAt(c, 0.0);
+  f.steady_wind_ne_mps = Vector2d(0.1, 0.0);
+  f.wind_ne_mps = f.steady_wind_ne_mps.transpose().replicate(3, 1);
+  TeamRenderer steady(c);
+  RgbImage without;
+  steady.Render(f, without);
+  f.wind_ne_mps.row(0) += Eigen::RowVector2d(0.0, 0.1);
+  TeamRenderer gusty(c);
+  RgbImage image;
+  gusty.Render(f, image);
+  const std::vector<Eigen::Vector2d> pixels = ArrowPixels(image, without);
+  ASSERT_GT(pixels.size(), 20u);
+  auto at = [&](int i) {
+    return *ProjectToPixel(gusty.gl_camera(), gusty.scene_viewport(), c.height,
+                           gusty.GustArrowTail(f.poses_W[static_cast<size_t>(i)].p_W));
+  };
+  const Eigen::Vector2d head = *ProjectToPixel(gusty.gl_camera(), gusty.scene_viewport(), c.height,
+                                               gusty.GustArrowTail(f.poses_W[0].p_W) + Eigen::Vector3d(1.0, 0.0, 0.0));
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double reach = 0.0;
+  for (const Eigen::Vector2d& p : pixels) {
+    sum += p;
+    reach = std::max(reach, (p - at(0)).norm());
+    EXPECT_GT((p - at(1)).norm(), 20.0) << "a gust pixel at vehicle 2";
+    EXPECT_GT((p - at(2)).norm(), 20.0) << "a gust pixel at vehicle 3";
+  }
+  const Eigen::Vector2d centroid = sum / static_cast<double>(pixels.size());
+  EXPECT_LT(AngleBetweenDeg(centroid - at(0), Eigen::Vector2d(1.0, 0.0)), 2.0) << centroid.transpose();
+  EXPECT_NEAR(reach, (head - at(0)).norm(), 2.0);
+}
+
 // Two vehicles at one spot: the later number is not printed over the earlier one. Vehicle 1
 // flies to vehicle 3's spot (clear of the text box); the white ink there must be what vehicle 1's
 // number leaves when vehicle 3 is elsewhere.

@@ -46,7 +46,8 @@ VehiclePhase PhaseOf(const StepView& view, int i);
 
 /// The frame the renderer draws for a step (everything but the ghosts, which stay as they were):
 /// poses (Plant::poses_W(), or level at config.nominal_altitude_m), estimates, true biases, edge
-/// errors, phases and the pairs below the airframe's span (found by @p contact_sweep).
+/// errors, phases, the pairs below the airframe's span (found by @p contact_sweep) and, with
+/// config.wind, the air's velocity at each vehicle and the steady wind (StepView::wind).
 void FillTeamFrame(const StepView& view, const TeamRendererConfig& config,
                    SeparationTracker& contact_sweep, TeamFrame& frame);
 

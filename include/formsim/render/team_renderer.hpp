@@ -3,7 +3,8 @@
 /// Draws one frame of a formation run: the team's airframes (TeamScene), overlays that explain
 /// the run (trails, edges coloured by their error, the desired formation as a ghost at the
 /// team's centroid, text with time, phases and bias estimates, live plots of the side lengths and
-/// the bias estimates), read back as an RgbImage.
+/// the bias estimates; with wind, the steady wind's arrow and each vehicle's gust), read back as
+/// an RgbImage.
 ///
 /// Layout: the 3-D view fills the left part of the frame; with plots on, the right 34% holds the
 /// two figures, one above the other, each with its legend below it. The text overlay stays in the
@@ -63,6 +64,15 @@ struct TeamRendererConfig {
   /// The plots are redrawn every this many frames (>= 1) and copied in between: drawing them
   /// costs about as much as the 3-D view on llvmpipe.
   int plot_every_frames = 3;
+  /// Draw the air: the steady wind as one white arrow (from TeamRenderer::WindArrowTail(),
+  /// labelled with its speed), and each vehicle's gust (its air velocity
+  /// minus the steady wind) as a small pale blue arrow from the vehicle. Frames then carry
+  /// TeamFrame::wind_ne_mps and steady_wind_ne_mps.
+  bool wind = false;
+  /// Metres of the steady wind's arrow per m/s of wind (> 0 with wind).
+  double wind_arrow_m_per_mps = 1.0;
+  /// Metres of a gust's arrow per m/s of gust (> 0 with wind).
+  double gust_arrow_m_per_mps = 1.0;
 
   /// @throws std::invalid_argument naming the field.
   void Validate() const;
@@ -87,6 +97,10 @@ struct TeamFrame {
   /// Per vehicle, 1 while the safety filter's barrier is active for it, drawn as an
   /// amber ring around the airframe (red rings are contacts). Empty: no safety filter.
   std::vector<unsigned char> safety_active;
+  /// With config.wind: the air's velocity at each vehicle (N x 2, m/s), and the steady wind
+  /// (mean + sinusoid, m/s) the gusts are measured from. Ignored without config.wind.
+  TeamMatrix wind_ne_mps;
+  Vector2d steady_wind_ne_mps = Vector2d::Zero();
 };
 
 /// Where a frame's text and plots sit (rows from the top; an empty rectangle for a part that is
@@ -119,6 +133,19 @@ class TeamRenderer {
   /// The live plots as last drawn (their data, ranges and ticks once a frame has been drawn).
   const mjvFigure& sides_figure() const { return *sides_figure_; }
   const mjvFigure& biases_figure() const { return *biases_figure_; }
+  /// Where the steady wind's arrow starts for @p frame (world frame, m): in the top view inside
+  /// the North-East corner of the framing, a little above the nominal altitude; in other views a
+  /// span above the team's centroid. The arrow goes from there to
+  /// tail + WindArrowMPerMps(frame) (w_E, w_N, 0).
+  Eigen::Vector3d WindArrowTail(const TeamFrame& frame) const;
+  /// How much smaller the air's arrows are drawn than the config's scales say: 1 in the top view;
+  /// in other views, which come close to the team, the team's radius (at least a span) over the
+  /// framing's smaller half size, at most 1.
+  double WindArrowShrink(const TeamFrame& frame) const;
+  /// Metres of the steady wind's arrow per m/s: config.wind_arrow_m_per_mps x WindArrowShrink.
+  double WindArrowMPerMps(const TeamFrame& frame) const;
+  /// Where vehicle @p i's gust arrow is drawn from, for a vehicle at @p p_W: above its airframe.
+  Eigen::Vector3d GustArrowTail(const Eigen::Vector3d& p_W) const;
   /// The free camera of the top view (for tests projecting positions).
   const mjvCamera& top_camera() const { return top_camera_; }
   /// The GL camera the last frame's 3-D view was drawn with (for ProjectToPixel).
@@ -140,6 +167,8 @@ class TeamRenderer {
   TextLayout LayOutText(const TeamFrame& frame) const;
   void DrawText(const TeamFrame& frame, RgbImage& image);
   void DrawLabels(const TeamFrame& frame, RgbImage& image) const;
+  void AddWindGeoms(const TeamFrame& frame);
+  void DrawWindLabel(const TeamFrame& frame, RgbImage& image) const;
   void UpdatePlots(const TeamFrame& frame);
   struct PlotLayout {
     PixelRect sides, sides_legend, biases, biases_legend;
