@@ -82,6 +82,9 @@ const std::map<std::string, Expectation>& Expectations() {
       // No bias, a steady wind of 0.1 m/s: the estimates converge to the wind (the kinematic
       // run is report-triangle's to the bit: observed 1.3e-10 m/s).
       {"report-triangle-wind", {K::kConverges, 1e-8}},
+      // Moderate Dryden gusts (sigma 3 m/s): the formation never settles, the engagement rule
+      // never fires (docs/air.md's study); the file must run.
+      {"gusty-hexagon", {K::kRuns}},
       // 2 s of 3000 filtered vehicles (the file's 20 s are for timing, docs/safety.md).
       {"ring-3000-safe", {K::kRuns, 0.0, {"duration_s=2", "output.log_every=1000"}}},
   };
