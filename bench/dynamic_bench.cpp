@@ -5,6 +5,7 @@
 //   build/bench/dynamic_bench --benchmark_min_time=2
 //   build/bench/dynamic_bench --benchmark_filter='Ring|Shard' --benchmark_min_time=1
 //   build/bench/dynamic_bench --benchmark_filter=RunShare      (about 20 s of CPU)
+//   build/bench/dynamic_bench --benchmark_filter=WindRunShare  (the same in wind and gusts)
 //
 // Counters: "physics_steps/s" for (a) and (b), so they compare directly; "realtime_factor" is
 // simulated seconds per wall-clock second. The overhead of the controller over bare physics is
@@ -28,6 +29,7 @@
 #include "formsim/mujoco/dynamic_plant.hpp"
 #include "formsim/mujoco/mj_model.hpp"
 #include "formsim/sim/simulation.hpp"
+#include "formsim/sim/wind_params.hpp"
 
 namespace formsim {
 namespace {
@@ -115,8 +117,7 @@ BENCHMARK_CAPTURE(BM_ReportScenarioRun, tuned, "tuned")
 // commands held. Vehicles exactly level and at rest would make mj_step some 15% cheaper than in
 // any flight (MuJoCo's Jacobian products skip exact zeros: mju_mulMatTVec), a floor no run can
 // reach; run_over_bare_at_rest is the ratio to that floor, from a third block, for comparison.
-void BM_RunShare(benchmark::State& state) {
-  const Scenario s = ReportScenario();
+void RunShare(benchmark::State& state, const Scenario& s) {
   const DynamicPlantConfig config = DynamicPlantConfigFor(s, kModelsDir);
   const MjModelPtr model = CompileMjcf(BuildSceneXml(config.airframe, SceneOptionsFor(s, config)));
   model->opt.disableflags |= mjDSBL_CONTACT;
@@ -181,7 +182,23 @@ void BM_RunShare(benchmark::State& state) {
   state.counters["run_over_bare_wall"] = run.wall_s / bare.wall_s;
   state.counters["run_over_bare_at_rest"] = run.cpu_s / at_rest.cpu_s;
 }
+void BM_RunShare(benchmark::State& state) { RunShare(state, ReportScenario()); }
 BENCHMARK(BM_RunShare)->Unit(benchmark::kMillisecond)->Iterations(4);
+
+// (g) (f) in the air (docs/air.md): the report's scenario in a 0.1 m/s wind with light
+// independent Dryden gusts, the inner loop referenced to the air, against the same bare
+// contact-free mj_step floor. The budget the air must keep: run_over_bare within 1.2.
+//
+//   build/bench/dynamic_bench --benchmark_filter=WindRunShare      (about 20 s of CPU)
+void BM_WindRunShare(benchmark::State& state) {
+  Scenario s = ReportScenario();
+  s.wind = WindKeys{};
+  s.wind->mean_ne_mps = Vector2d(0.1, 0.1);
+  s.wind->gusts = WindGustKeys{};
+  s.dynamic.velocity_reference = VelocityReference::kAir;
+  RunShare(state, s);
+}
+BENCHMARK(BM_WindRunShare)->Unit(benchmark::kMillisecond)->Iterations(4);
 
 // A team of n on a ring 2 m apart, in the air (initial_altitude_m: no ground contacts), tuned loop,
 // shards of vehicles_per_shard (0: the default) stepped on `threads` threads. Built once per

@@ -3,7 +3,7 @@
 // does (minimum separation and the airframe contacts below report-quad's 0.66 m span, in one
 // sort-and-sweep; NEES and NIS), for 3, 30, 300 and 3000 vehicles on a ring; once
 // without recorders and once with the timeseries recorder (output.log_every = 10) writing a
-// temporary file.
+// temporary file; and the ring in gusts against the ring in still air (BM_KinematicRingGustShare).
 //
 //   build/bench/kinematic_bench --benchmark_min_time=1
 //
@@ -22,6 +22,7 @@
 #include "formsim/plants/kinematic_plant.hpp"
 #include "formsim/sim/run_statistics.hpp"
 #include "formsim/sim/simulation.hpp"
+#include "formsim/sim/wind_params.hpp"
 
 namespace formsim {
 namespace {
@@ -128,6 +129,49 @@ BENCHMARK(BM_KinematicRingWithTimeseries)
     ->Arg(300)
     ->Arg(3000)
     ->Unit(benchmark::kMillisecond);
+
+// The cost of gusts: the ring in a 0.1 m/s wind with moderate independent Dryden gusts (one
+// process per vehicle, three normals a vehicle-step) against the same ring in still air. One
+// iteration runs one still and one gusty run, in alternating order, so that a drift of the
+// machine's speed moves both alike; "gusts_over_still" is the ratio of their summed CPU times
+// (the budget the air must keep: at most 1.25 on ring-3000).
+//
+//   build/bench/kinematic_bench --benchmark_filter=Gust --benchmark_min_time=1
+void BM_KinematicRingGustShare(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Scenario still = RingScenario(n);
+  Scenario gusty = still;
+  gusty.wind = WindKeys{};
+  gusty.wind->mean_ne_mps = Vector2d(0.1, 0.0);
+  gusty.wind->gusts = WindGustKeys{};
+  gusty.wind->gusts->intensity = GustIntensity::kModerate;
+  auto run = [](const Scenario& s, benchmark::State& st) {
+    Simulation sim(s, std::make_unique<KinematicPlant>(s.initial_positions_ne_m()));
+    RunStatistics statistics(kSpan_m);
+    sim.AddObserver(&statistics);
+    double cpu_s = 0.0;
+    RunOutcome out;
+    cpu_s = CpuSeconds([&] { out = sim.Run(); });
+    if (out.status != RunStatus::kCompleted) st.SkipWithError(out.message.c_str());
+    benchmark::DoNotOptimize(statistics.min_separation());
+    return cpu_s;
+  };
+  double still_cpu_s = 0.0, gusty_cpu_s = 0.0;
+  bool still_first = true;
+  for (auto _ : state) {
+    if (still_first) {
+      still_cpu_s += run(still, state);
+      gusty_cpu_s += run(gusty, state);
+    } else {
+      gusty_cpu_s += run(gusty, state);
+      still_cpu_s += run(still, state);
+    }
+    still_first = !still_first;
+  }
+  Report(state, n, still.step_count(), gusty_cpu_s);
+  state.counters["gusts_over_still"] = gusty_cpu_s / still_cpu_s;
+}
+BENCHMARK(BM_KinematicRingGustShare)->Arg(3000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace formsim
