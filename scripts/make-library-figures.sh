@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates renders/library/: one figure per family of the scenario library (scenarios/), for the
-# manual (docs/scenarios.md). Each scenario is run on the kinematic plant with its figures (formsim run writes them into
+# manual (docs/scenarios.md; gusty-hexagon's wind.png for docs/air.md). Each scenario is run on the kinematic plant with its figures (formsim run writes them into
 # the run folder); the figure that shows the family best is copied, downscaled to 900 x 540 px with
 # ImageMagick when it is installed (full 1500 x 900 px otherwise).
 #
@@ -35,6 +35,7 @@ figures=(
   "drifting-bias                 bias_estimates"
   "noisy-positions               bias_estimates"
   "report-triangle-uncompensated side_lengths"
+  "gusty-hexagon                 wind"
 )
 
 for entry in "${figures[@]}"; do
