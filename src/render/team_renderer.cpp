@@ -336,7 +336,7 @@ void TeamRenderer::AddWindGeoms(const TeamFrame& frame) {
 
 void TeamRenderer::DrawWindLabel(const TeamFrame& frame, RgbImage& image) const {
   // "wind 0.14 m/s" under the arrow's tail (where the camera of the 3-D view sees it), white on
-  // a dark outline, when it fits inside the view.
+  // a dark outline, when it fits inside the view and clear of the text boxes.
   const std::optional<Eigen::Vector2d> px = ProjectToPixel(gl_camera_, scene_viewport_, config_.height, WindArrowTail(frame));
   if (!px) return;
   char text[64];
@@ -348,6 +348,12 @@ void TeamRenderer::DrawWindLabel(const TeamFrame& frame, RgbImage& image) const 
   if (x < scene_viewport_.left + 1 || x + width + 1 > scene_viewport_.left + scene_viewport_.width ||
       baseline - font_->ascent_px() - 1 < top_row || baseline + font_->descent_px() + 1 > top_row + scene_viewport_.height) {
     return;
+  }
+  // Not under the status table or the caption (a small frame of a large team has no room).
+  const PixelRect box{x - 1, baseline - font_->ascent_px() - 1, width + 2, font_->ascent_px() + font_->descent_px() + 2};
+  const TextLayout layout = LayOutText(frame);
+  for (const PixelRect& r : {layout.status_box, layout.caption_box}) {
+    if (box.x < r.x + r.width && r.x < box.x + box.width && box.y < r.y + r.height && r.y < box.y + box.height) return;
   }
   const Eigen::Vector3f white(1.0f, 1.0f, 1.0f), dark(0.05f, 0.05f, 0.06f);
   for (int dy = -1; dy <= 1; ++dy) {
