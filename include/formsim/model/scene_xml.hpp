@@ -84,6 +84,14 @@ struct SceneOptions {
 /// The MJCF text. @throws std::invalid_argument if the airframe or the options are invalid.
 std::string BuildSceneXml(const Airframe& airframe, const SceneOptions& options);
 
+/// The scene of @p o without vehicles, ghosts, contacts or actuators: the ground, lights, cameras,
+/// options (timestep, gravity, Euler, collision="predefined" for free bodies) and sizes
+/// (nconmax = @p nconmax, njmax = 4 nconmax), exactly as BuildSceneXml() writes them; the
+/// header comment names @p airframe_name. An imported airframe's team scene (mujoco/mjcf_import.hpp)
+/// starts from it. @throws std::invalid_argument if the options are invalid.
+std::string BuildEnvironmentXml(const SceneOptions& o, const std::string& airframe_name,
+                                int nconmax);
+
 /// Height of the centre of mass of a vehicle resting level on the ground (its hull's half height).
 double RestingHeightM(const Airframe& airframe);
 
