@@ -116,10 +116,29 @@ InnerLoop::InnerLoop(const Airframe& airframe, const InnerLoopParams& params, do
       gravity_mps2_(gravity_mps2),
       tan_max_tilt_(std::tan(params.max_tilt_deg * M_PI / 180.0)),
       attitude_(airframe.inertia_kg_m2(), params.attitude),
-      mixer_(airframe) {
+      mixer_(std::in_place, airframe) {
   params_.Validate();
   if (!(std::isfinite(gravity_mps2) && gravity_mps2 > 0.0)) {
     throw std::invalid_argument("gravity must be a finite number > 0");
+  }
+  Reset(0.0);
+}
+
+InnerLoop::InnerLoop(const Airframe& airframe, const Eigen::Matrix3d& inertia_B_kg_m2,
+                     const ActuatorAllocation& allocation, const InnerLoopParams& params,
+                     double gravity_mps2)
+    : airframe_(airframe),
+      params_(params),
+      gravity_mps2_(gravity_mps2),
+      tan_max_tilt_(std::tan(params.max_tilt_deg * M_PI / 180.0)),
+      attitude_(inertia_B_kg_m2, params.attitude),
+      allocation_mixer_(std::in_place, allocation) {
+  params_.Validate();
+  if (!(std::isfinite(gravity_mps2) && gravity_mps2 > 0.0)) {
+    throw std::invalid_argument("gravity must be a finite number > 0");
+  }
+  if (!(std::isfinite(airframe.mass_kg) && airframe.mass_kg > 0.0)) {
+    throw std::invalid_argument("mass_kg: must be a finite number > 0");
   }
   Reset(0.0);
 }
@@ -182,8 +201,16 @@ InnerLoopOutput InnerLoop::Update(const VehicleState& s, const InnerLoopSetpoint
     out.moment_B_n_m += airframe_.angular_drag_coefficient_n_m_s2 *
                         s.w_B_radps.cwiseProduct(s.w_B_radps.cwiseAbs());
   }
-  out.mix = mixer_.Mix(out.thrust_n, out.moment_B_n_m);
-  out.rotor_thrusts_n = out.mix.rotor_thrusts_n;
+  if (mixer_) {
+    out.mix = mixer_->Mix(out.thrust_n, out.moment_B_n_m);
+    out.rotor_thrusts_n = out.mix.rotor_thrusts_n;
+  } else {
+    AllocationMixerOutput mixed = allocation_mixer_->Mix(out.thrust_n, out.moment_B_n_m);
+    out.mix.saturated = mixed.saturated;
+    out.mix.roll_pitch_scale = mixed.roll_pitch_scale;
+    out.mix.yaw_scale = mixed.yaw_scale;
+    out.controls = std::move(mixed.controls);
+  }
   return out;
 }
 

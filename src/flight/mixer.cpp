@@ -1,6 +1,9 @@
 #include "formsim/flight/mixer.hpp"
 
 #include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace formsim {
 
@@ -56,6 +59,118 @@ MixerOutput Mixer::Mix(double thrust_n, const Eigen::Vector3d& moment_B_n_m) con
   f += yaw_scale * f_yaw;
   // Rounding may leave a rotor a few ulps outside.
   out.rotor_thrusts_n = f.cwiseMax(f_min_n_).cwiseMin(f_max_n_);
+  return out;
+}
+
+AllocationMixer::AllocationMixer(const ActuatorAllocation& a)
+    : allocation_(a.allocation), u_min_(a.u_min), u_max_(a.u_max) {
+  const Eigen::Index n = allocation_.cols();
+  if (n < 1 || u_min_.size() != n || u_max_.size() != n) {
+    throw std::invalid_argument("actuator allocation: expected 4 x n with n >= 1 and n control "
+                                "limits, got 4 x " + std::to_string(n));
+  }
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (!(u_min_[j] < u_max_[j])) {
+      throw std::invalid_argument("actuator allocation: control " + std::to_string(j) +
+                                  " has an empty range");
+    }
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(allocation_, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd sigma = svd.singularValues();
+  if (sigma.size() < 4 || !(sigma[3] > 1e-9 * sigma[0])) {
+    throw std::invalid_argument("actuator allocation: A has not full row rank");
+  }
+  inverse_ = svd.matrixV() * sigma.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
+  // Entries of p_T at rounding level of its largest are zeros (a moment actuator of a wrench).
+  const Eigen::VectorXd d = inverse_.col(0);
+  const double scale = d.cwiseAbs().maxCoeff();
+  moves_with_thrust_.resize(static_cast<size_t>(n));
+  for (Eigen::Index j = 0; j < n; ++j) {
+    moves_with_thrust_[static_cast<size_t>(j)] = std::abs(d[j]) > 1e-12 * scale;
+  }
+  const auto [lo, hi] = CollectiveInterval(Eigen::VectorXd::Zero(n));
+  if (!(lo <= hi)) {
+    throw std::invalid_argument("actuator allocation: no collective thrust fits the ranges with "
+                                "zero moment");
+  }
+  thrust_min_n_ = lo;
+  thrust_max_n_ = hi;
+}
+
+std::pair<double, double> AllocationMixer::CollectiveInterval(const Eigen::VectorXd& f) const {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  for (Eigen::Index j = 0; j < f.size(); ++j) {
+    if (moves_with_thrust_[static_cast<size_t>(j)]) {
+      const double d = inverse_(j, 0);
+      const double a = (u_min_[j] - f[j]) / d;
+      const double b = (u_max_[j] - f[j]) / d;
+      lo = std::max(lo, std::min(a, b));
+      hi = std::min(hi, std::max(a, b));
+    } else if (f[j] < u_min_[j] || f[j] > u_max_[j]) {
+      return {1.0, 0.0};  // empty: the collective cannot move this control back
+    }
+  }
+  return {lo, hi};
+}
+
+AllocationMixerOutput AllocationMixer::Mix(double thrust_n, const Eigen::Vector3d& M) const {
+  AllocationMixerOutput out;
+  const Eigen::Index n = allocation_.cols();
+  const double t = std::clamp(thrust_n, thrust_min_n_, thrust_max_n_);
+  out.saturated = t != thrust_n;
+  Eigen::VectorXd r = inverse_.col(1) * M.x() + inverse_.col(2) * M.y();
+  const Eigen::VectorXd y = inverse_.col(3) * M.z();
+
+  // Roll/pitch: the largest s in [0, 1] for which an alpha fits. Every bound of alpha is linear
+  // in s (bound = c + e s); s must keep each lower bound below each upper bound, and each control
+  // the collective does not move within its range.
+  double s = 1.0;
+  std::vector<std::pair<double, double>> lower;  // (c, e)
+  std::vector<std::pair<double, double>> upper;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (moves_with_thrust_[static_cast<size_t>(j)]) {
+      const double d = inverse_(j, 0);
+      const std::pair<double, double> at_min{u_min_[j] / d, -r[j] / d};
+      const std::pair<double, double> at_max{u_max_[j] / d, -r[j] / d};
+      lower.push_back(d > 0.0 ? at_min : at_max);
+      upper.push_back(d > 0.0 ? at_max : at_min);
+    } else if (r[j] > 0.0) {
+      s = std::min(s, u_max_[j] / r[j]);
+    } else if (r[j] < 0.0) {
+      s = std::min(s, u_min_[j] / r[j]);
+    }
+  }
+  for (const auto& [c_lo, e_lo] : lower) {
+    for (const auto& [c_hi, e_hi] : upper) {
+      if (e_lo - e_hi > 0.0) s = std::min(s, (c_hi - c_lo) / (e_lo - e_hi));
+    }
+  }
+  s = std::max(s, 0.0);
+  if (s < 1.0) {
+    out.roll_pitch_scale = s;
+    r *= s;
+    out.saturated = true;
+  }
+  // The collective: the thrust closest to t that fits with the roll/pitch part.
+  const auto [alpha_lo, alpha_hi] = CollectiveInterval(r);
+  // At s's limit the interval is one point, which rounding may leave a few ulps empty.
+  const double alpha =
+      alpha_lo <= alpha_hi ? std::clamp(t, alpha_lo, alpha_hi) : 0.5 * (alpha_lo + alpha_hi);
+  if (alpha != t) out.saturated = true;
+  Eigen::VectorXd u = r + alpha * inverse_.col(0);
+  // Yaw last: the largest fraction in [0, 1] that keeps every control within its range.
+  double k = 1.0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (y[j] > 0.0) k = std::min(k, (u_max_[j] - u[j]) / y[j]);
+    if (y[j] < 0.0) k = std::min(k, (u_min_[j] - u[j]) / y[j]);
+  }
+  k = std::max(k, 0.0);
+  if (k < 1.0) out.saturated = true;
+  out.yaw_scale = k;
+  u += k * y;
+  // Rounding may leave a control a few ulps outside.
+  out.controls = u.cwiseMax(u_min_).cwiseMin(u_max_);
   return out;
 }
 

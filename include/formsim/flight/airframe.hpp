@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <cstdint>
 #include <string>
 
 namespace formsim {
@@ -19,6 +20,23 @@ enum class RotorLayout {
   kPlus,  ///< rotors on the body x and y axes
   kX,     ///< rotors on the diagonals (at 45, 135, 225, 315 deg)
 };
+
+/// Whether a dynamic.airframe value names an MJCF file (it ends in ".xml") rather than one of the
+/// presets in models/airframes.
+inline bool IsMjcfAirframeName(const std::string& airframe) {
+  return airframe.size() > 4 && airframe.compare(airframe.size() - 4, 4, ".xml") == 0;
+}
+
+/// FNV-1a 64 (offset basis 14695981039346656037, prime 1099511628211) of @p bytes: the content
+/// hash the resolved scenario records for an MJCF airframe file (dynamic.airframe_fnv1a64).
+inline std::uint64_t Fnv1a64(const std::string& bytes) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
 
 /// Parses "plus" / "x". @throws std::invalid_argument for anything else.
 RotorLayout ParseRotorLayout(const std::string& text);

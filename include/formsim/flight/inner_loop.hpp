@@ -20,7 +20,17 @@
 ///  4. desired attitude R_WD: b3 = F_W / |F_W|, heading yaw_rad; collective T = F_W . (R_WB e_z);
 ///  5. body moment from the geometric attitude controller (attitude_controller.hpp), plus the drag
 ///     moment CDr w |w| if drag_compensation;
-///  6. rotor thrusts from the mixer (mixer.hpp), which keeps thrust and roll/pitch before yaw.
+///  6. rotor thrusts from the mixer (mixer.hpp), which keeps thrust and roll/pitch before yaw; for a
+///     vehicle of any actuation, its controls from the AllocationMixer, with the same priority.
+///
+/// The gains are per unit mass and inertia (accelerations per error), so that one preset gives
+/// the same closed loop to any vehicle: the force is m a_W, the moment J (-K_R e_R - K_w e_w) +
+/// w x J w. With the inner loops' attitude lag short, the closed-loop responses of the "tuned"
+/// preset are: horizontal velocity first order with tau_v = 1 s; altitude second order with
+/// natural frequency sqrt(k_alt) = 2 rad/s and damping k_vz / (2 sqrt(k_alt)) = 1; roll and pitch
+/// second order with natural frequency sqrt(K_R) = 5 rad/s and damping K_w / (2 sqrt(K_R)) = 0.8;
+/// yaw 2 rad/s with damping 1. Mass and inertia leave them unchanged while the actuators do not
+/// saturate.
 
 #include <Eigen/Dense>
 #include <optional>
@@ -130,7 +140,11 @@ struct InnerLoopOutput {
   Eigen::Matrix3d R_WD = Eigen::Matrix3d::Identity();         ///< desired attitude
   double thrust_n = 0.0;                                      ///< collective T asked of the mixer
   Eigen::Vector3d moment_B_n_m = Eigen::Vector3d::Zero();     ///< moment asked of the mixer
+  /// The four-rotor mixer's output; with an actuator allocation, only its saturated,
+  /// roll_pitch_scale and yaw_scale are set (those of the AllocationMixer).
   MixerOutput mix;
+  /// With an actuator allocation: the controls u (one per actuator); else empty.
+  Eigen::VectorXd controls;
 };
 
 /// The inner loop of one vehicle. Model (airframe, gains) fixed at construction; the take-off
@@ -139,6 +153,15 @@ class InnerLoop {
  public:
   /// @throws std::invalid_argument if the airframe or the gains fail Validate(), or gravity <= 0.
   InnerLoop(const Airframe& airframe, const InnerLoopParams& params, double gravity_mps2 = 9.81);
+  /// A vehicle of any actuation (an MJCF airframe, mujoco/mj_vehicle.hpp): @p airframe gives the
+  /// mass and the drag to compensate, @p inertia_B_kg_m2 the full inertia tensor the attitude
+  /// controller uses, and @p allocation the AllocationMixer that turns thrust and moment into
+  /// controls (InnerLoopOutput::controls; rotor_thrusts_n stays zero).
+  /// @throws std::invalid_argument if the gains fail Validate(), the allocation is refused, or
+  ///         gravity <= 0.
+  InnerLoop(const Airframe& airframe, const Eigen::Matrix3d& inertia_B_kg_m2,
+            const ActuatorAllocation& allocation, const InnerLoopParams& params,
+            double gravity_mps2 = 9.81);
 
   /// Starts a flight from rest at @p start_altitude_m (z of the centre of mass); @p airborne skips
   /// the take-off latch (a vehicle that starts in the air). The gravity estimate restarts at its
@@ -168,7 +191,8 @@ class InnerLoop {
   double gravity_mps2_;
   double tan_max_tilt_;
   GeometricAttitudeController attitude_;
-  Mixer mixer_;
+  std::optional<Mixer> mixer_;                        ///< four rotors (Airframe)
+  std::optional<AllocationMixer> allocation_mixer_;   ///< any actuation
   double start_altitude_m_ = 0.0;
   bool airborne_ = false;
   bool lifted_off_ = false;
