@@ -36,13 +36,14 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(PNG REQUIRED)
+find_package(pugixml REQUIRED)  # Debian's CMake config (pugixml::pugixml) and archive
 
 # Start-up of the formsim process (the report's kinematic run in 15 ms or less as a
 # whole process). With libstdc++, yaml-cpp, libpng and zlib as shared objects, the dynamic loader
 # resolves about 2 M instructions of symbols before main: `formsim --help` took 2.2 ms against
 # 1.2 ms with them static (hyperfine -N -r 60, one invocation). With FORMSIM_STATIC_DEPS, a target
 # whose FORMSIM_STATIC_DEPS property is true (the formsim program) links Debian's static archives
-# of yaml-cpp, libpng and zlib and links libstdc++ and libgcc statically; only glibc stays shared,
+# of yaml-cpp, pugixml, libpng and zlib and links libstdc++ and libgcc statically; only glibc stays shared,
 # and libmujoco, opened at its first call, brings its own shared libstdc++ (no C++ object crosses
 # MuJoCo's C interface). Everything else (tests, the Python module: yaml-cpp's archive cannot go
 # into a shared object) links the shared libraries. The sanitizer builds keep them all shared.
@@ -54,11 +55,14 @@ endif()
 option(FORMSIM_STATIC_DEPS "Link the formsim program's libraries statically (all but glibc)"
        ${FORMSIM_STATIC_DEPS_DEFAULT})
 set(formsim_static "$<BOOL:$<TARGET_PROPERTY:FORMSIM_STATIC_DEPS>>")
-# formsim_yaml_cpp and formsim_png are what the project links, each chosen by the linked target.
+# formsim_yaml_cpp, formsim_png and formsim_pugixml are what the project links, each chosen by the
+# linked target.
 add_library(formsim_yaml_cpp INTERFACE)
 add_library(formsim_png INTERFACE)
+add_library(formsim_pugixml INTERFACE)
 if(FORMSIM_STATIC_DEPS)  # else no target has the property, and the archives are not needed
   find_library(FORMSIM_YAML_CPP_ARCHIVE NAMES libyaml-cpp.a REQUIRED)
+  find_library(FORMSIM_PUGIXML_ARCHIVE NAMES libpugixml.a REQUIRED)
   find_library(FORMSIM_PNG_ARCHIVE NAMES libpng16.a libpng.a REQUIRED)
   find_library(FORMSIM_ZLIB_ARCHIVE NAMES libz.a REQUIRED)
 endif()
@@ -70,6 +74,10 @@ target_link_libraries(formsim_png INTERFACE
 target_include_directories(formsim_yaml_cpp INTERFACE
   "$<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>")
 target_include_directories(formsim_png INTERFACE ${PNG_INCLUDE_DIRS})
+target_link_libraries(formsim_pugixml INTERFACE
+  "$<IF:${formsim_static},${FORMSIM_PUGIXML_ARCHIVE},pugixml::pugixml>")
+target_include_directories(formsim_pugixml INTERFACE
+  "$<TARGET_PROPERTY:pugixml::pugixml,INTERFACE_INCLUDE_DIRECTORIES>")
 # Link-time optimisation of the formsim program. The libraries the run's loop lives
 # in (formsim_core, formsim_sim, formsim_io) are compiled with GCC's -flto and -ffat-lto-objects:
 # the formsim program is linked with -flto, which inlines across them (the team's calls into the

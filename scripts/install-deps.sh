@@ -13,6 +13,7 @@ packages=(
   libpng-dev                        # PNG frames and stills (its archive and zlib1g-dev's: the formsim program links them statically)
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libpugixml-dev                    # MJCF airframe import (mujoco/mjcf_import.cpp)
   ffmpeg                            # video encoding (ffmpeg, ffprobe)
   python3-matplotlib python3-numpy  # figures (formsim plot)
   python3-dev python3-pybind11 python3-pytest  # the Python module (python/) and its tests

@@ -91,6 +91,7 @@ formsim_add_test(mujoco_test
           mujoco/physics_test.cpp mujoco/safety_lag_test.cpp mujoco/mj_vehicle_test.cpp
           mujoco/air_effects_test.cpp
           mujoco/wind_plant_test.cpp
+          mujoco/mjcf_import_test.cpp
   LIBS formsim_mujoco formsim_io formsim_app  # app: the scenario-level runs build their plant there
   WHOLE_SUITES ReportScenarioTest)  # five tests of the same three 400 s runs
 add_dependencies(mujoco_test formsim)  # the export-model test runs the binary
@@ -109,7 +110,7 @@ add_test(NAME architecture.layers
 # Reliability: the real formsim binary against bad inputs, interruptions and faults.
 formsim_add_test(reliability_cli_test
   SOURCES cli/bad_inputs_test.cpp cli/run_outputs_test.cpp cli/interrupt_test.cpp
-          cli/fault_test.cpp cli/disk_full_test.cpp
+          cli/fault_test.cpp cli/disk_full_test.cpp cli/airframe_run_test.cpp
   LIBS formsim_io)
 add_dependencies(reliability_cli_test formsim)
 

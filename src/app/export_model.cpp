@@ -7,6 +7,7 @@
 #include "formsim/app/plant_factory.hpp"
 #include "formsim/mujoco/dynamic_plant.hpp"
 #include "formsim/mujoco/mj_model.hpp"
+#include "formsim/mujoco/mjcf_import.hpp"
 #include "formsim/model/scene_xml.hpp"
 
 namespace formsim {
@@ -16,7 +17,10 @@ void ExportModel(const Scenario& scenario, const std::string& out_path) {
     scenario.Validate();
     // The same scene the dynamic plant simulates: free bodies at the initial positions.
     const DynamicPlantConfig config = DynamicPlantConfigFor(scenario, DataDir() + "/models");
-    const std::string xml = BuildSceneXml(config.airframe, SceneOptionsFor(scenario, config));
+    const SceneOptions options = SceneOptionsFor(scenario, config);
+    const std::string xml = config.mjcf ? BuildMjcfSceneXml(*config.mjcf, options,
+                                                            config.motor_time_constant_s)
+                                        : BuildSceneXml(config.airframe, options);
     const int n = static_cast<int>(scenario.vehicles.size());
     try {
       CompileMjcf(xml);  // what we write must load in MuJoCo, without warnings

@@ -17,8 +17,18 @@ ModelFiles::ModelFiles(std::string models_dir, std::string airframe_name)
     : models_dir_(std::move(models_dir)), airframe_name_(std::move(airframe_name)) {}
 
 const Airframe& ModelFiles::airframe() {
-  if (!airframe_) airframe_ = LoadAirframe(models_dir_, airframe_name_);
+  if (!airframe_) {
+    airframe_ = IsMjcfAirframeName(airframe_name_) ? mjcf()->Summary()
+                                                   : LoadAirframe(models_dir_, airframe_name_);
+  }
   return *airframe_;
+}
+
+std::shared_ptr<const MjcfAirframe> ModelFiles::mjcf() {
+  if (!mjcf_ && IsMjcfAirframeName(airframe_name_)) {
+    mjcf_ = std::make_shared<const MjcfAirframe>(ImportMjcfAirframe(airframe_name_));
+  }
+  return mjcf_;
 }
 
 const Palette& ModelFiles::palette() {
@@ -86,6 +96,7 @@ ScenarioContext ScenarioContextFor(const std::vector<std::string>& plants) {
   ScenarioContext context;
   context.airframes = AirframeNames(DataDir() + "/models");
   context.inner_loops = InnerLoopPresetNames();
+  context.check_airframe_file = [](const std::string& path) { ImportMjcfAirframe(path); };
   context.plants = plants;
   return context;
 }
@@ -110,6 +121,10 @@ DynamicPlantConfig DynamicPlantConfigFor(const Scenario& scenario, ModelFiles& m
   const DynamicParams& d = scenario.dynamic;
   DynamicPlantConfig c;
   c.airframe = models.airframe();
+  c.mjcf = models.mjcf();
+  c.airframe_source = c.mjcf ? c.mjcf->path : "models/airframes/" + d.airframe + ".yaml";
+  // A preset's own motor lag, unless the scenario gives one.
+  if (!c.mjcf && d.motor_time_constant_s) c.airframe.motor_time_constant_s = *d.motor_time_constant_s;
   c.inner_loop = InnerLoopParamsFor(d);
   static_cast<DynamicPlantOptions&>(c) = d;  // the physics options, as the scenario gives them
   if (d.start_airborne) c.initial_altitude_m = d.takeoff_altitude_m;

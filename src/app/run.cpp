@@ -268,6 +268,7 @@ RunResult RunSession::Finish(const std::atomic<bool>* stop) {
   if (resolved_error) std::rethrow_exception(resolved_error);
   if (p.timeseries) p.timeseries->Commit();
   result.summary = MakeSummary(*simulation_, result.outcome, *p.statistics);
+  if (const auto mjcf = p.models.mjcf()) result.airframe_rewrites = mjcf->rewrites;
   if (const auto contacts = AirframeContactWarning(p.statistics->airframe_contacts())) {
     result.contact_warning = *contacts + " on the " + request.plant +
                              " plant; see airframe_contacts in " +

@@ -104,6 +104,7 @@ TeamRendererConfig VideoRendererConfig(const Scenario& scenario, const std::stri
   TeamRendererConfig config;
   try {
     config.airframe = models.airframe();  // read once a run: a dynamic plant has read them already
+    config.mjcf = models.mjcf();
     config.palette = models.palette();
   } catch (const std::exception& e) {
     throw UsageError(std::string("video: ") + e.what());

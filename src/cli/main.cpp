@@ -237,6 +237,9 @@ int main(int argc, char** argv) {
       InstallSignalHandlers();
       const formsim::RunResult result = formsim::RunScenario(scenario, run_request, &g_stop);
       const formsim::RunOutcome& o = result.outcome;
+      for (const std::string& r : result.airframe_rewrites) {
+        std::cerr << "formsim: airframe " << scenario.dynamic.airframe << ": " << r << "\n";
+      }
       if (result.warning) std::cerr << "formsim: warning: " << *result.warning << "\n";
       if (result.contact_warning) std::cerr << "formsim: warning: " << *result.contact_warning << "\n";
       std::cerr << "formsim: " << formsim::ToString(o.status) << ": " << o.sim_time_s

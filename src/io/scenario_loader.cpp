@@ -15,6 +15,7 @@
 #include "formsim/core/formation.hpp"
 #include "formsim/core/generators.hpp"
 #include "formsim/core/graph.hpp"
+#include "formsim/flight/airframe.hpp"
 
 namespace formsim {
 namespace {
@@ -442,6 +443,41 @@ void CheckPreset(const YamlReader& r, const char* key, const std::string& name,
   r.FailKey(key, "unknown " + what + " '" + name + "' (available" + where + ": " + list + ")");
 }
 
+// An MJCF airframe: its path made absolute from the scenario file's folder (a built-in or
+// in-memory scenario: from the working directory), its content hashed and, if the scenario
+// records a hash, compared with it, and the file checked by the context's check.
+void ResolveAirframeFile(const YamlReader& r, DynamicParams& d, const ScenarioContext& context) {
+  namespace fs = std::filesystem;
+  const fs::path given(d.airframe);
+  const fs::path source(r.source());
+  const bool from_file = r.source() != kBuiltInScenarioSource && source.has_parent_path();
+  const fs::path folder = from_file ? source.parent_path() : fs::path(".");
+  const fs::path path =
+      fs::absolute(given.is_absolute() ? given : folder / given).lexically_normal();
+  d.airframe = path.string();
+  std::string bytes;
+  try {
+    bytes = ReadInputFile(path.string(), "airframe");
+  } catch (const std::exception& e) {
+    r.FailKey("dynamic.airframe", e.what());
+  }
+  const std::uint64_t hash = Fnv1a64(bytes);
+  if (d.airframe_fnv1a64 && *d.airframe_fnv1a64 != hash) {
+    r.FailKey("dynamic.airframe_fnv1a64",
+              "the airframe file " + path.string() + " has FNV-1a 64 " + std::to_string(hash) +
+                  ", not " + std::to_string(*d.airframe_fnv1a64) +
+                  ": it changed since this scenario was written");
+  }
+  d.airframe_fnv1a64 = hash;
+  if (context.check_airframe_file) {
+    try {
+      context.check_airframe_file(path.string());
+    } catch (const std::invalid_argument& e) {
+      r.FailKey("dynamic.airframe", e.what());
+    }
+  }
+}
+
 // A plant's rule relates dt_s to dynamic.physics_timestep_s; the message goes to the key the
 // user chose last: either one set by --set, else the physics timestep if the text gives it,
 // else dt_s (the physics timestep being the default).
@@ -508,7 +544,11 @@ Scenario ReadScenario(YamlReader& r, const YAML::Node& root, const ScenarioConte
   if (const YAML::Node b = root["safety"]) ReadParams(r, b, "safety", SafetyParamTable(), s.safety);
   if (const YAML::Node w = root["network"]) ReadParams(r, w, "network", NetworkParamTable(), s.network.emplace());
   if (const YAML::Node w = root["wind"]) s.wind = ReadWind(r, w);
-  CheckPreset(r, "dynamic.airframe", s.dynamic.airframe, context.airframes, "airframe", " in models/airframes");
+  if (IsMjcfAirframeName(s.dynamic.airframe)) {
+    ResolveAirframeFile(r, s.dynamic, context);
+  } else {
+    CheckPreset(r, "dynamic.airframe", s.dynamic.airframe, context.airframes, "airframe", " in models/airframes");
+  }
   CheckPreset(r, "dynamic.inner_loop", s.dynamic.inner_loop, context.inner_loops, "inner-loop preset", "");
 
   try {
@@ -560,7 +600,7 @@ namespace {
 // Whether @p s passes every check ReadScenario makes after reading (Validate, the presets, the
 // plants' rules).
 bool PassesChecks(const Scenario& s, const ScenarioContext& context) {
-  if (!IsOneOf(s.dynamic.airframe, context.airframes) ||
+  if ((!IsMjcfAirframeName(s.dynamic.airframe) && !IsOneOf(s.dynamic.airframe, context.airframes)) ||
       !IsOneOf(s.dynamic.inner_loop, context.inner_loops)) {
     return false;
   }

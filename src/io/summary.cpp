@@ -114,6 +114,17 @@ nlohmann::json MakeSummary(const Simulation& sim, const RunOutcome& outcome,
   // without one (a caller that did not ask for contacts), the plant's own airframe if it has one.
   j["airframe_span_m"] = OrNull(stats.airframe_span_m() ? stats.airframe_span_m()
                                                         : plant.airframe_span_m());
+  if (const auto a = plant.airframe_info()) {
+    const Eigen::Vector3d& J = a->inertia_diag_kg_m2;
+    j["airframe"] = {{"name", a->name},
+                     {"source", a->source},
+                     {"mass_kg", a->mass_kg},
+                     {"inertia_diag_kg_m2", {J.x(), J.y(), J.z()}},
+                     {"actuation", a->actuation},
+                     {"rotor_count", a->rotor_count},
+                     {"span_m", a->span_m}};
+    if (!a->rewrites.empty()) j["airframe"]["rewrites"] = a->rewrites;
+  }
   j["airframe_contacts"] =
       stats.airframe_span_m() ? Contacts(stats.airframe_contacts()) : nlohmann::json(nullptr);
   const auto touching = stats.plant_contacts();

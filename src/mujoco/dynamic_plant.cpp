@@ -35,6 +35,13 @@ DynamicPlant::DynamicPlant(const DynamicPlantConfig& config,
     throw std::invalid_argument("threads: must be >= 0, got " + std::to_string(config.threads));
   }
   CheckDynamicTeamSize(vehicle_count_, config.vehicle_collisions);
+  // The air effects model four rotor discs of the airframe's radius (flight/aero.hpp).
+  if (config.mjcf && (config.ground_effect || config.downwash)) {
+    throw std::invalid_argument(
+        std::string(config.ground_effect ? "dynamic.ground_effect" : "dynamic.downwash") +
+        ": modelled for the preset airframes' four rotors only, not for an MJCF airframe (" +
+        config.mjcf->path + ")");
+  }
   const int n = vehicle_count_;
   if (!config.altitudes_m.empty()) {
     if (static_cast<int>(config.altitudes_m.size()) != n) {
@@ -73,6 +80,8 @@ DynamicPlant::DynamicPlant(const DynamicPlantConfig& config,
     // a temporary mjData); only a smaller last shard is compiled on its own.
     if (k > 0 && count == shards_.front()->team.vehicle_count()) {
       shards_.push_back(std::make_unique<Shard>(shards_.front()->team, p0_ne, first));
+    } else if (config.mjcf) {
+      shards_.push_back(std::make_unique<Shard>(config, SceneOptionsOf(config, p0_ne), first));
     } else {
       shards_.push_back(
           std::make_unique<Shard>(config.airframe, SceneOptionsOf(config, p0_ne), first));
@@ -88,6 +97,14 @@ DynamicPlant::DynamicPlant(const DynamicPlantConfig& config,
       if (start_airborne && !config.altitudes_m.empty() &&
           config.altitudes_m[i] != *config.initial_altitude_m) {
         team.SetAltitude(j, config.altitudes_m[i]);
+      }
+      if (config.mjcf) {
+        const MjVehicle& v = config.mjcf->vehicle;
+        shard.loops.emplace_back(config.airframe, v.inertia_B_kg_m2, v.Allocation(), loop_params,
+                                 team.gravity_mps2());
+        shard.loops.back().Reset(team.state(j).p_W_m.z(), start_airborne);
+        if (start_airborne) team.SetControlStates(j, v.HoverControl());
+        continue;
       }
       shard.loops.emplace_back(config.airframe, loop_params, team.gravity_mps2());
       shard.loops.back().Reset(team.state(j).p_W_m.z(), start_airborne);
@@ -150,20 +167,10 @@ void DynamicPlant::StepShard(Shard& shard, const TeamMatrix& v_ref_ne_mps, long 
             F.head<2>().squaredNorm() >= (1.0 - 1e-9) * (F.z() * tan_max_tilt_) * (F.z() * tan_max_tilt_) &&
             F.head<2>().squaredNorm() > 0.0;
         if (at_tilt_limit || out.mix.saturated) shard.saturated[static_cast<size_t>(j)] = 1;
-        Eigen::Vector4d thrusts_n = out.rotor_thrusts_n;
-        if (config_.ideal_attitude) {
-          // The body takes the desired attitude now; the collective is what the loop asked for
-          // along it, |F| = m |a_des + g e_z|, split evenly (no moment is needed).
-          team.SetAttitude(j, out.R_WD);
-          const double collective_n =
-              config_.airframe.mass_kg *
-              (out.a_des_W_mps2 + Eigen::Vector3d(0.0, 0.0, team.gravity_mps2())).norm();
-          thrusts_n.setConstant(collective_n / 4.0);
-        }
-        if (config_.ideal_motors) {
-          team.SetRotorThrusts(j, thrusts_n);
+        if (config_.mjcf) {
+          ApplyControls(team, j, out);
         } else {
-          team.SetRotorCommands(j, thrusts_n);
+          ApplyRotorThrusts(team, j, out);
         }
       }  // ideal motors stay at their command in between: MuJoCo's filter has act = ctrl
       if (config_.aerodynamic_drag) {
@@ -218,6 +225,43 @@ void DynamicPlant::AddAirEffects(QuadrotorTeam& team, int j) const {
   // DownwashOn()'s F = rho C_D A_v w^2 / 2 with the airframe's C_D A_v = 2 CDl / rho.
   const double force_n = a.linear_drag_coefficient_n_s2_per_m2 * w_mps * w_mps;
   if (force_n > 0.0) team.AddForce(j, Eigen::Vector3d(0.0, 0.0, -force_n));
+}
+
+void DynamicPlant::ApplyRotorThrusts(QuadrotorTeam& team, int j,
+                                     const InnerLoopOutput& out) const {
+  Eigen::Vector4d thrusts_n = out.rotor_thrusts_n;
+  if (config_.ideal_attitude) {
+    // The body takes the desired attitude now; the collective is what the loop asked for
+    // along it, |F| = m |a_des + g e_z|, split evenly (no moment is needed).
+    team.SetAttitude(j, out.R_WD);
+    const double collective_n =
+        config_.airframe.mass_kg *
+        (out.a_des_W_mps2 + Eigen::Vector3d(0.0, 0.0, team.gravity_mps2())).norm();
+    thrusts_n.setConstant(collective_n / 4.0);
+  }
+  if (config_.ideal_motors) {
+    team.SetRotorThrusts(j, thrusts_n);
+  } else {
+    team.SetRotorCommands(j, thrusts_n);
+  }
+}
+
+void DynamicPlant::ApplyControls(QuadrotorTeam& team, int j, const InnerLoopOutput& out) const {
+  const MjVehicle& v = config_.mjcf->vehicle;
+  Eigen::VectorXd u = out.controls;
+  if (config_.ideal_attitude) {
+    // As for the rotors: the desired attitude now, the collective |F| along it and no moment.
+    team.SetAttitude(j, out.R_WD);
+    const double collective_n =
+        config_.airframe.mass_kg *
+        (out.a_des_W_mps2 + Eigen::Vector3d(0.0, 0.0, team.gravity_mps2())).norm();
+    u = v.ControlFor(collective_n, Eigen::Vector3d::Zero()).cwiseMax(v.ctrl_min).cwiseMin(v.ctrl_max);
+  }
+  if (config_.ideal_motors) {
+    team.SetControlStates(j, u);
+  } else {
+    team.SetControls(j, u);
+  }
 }
 
 std::optional<PlantFault> DynamicPlant::Step(const TeamMatrix& v_ref_ne_mps, double dt_s) {
@@ -294,6 +338,24 @@ std::optional<std::vector<std::pair<int, int>>> DynamicPlant::vehicle_contacts()
   for (const auto& shard : shards_) shard->team.AppendVehicleContacts(pairs);
   std::sort(pairs.begin(), pairs.end());
   return pairs;
+}
+
+std::optional<AirframeInfo> DynamicPlant::airframe_info() const {
+  AirframeInfo info;
+  info.name = config_.airframe.name;
+  info.source = config_.airframe_source;
+  info.mass_kg = config_.airframe.mass_kg;
+  info.inertia_diag_kg_m2 = config_.airframe.inertia_diag_kg_m2;
+  info.actuation = MjActuationName(MjActuation::kPerRotor);
+  info.rotor_count = 4;
+  info.span_m = config_.airframe.span_m();
+  if (config_.mjcf) {
+    const MjVehicle& v = config_.mjcf->vehicle;
+    info.actuation = MjActuationName(v.actuation);
+    info.rotor_count = static_cast<int>(v.rotors.size());
+    info.rewrites = config_.mjcf->rewrites;
+  }
+  return info;
 }
 
 std::optional<std::vector<VehiclePose>> DynamicPlant::poses_W() const {

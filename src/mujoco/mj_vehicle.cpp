@@ -273,6 +273,7 @@ MjVehicle ReadMjVehicle(const mjModel& m) {
     v.allocation.col(j) << w.force_B.z(), moment_B;
     v.actuator_ids.push_back(w.id);
     v.actuator_names.push_back(Name(m, mjOBJ_ACTUATOR, w.id, "actuator"));
+    v.actuator_gains.push_back(m.actuator_gainprm[w.id * mjNGAIN]);
     v.ctrl_min[j] = m.actuator_ctrlrange[2 * w.id];
     v.ctrl_max[j] = m.actuator_ctrlrange[2 * w.id + 1];
     v.max_thrust_n += std::max(w.force_B.z() * v.ctrl_min[j], w.force_B.z() * v.ctrl_max[j]);

@@ -39,11 +39,37 @@ QuadrotorTeam::QuadrotorTeam(const Airframe& airframe, const SceneOptions& optio
   xml_ = std::make_shared<const std::string>(BuildSceneXml(airframe, options));
   model_ = CompileMjcf(*xml_);
   data_ = MakeMjData(*model_);
-  const mjModel& m = *model_;
-  const int n = static_cast<int>(options.initial_positions_ne_m.rows());
   // All actuators have filter dynamics, so activation j belongs to actuator j (MuJoCo 2.2 stores
   // the activations of stateful actuators, which come last, in actuator order).
-  if (m.na != m.nu) throw std::runtime_error("every rotor actuator must have motor dynamics");
+  if (model_->na != model_->nu) throw std::runtime_error("every rotor actuator must have motor dynamics");
+  Index(static_cast<int>(options.initial_positions_ne_m.rows()));
+}
+
+QuadrotorTeam::QuadrotorTeam(const Airframe& airframe, std::shared_ptr<const MjcfAirframe> mjcf,
+                             const SceneOptions& options,
+                             std::optional<double> motor_time_constant_s, int first_vehicle_index)
+    : airframe_(airframe), mjcf_(std::move(mjcf)), first_vehicle_index_(first_vehicle_index) {
+  if (!mjcf_) throw std::invalid_argument("QuadrotorTeam: no MJCF airframe");
+  if (options.vehicle_kind != VehicleBodyKind::kFree) {
+    throw std::invalid_argument("QuadrotorTeam needs free-body vehicles");
+  }
+  if (first_vehicle_index < 0) {
+    throw std::invalid_argument("first_vehicle_index: must be >= 0, got " +
+                                std::to_string(first_vehicle_index));
+  }
+  xml_ = std::make_shared<const std::string>(
+      BuildMjcfSceneXml(*mjcf_, options, motor_time_constant_s));
+  model_ = CompileMjcf(*xml_);
+  data_ = MakeMjData(*model_);
+  // Either every actuator has a lag (activation j is actuator j's) or none has.
+  if (model_->na != 0 && model_->na != model_->nu) {
+    throw std::runtime_error("the actuators must all have a lag or none");
+  }
+  Index(static_cast<int>(options.initial_positions_ne_m.rows()));
+}
+
+void QuadrotorTeam::Index(int n) {
+  const mjModel& m = *model_;
   vehicles_.resize(static_cast<size_t>(n));
   air_W_mps_.assign(static_cast<size_t>(n), Eigen::Vector3d::Zero());
   vehicle_of_geom_.assign(static_cast<size_t>(m.ngeom), -1);
@@ -53,13 +79,27 @@ QuadrotorTeam::QuadrotorTeam(const Airframe& airframe, const SceneOptions& optio
     const int joint = RequireId(m, mjOBJ_JOINT, VehicleJointName(i));
     v.qpos = m.jnt_qposadr[joint];
     v.qvel = m.jnt_dofadr[joint];
-    for (int k = 0; k < 4; ++k) {
-      v.actuators[static_cast<size_t>(k)] = RequireId(m, mjOBJ_ACTUATOR, MotorActuatorName(i, k));
+    if (mjcf_) {
+      const auto count = static_cast<int>(mjcf_->vehicle.actuator_ids.size());
+      for (int k = 0; k < count; ++k) {
+        v.actuators.push_back(RequireId(m, mjOBJ_ACTUATOR, MjcfActuatorName(*mjcf_, i, k)));
+      }
+    } else {
+      for (int k = 0; k < 4; ++k) {
+        v.actuators.push_back(RequireId(m, mjOBJ_ACTUATOR, MotorActuatorName(i, k)));
+      }
     }
   }
+  // Every body of a vehicle's subtree belongs to it (an MJCF airframe may have several).
   std::vector<int> vehicle_of_body(static_cast<size_t>(m.nbody), -1);
   for (int i = 0; i < n; ++i)
     vehicle_of_body[static_cast<size_t>(vehicles_[static_cast<size_t>(i)].body)] = i;
+  for (int b = 1; b < m.nbody; ++b) {
+    const auto parent = static_cast<size_t>(m.body_parentid[b]);
+    if (vehicle_of_body[static_cast<size_t>(b)] < 0 && parent != 0) {
+      vehicle_of_body[static_cast<size_t>(b)] = vehicle_of_body[parent];
+    }
+  }
   for (int g = 0; g < m.ngeom; ++g) {
     vehicle_of_geom_[static_cast<size_t>(g)] =
         vehicle_of_body[static_cast<size_t>(m.geom_bodyid[g])];
@@ -71,6 +111,7 @@ QuadrotorTeam::QuadrotorTeam(const Airframe& airframe, const SceneOptions& optio
 QuadrotorTeam::QuadrotorTeam(const QuadrotorTeam& prototype,
                              const TeamMatrix& initial_positions_ne_m, int first_vehicle_index)
     : airframe_(prototype.airframe_),
+      mjcf_(prototype.mjcf_),
       first_vehicle_index_(first_vehicle_index),
       xml_(prototype.xml_),
       model_(prototype.model_),
@@ -126,6 +167,23 @@ void QuadrotorTeam::SetRotorThrusts(int i, const Eigen::Vector4d& thrusts_n) {
   const Vehicle& v = vehicles_[static_cast<size_t>(i)];
   for (int k = 0; k < 4; ++k) data_->act[v.actuators[static_cast<size_t>(k)]] = thrusts_n[k];
   SetRotorCommands(i, thrusts_n);
+}
+
+void QuadrotorTeam::SetControls(int i, const Eigen::VectorXd& u) {
+  const Vehicle& v = vehicles_[static_cast<size_t>(i)];
+  for (size_t k = 0; k < v.actuators.size(); ++k) {
+    data_->ctrl[v.actuators[k]] = u[static_cast<Eigen::Index>(k)];
+  }
+}
+
+void QuadrotorTeam::SetControlStates(int i, const Eigen::VectorXd& u) {
+  const Vehicle& v = vehicles_[static_cast<size_t>(i)];
+  if (model_->na == model_->nu) {  // activation j is actuator j's (see the constructors)
+    for (size_t k = 0; k < v.actuators.size(); ++k) {
+      data_->act[v.actuators[k]] = u[static_cast<Eigen::Index>(k)];
+    }
+  }
+  SetControls(i, u);
 }
 
 void QuadrotorTeam::SetAttitude(int i, const Eigen::Matrix3d& R_WB) {

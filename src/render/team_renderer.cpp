@@ -112,7 +112,7 @@ void TeamRendererConfig::Validate() const {
 }
 
 TeamRenderer::TeamRenderer(const TeamRendererConfig& config)
-    : config_((config.Validate(), config)), scene_(config.airframe, SceneOptionsOf(config)) {
+    : config_((config.Validate(), config)), scene_(config.airframe, SceneOptionsOf(config), config.mjcf) {
   const int n = scene_.vehicle_count();
   if (config_.camera.kind == CameraChoice::Kind::kModel && scene_.CameraId(config_.camera.name) < 0) {
     std::string names = "top, chase";

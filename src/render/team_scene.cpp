@@ -6,9 +6,10 @@
 
 namespace formsim {
 
-TeamScene::TeamScene(const Airframe& airframe, SceneOptions options) {
+TeamScene::TeamScene(const Airframe& airframe, SceneOptions options,
+                     const std::shared_ptr<const MjcfAirframe>& mjcf) {
   options.vehicle_kind = VehicleBodyKind::kMocap;
-  model_ = CompileMjcf(BuildSceneXml(airframe, options));
+  model_ = CompileMjcf(mjcf ? BuildMjcfSceneXml(*mjcf, options) : BuildSceneXml(airframe, options));
   data_ = MakeMjData(*model_);
   auto mocap_of = [&](const std::string& body) {
     const int id = mj_name2id(model_.get(), mjOBJ_BODY, body.c_str());

@@ -21,7 +21,8 @@ const ParamTable<DynamicParams, InnerLoopParams>& DynamicParamTable() {
       [](D& d, int v) { d.velocity_reference = static_cast<VelocityReference>(v); }};
   // clang-format off
   static const ParamTable<D, P> table = {
-    {"airframe", &D::airframe, "", ParamRange::Any(), "preset file models/airframes/<name>.yaml"},
+    {"airframe", &D::airframe, "", ParamRange::Any(), "preset file models/airframes/<name>.yaml, or an MJCF file <path>.xml (docs/airframes.md)"},
+    {"airframe_fnv1a64", &D::airframe_fnv1a64, "", ParamRange::Any(), "FNV-1a 64 hash of an MJCF airframe file (recorded in the resolved copy; given, the file must match; not checked for a preset)"},
     {"inner_loop", &D::inner_loop, "", ParamRange::Any(), "inner-loop gain preset (report, tuned)"},
     {"physics_timestep_s", &D::physics_timestep_s, "s", ParamRange::LeftOpen(0.0, 1.0), "MuJoCo timestep; divides dt_s when flown"},
     {"takeoff_altitude_m", &D::takeoff_altitude_m, "m", ParamRange::LeftOpen(0.0, 1e4), "altitude set-point"},
@@ -42,6 +43,7 @@ const ParamTable<DynamicParams, InnerLoopParams>& DynamicParamTable() {
     {"start_airborne", &D::start_airborne, "", {}, "start hovering at takeoff_altitude_m, not on the ground"},
     {"ideal_motors", &D::ideal_motors, "", {}, "rotors give the commanded thrust at once (no motor lag)"},
     {"ideal_attitude", &D::ideal_attitude, "", {}, "the commanded attitude is reached at once"},
+    {"motor_time_constant_s", &D::motor_time_constant_s, "s", ParamRange::LeftOpen(0.0, 10.0), "first-order lag of the actuators (empty: an MJCF file's act at once, a preset keeps its file's)"},
     {"aerodynamic_drag", &D::aerodynamic_drag, "", {}, "quadratic drag on the airframe (and its compensation)"},
     {"gravity_estimate", &D::gravity_estimate, "", {}, "the report program's online gravity estimate, where the preset has one"},
     {"velocity_reference", velocity_reference, "", ParamRange::OneOf({"ground", "air"}), "the inner loop's velocity feedback: ground (v) or air (v - wind; docs/air.md)"},

@@ -64,7 +64,7 @@ TARGETS = {
     "formsim": "cli",
     "_formsim": "python",
 }
-NOT_LAYERS = {"formsim_yaml_cpp", "formsim_png"}
+NOT_LAYERS = {"formsim_yaml_cpp", "formsim_png", "formsim_pugixml"}
 
 # The scenario and the simulation loop; the scenario's parameter tables and the plants.
 SCENARIO_HEADERS = {"include/formsim/sim/scenario.hpp", "include/formsim/sim/simulation.hpp"}

@@ -415,6 +415,49 @@ std::vector<BadInput> Cases() {
             "    waypoints_ne_m: [[0, 0], [5, 0]]"),
        "motion:", "formation.motion.speed_mps", "must be a finite number > 0");
 
+  // --- MJCF airframes (dynamic.airframe: a .xml file beside the scenario): each refusal of the
+  // file reaches the key's line with the importer's reason.
+  const auto mjcf_case = [&](std::string name, std::string xml, std::string problem) {
+    BadInput b{std::move(name), std::string(kBase) + "dynamic:\n  airframe: frame.xml\n", {},
+               "{file}", "frame.xml", "dynamic.airframe", std::move(problem)};
+    b.prepare = [xml = std::move(xml)](const std::string& tmp) { WriteText(tmp + "/frame.xml", xml); };
+    c.push_back(std::move(b));
+  };
+  // A 1 kg wrench-style vehicle; @p body and @p actuators replace its parts.
+  const auto frame = [](const std::string& bodies, const std::string& actuators) {
+    return "<mujoco model=\"bad\">\n  <compiler autolimits=\"true\"/>\n  <worldbody>\n" + bodies +
+           "  </worldbody>\n  <actuator>\n" + actuators + "  </actuator>\n</mujoco>\n";
+  };
+  const std::string body =
+      "    <body name=\"v\" pos=\"0 0 0.1\">\n      <freejoint/>\n"
+      "      <inertial pos=\"0 0 0\" mass=\"1\" diaginertia=\"0.01 0.01 0.02\"/>\n"
+      "      <geom type=\"box\" size=\"0.1 0.1 0.02\" mass=\"0\"/>\n"
+      "      <site name=\"s\"/>\n    </body>\n";
+  const std::string moments =
+      "    <motor site=\"s\" gear=\"0 0 0 1 0 0\" ctrlrange=\"-1 1\"/>\n"
+      "    <motor site=\"s\" gear=\"0 0 0 0 1 0\" ctrlrange=\"-1 1\"/>\n"
+      "    <motor site=\"s\" gear=\"0 0 0 0 0 1\" ctrlrange=\"-1 1\"/>\n";
+  const std::string thrust_20n = "    <motor site=\"s\" gear=\"0 0 1 0 0 0\" ctrlrange=\"0 20\"/>\n";
+  std::string no_joint = body;
+  no_joint.replace(no_joint.find("      <freejoint/>\n"), 19, "");
+  std::string second = body;
+  second.replace(second.find("name=\"v\""), 8, "name=\"w\"");
+  second.replace(second.find("name=\"s\""), 8, "name=\"t\"");
+  mjcf_case("airframe_no_free_body", frame(no_joint, thrust_20n + moments),
+           "no body has a free joint; expected exactly one free body");
+  mjcf_case("airframe_two_free_bodies", frame(body + second, thrust_20n + moments),
+           "2 bodies have a free joint ('v', 'w')");
+  mjcf_case("airframe_no_thrust_actuator", frame(body, moments), "no thrust actuator");
+  mjcf_case("airframe_too_heavy_to_hover",
+           frame(body, "    <motor site=\"s\" gear=\"0 0 1 0 0 0\" ctrlrange=\"0 9\"/>\n" + moments),
+           "cannot hover: its actuators' largest total thrust within ctrlrange is 9 N");
+  mjcf_case("airframe_malformed_xml", "<mujoco>\n  <worldbody>\n</mujoco>\n",
+           "frame.xml: 3:3: malformed XML");
+  mjcf_case("airframe_include", "<mujoco>\n  <include file=\"other.xml\"/>\n</mujoco>\n",
+           "<include> is not supported");
+  c.push_back({"airframe_file_missing", std::string(kBase) + "dynamic:\n  airframe: none.xml\n", {},
+               "{file}", "none.xml", "dynamic.airframe", "cannot open"});
+
   return c;
 }
 

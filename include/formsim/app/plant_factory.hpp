@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "formsim/flight/airframe.hpp"
+#include "formsim/mujoco/mjcf_import.hpp"
 #include "formsim/flight/inner_loop.hpp"
 #include "formsim/model/palette.hpp"
 #include "formsim/io/scenario_loader.hpp"
@@ -30,9 +31,13 @@ class ModelFiles {
   ModelFiles(const ModelFiles&) = delete;
   ModelFiles& operator=(const ModelFiles&) = delete;
 
-  /// <models_dir>/airframes/<airframe_name>.yaml.
+  /// <models_dir>/airframes/<airframe_name>.yaml, or for an MJCF file (a name ending in .xml)
+  /// mjcf()->Summary().
   /// @throws std::invalid_argument for an unknown name (listing the presets) or a bad file.
   const Airframe& airframe();
+  /// The MJCF airframe the name gives (ImportMjcfAirframe), or null for a preset.
+  /// @throws std::invalid_argument for a bad file.
+  std::shared_ptr<const MjcfAirframe> mjcf();
   /// <models_dir>/palette.json. @throws std::invalid_argument if missing or malformed.
   const Palette& palette();
 
@@ -40,6 +45,7 @@ class ModelFiles {
   std::string models_dir_;
   std::string airframe_name_;
   std::optional<Airframe> airframe_;
+  std::shared_ptr<const MjcfAirframe> mjcf_;
   std::optional<Palette> palette_;
 };
 

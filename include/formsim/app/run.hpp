@@ -71,6 +71,9 @@ struct RunResult {
   /// DIR/summary.json" when pairs came closer than the airframe span. A finding about the run,
   /// not a failure: unlike `warning`, it leaves the exit status alone.
   std::optional<std::string> contact_warning;
+  /// An MJCF airframe's rewrites on its way into the team scene (mujoco/mjcf_import.hpp), which
+  /// `formsim run` prints; empty for a preset.
+  std::vector<std::string> airframe_rewrites;
   /// The timeseries of an in-memory run (RunRequest::in_memory), else null.
   std::shared_ptr<TimeseriesTable> table;
 };

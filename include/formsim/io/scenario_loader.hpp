@@ -7,6 +7,7 @@
 /// without overrides is taken as built, after the same checks: it equals its YAML read back.
 
 #include <optional>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,10 @@ struct ScenarioContext {
   std::vector<std::string> inner_loops;
   /// The plants the scenario will run on: their rules (Scenario::ValidateForPlant) are checked.
   std::vector<std::string> plants;
+  /// Checks an MJCF airframe file (dynamic.airframe ending in .xml, by then an absolute path):
+  /// throws std::invalid_argument with the reason if it cannot be flown, which the loader
+  /// reports at dynamic.airframe's line. Empty: the file is only hashed.
+  std::function<void(const std::string& path)> check_airframe_file;
 };
 
 /// Reads and validates a scenario file, after applying `KEY=VALUE` overrides (dotted keys, list

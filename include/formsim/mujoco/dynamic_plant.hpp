@@ -39,7 +39,13 @@ inline constexpr int kDefaultVehiclesPerShard = 4;
 /// Its physics options (timestep, take-off altitude, collisions, the removable causes of the
 /// inertia effect) are the DynamicPlantOptions base, whose defaults are the scenario's.
 struct DynamicPlantConfig : DynamicPlantOptions {
+  /// The airframe; for an MJCF one, mjcf->Summary().
   Airframe airframe;
+  /// An airframe from an MJCF file (mjcf_import.hpp), or null for a built-in one: its vehicles,
+  /// actuators and AllocationMixer replace the four rotors of `airframe`.
+  std::shared_ptr<const MjcfAirframe> mjcf;
+  /// Where the airframe comes from, for AirframeInfo::source (the app sets it).
+  std::string airframe_source;
   InnerLoopParams inner_loop;
   /// Empty: vehicles start resting on the ground and take off. Set: they start level at this
   /// altitude, at rest, with the motors at hover thrust, the take-off done and the gravity
@@ -114,6 +120,9 @@ class DynamicPlant final : public Plant {
   std::optional<PlantFault> Step(const TeamMatrix& v_ref_ne_mps, double dt_s) override;
   void SetAirVelocities(const TeamMatrix& air_velocity_ne_mps) override;
   std::optional<double> airframe_span_m() const override { return config_.airframe.span_m(); }
+  /// The airframe: the config's `airframe` and `airframe_source` (a preset: four rotors), or
+  /// its MJCF airframe's vehicle.
+  std::optional<AirframeInfo> airframe_info() const override;
   /// Whether vehicle @p i's inner loop, at one of its updates in the last Step(), asked for the
   /// tilt limit (InnerLoopParams::max_tilt_deg: the horizontal thrust cut back) or its mixer had
   /// to give (MixerOutput::saturated: a rotor at its thrust limit).
@@ -159,6 +168,9 @@ class DynamicPlant final : public Plant {
   struct Shard {
     Shard(const Airframe& airframe, const SceneOptions& options, int first_vehicle_index)
         : team(airframe, options, first_vehicle_index) {}
+    Shard(const DynamicPlantConfig& config, const SceneOptions& options, int first_vehicle_index)
+        : team(config.airframe, config.mjcf, options, config.motor_time_constant_s,
+               first_vehicle_index) {}
     Shard(const QuadrotorTeam& prototype, const TeamMatrix& p0_ne_m, int first_vehicle_index)
         : team(prototype, p0_ne_m, first_vehicle_index) {}
     QuadrotorTeam team;
@@ -182,6 +194,10 @@ class DynamicPlant final : public Plant {
     Eigen::Vector3d disc_W_m = Eigen::Vector3d::Zero();  ///< centre of its rotor discs in W
     double thrust_n = 0.0;                               ///< delivered thrust, N
   };
+  /// Vehicle j's rotor thrusts from the inner loop's output (a built-in airframe).
+  void ApplyRotorThrusts(QuadrotorTeam& team, int j, const InnerLoopOutput& out) const;
+  /// Vehicle j's actuator controls from the inner loop's output (an MJCF airframe).
+  void ApplyControls(QuadrotorTeam& team, int j, const InnerLoopOutput& out) const;
   void UpdatePositions();
 
   DynamicPlantConfig config_;

@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "formsim/flight/mixer.hpp"
+
 namespace formsim {
 
 /// How the vehicle's actuators make its wrench.
@@ -77,6 +79,7 @@ struct MjVehicle {
   /// Model actuator ids, in the order of the columns of `allocation` and the entries of u.
   std::vector<int> actuator_ids;
   std::vector<std::string> actuator_names;
+  std::vector<double> actuator_gains;  ///< the motors' gains g (gainprm[0]), force per ctrl unit
   Eigen::VectorXd ctrl_min;  ///< low ends of ctrlrange, one per actuator, ctrl units
   Eigen::VectorXd ctrl_max;  ///< high ends of ctrlrange
   /// Per rotor (kPerRotor only; empty for kWrench), in the order of `actuator_ids`.
@@ -103,6 +106,8 @@ struct MjVehicle {
   Eigen::VectorXd ControlFor(double thrust_n, const Eigen::Vector3d& moment_B_n_m) const;
   /// Control that hovers: ControlFor(weight_n(), 0).
   Eigen::VectorXd HoverControl() const;
+  /// A and the ctrlranges, for the inner loop's AllocationMixer.
+  ActuatorAllocation Allocation() const { return {allocation, ctrl_min, ctrl_max}; }
 };
 
 /// Reads the vehicle of @p model: the one body with a free joint, its subtree's mass, centre of

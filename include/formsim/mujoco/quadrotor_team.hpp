@@ -14,6 +14,7 @@
 #include "formsim/flight/airframe.hpp"
 #include "formsim/flight/inner_loop.hpp"
 #include "formsim/mujoco/mj_model.hpp"
+#include "formsim/mujoco/mjcf_import.hpp"
 #include "formsim/model/scene_xml.hpp"
 #include "formsim/sim/plant.hpp"
 
@@ -38,6 +39,13 @@ class QuadrotorTeam {
   /// @throws std::invalid_argument for bad options or a mocap scene; std::runtime_error if MuJoCo
   ///         rejects the model.
   QuadrotorTeam(const Airframe& airframe, const SceneOptions& options, int first_vehicle_index = 0);
+
+  /// A team of an MJCF airframe's vehicle: the scene of BuildMjcfSceneXml(*mjcf, options,
+  /// motor_time_constant_s); @p airframe is mjcf->Summary() (its drag, none, is what Step()
+  /// applies). Its controls are set with SetControls(), one per actuator of the vehicle.
+  QuadrotorTeam(const Airframe& airframe, std::shared_ptr<const MjcfAirframe> mjcf,
+                const SceneOptions& options, std::optional<double> motor_time_constant_s,
+                int first_vehicle_index = 0);
 
   /// A team of @p prototype's model (shared, not compiled again) whose vehicle i starts at
   /// initial_positions_ne_m.row(i) instead, at the model's initial altitude and attitude, at rest.
@@ -65,6 +73,13 @@ class QuadrotorTeam {
   void SetRotorCommands(int i, const Eigen::Vector4d& thrusts_n);
   /// Sets the motors' present thrust (the filter activations) and commands, e.g. to start hovering.
   void SetRotorThrusts(int i, const Eigen::Vector4d& thrusts_n);
+  /// Vehicle i's actuator controls (an MJCF airframe's, in the order of MjVehicle::actuator_ids);
+  /// MuJoCo clamps them to their ctrlrange.
+  void SetControls(int i, const Eigen::VectorXd& u);
+  /// Sets the actuators' present state (their activations, if they have a lag) and controls.
+  void SetControlStates(int i, const Eigen::VectorXd& u);
+  /// The MJCF airframe, or null for a built-in one.
+  const std::shared_ptr<const MjcfAirframe>& mjcf() const { return mjcf_; }
   /// Sets vehicle i's orientation (body axes in W) and zeroes its angular velocity; its position
   /// and linear velocity are kept.
   void SetAttitude(int i, const Eigen::Matrix3d& R_WB);
@@ -128,13 +143,17 @@ class QuadrotorTeam {
     int body = -1;
     int qpos = -1;  ///< address of the free joint's 7 qpos
     int qvel = -1;  ///< address of its 6 qvel
-    std::array<int, 4> actuators{};
+    std::vector<int> actuators;  ///< four rotors, or an MJCF airframe's actuators
   };
 
   /// Runs mj_forward and records the warning counters (the baseline of CheckHealth()).
   void Settle();
 
+  /// Finds the bodies, joints, actuators and geoms of the compiled scene of @p n vehicles.
+  void Index(int n);
+
   Airframe airframe_;
+  std::shared_ptr<const MjcfAirframe> mjcf_;
   int first_vehicle_index_ = 0;
   std::shared_ptr<const std::string> xml_;
   std::shared_ptr<const mjModel> model_;

@@ -21,6 +21,7 @@
 #include "formsim/core/graph.hpp"
 #include "formsim/core/separation.hpp"
 #include "formsim/flight/airframe.hpp"
+#include "formsim/mujoco/mjcf_import.hpp"
 #include "formsim/render/bitmap_font.hpp"
 #include "formsim/render/cameras.hpp"
 #include "formsim/render/image.hpp"
@@ -42,6 +43,8 @@ const char* ToString(VehiclePhase phase);
 /// Everything about a run that does not change between frames.
 struct TeamRendererConfig {
   Airframe airframe;
+  /// An MJCF airframe (its geoms, meshes and materials drawn), or null: the built-in primitives.
+  std::shared_ptr<const MjcfAirframe> mjcf;
   std::vector<Eigen::Vector3d> palette;  ///< vehicle i: palette[i % size]; non-empty
   TeamMatrix initial_positions_ne_m;     ///< N x 2 (also the team size)
   std::vector<Edge> edges;               ///< the graph (0-based)

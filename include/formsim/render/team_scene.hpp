@@ -5,11 +5,13 @@
 /// drawn through it (one data path): a dynamic plant's full poses, or a planar plant's positions
 /// at a nominal altitude, level. Optional translucent ghosts (ghost_<i>) draw a second team.
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "formsim/flight/airframe.hpp"
 #include "formsim/mujoco/mj_model.hpp"
+#include "formsim/mujoco/mjcf_import.hpp"
 #include "formsim/model/scene_xml.hpp"
 #include "formsim/sim/plant.hpp"
 
@@ -18,8 +20,10 @@ namespace formsim {
 class TeamScene {
  public:
   /// @param options vehicle_kind is forced to kMocap.
+  /// @param mjcf an MJCF airframe (BuildMjcfSceneXml: its own geoms), or null (BuildSceneXml).
   /// @throws std::invalid_argument for bad options; std::runtime_error if MuJoCo rejects the model.
-  TeamScene(const Airframe& airframe, SceneOptions options);
+  TeamScene(const Airframe& airframe, SceneOptions options,
+            const std::shared_ptr<const MjcfAirframe>& mjcf = nullptr);
 
   int vehicle_count() const { return static_cast<int>(vehicle_mocap_.size()); }
   int ghost_count() const { return static_cast<int>(ghost_mocap_.size()); }

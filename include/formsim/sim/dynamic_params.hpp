@@ -27,7 +27,12 @@ struct InnerLoopParams;  // flight/inner_loop.hpp: the preset the gain keys over
 /// ideal_motors, ideal_attitude, aerodynamic_drag) are the DynamicPlantOptions base, shared with
 /// the MuJoCo plant's config.
 struct DynamicParams : DynamicPlantOptions {
+  /// A preset of models/airframes, or an MJCF file (a name ending in .xml): the loader makes its
+  /// path absolute (from the scenario file's folder) and records its content hash.
   std::string airframe = "report-quad";
+  /// Fnv1a64() of the MJCF airframe file (flight/airframe.hpp), which the loader records; given,
+  /// the file must still have it. Not checked for a preset.
+  std::optional<std::uint64_t> airframe_fnv1a64;
   std::string inner_loop = "report";
 
   // A further cause of the inertia effect, removable on its own (formsim compare --ablate).

@@ -5,6 +5,8 @@
 /// mujoco's DynamicPlantConfig (what the plant is built from) both are a DynamicPlantOptions, so
 /// the defaults below are the only ones. Pure: no MuJoCo, no scenario.
 
+#include <optional>
+
 namespace formsim {
 
 /// What the inner loop's horizontal velocity feedback measures (`dynamic.velocity_reference`).
@@ -45,6 +47,11 @@ struct DynamicPlantOptions {
   /// Downwash: a vehicle below another is pushed down by the upper one's wake (DownwashOn(),
   /// flight/aero.hpp). The inner loop does not know it.
   bool downwash = false;
+  /// A first-order lag of the actuators, s: each actuator's force follows its control as
+  /// da/dt = (u - a) / tau. Empty: an MJCF airframe's (dynamic.airframe: a .xml file) act at once,
+  /// as the file's motors do, and a preset keeps the motor_time_constant_s of its file; given, it
+  /// replaces that.
+  std::optional<double> motor_time_constant_s;
 };
 
 }  // namespace formsim

@@ -44,6 +44,20 @@ struct PlantFault {
 
 /// A vehicle's full pose, for drawing: position and attitude in the MuJoCo world W, which is ENU
 /// (x East, y North, z Up; see model/frames.hpp), body frame FLU.
+/// The vehicle a rigid-body plant flies, as summary.json's `airframe` block reports it.
+struct AirframeInfo {
+  std::string name;    ///< the preset's name, or the MJCF file's model name
+  std::string source;  ///< models/airframes/<name>.yaml, or the MJCF file's absolute path
+  double mass_kg = 0.0;
+  Eigen::Vector3d inertia_diag_kg_m2 = Eigen::Vector3d::Zero();  ///< about the centre of mass
+  std::string actuation;  ///< "per_rotor" or "wrench"
+  int rotor_count = 0;    ///< 0 for a wrench
+  double span_m = 0.0;    ///< as airframe_span_m()
+  /// An MJCF file's rewrites on its way into the team scene (mujoco/mjcf_import.hpp); empty for
+  /// a preset.
+  std::vector<std::string> rewrites;
+};
+
 struct VehiclePose {
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
@@ -87,6 +101,8 @@ class Plant {
   /// Rotor-tip to rotor-tip diameter of the airframe (m), for plants that have one: closer than
   /// this, two vehicles would touch.
   virtual std::optional<double> airframe_span_m() const { return std::nullopt; }
+  /// The airframe of a rigid-body plant; nullopt for the planar plants.
+  virtual std::optional<AirframeInfo> airframe_info() const { return std::nullopt; }
 
   /// For plants with their own vehicle-to-vehicle contact model (the dynamic plant with
   /// dynamic.vehicle_collisions): the pairs of vehicles (0-based, first < second, sorted, each
