@@ -455,6 +455,12 @@ std::vector<BadInput> Cases() {
            "frame.xml: 3:3: malformed XML");
   mjcf_case("airframe_include", "<mujoco>\n  <include file=\"other.xml\"/>\n</mujoco>\n",
            "<include> is not supported");
+  // A resolved copy whose recorded hash is not the file's.
+  c.push_back({"airframe_hash_changed",
+               std::string(kBase) + "dynamic:\n  airframe: " + FORMSIM_SOURCE_DIR +
+                   "/tests/mujoco/data/x_style/quad.xml\n  airframe_fnv1a64: 1\n",
+               {}, "{file}", "airframe_fnv1a64: ^1", "dynamic.airframe_fnv1a64",
+               ", not 1: it changed since this scenario was written"});
   c.push_back({"airframe_file_missing", std::string(kBase) + "dynamic:\n  airframe: none.xml\n", {},
                "{file}", "none.xml", "dynamic.airframe", "cannot open"});
 
