@@ -400,20 +400,17 @@ MjcfAirframe ImportMjcfAirframe(const std::string& path_text) {
     int k = 0;
     NameGeoms(body, names, k);
   }
-  int unnamed_actuators = 0;
   for (pugi::xml_node section : root.children("actuator")) {
     for (pugi::xml_node act : section.children()) {
       if (act.type() != pugi::node_element) continue;
       const int id = static_cast<int>(a.actuator_file_names.size());
       if (act.attribute("name").empty()) {
-        ++unnamed_actuators;
         a.actuator_file_names.push_back("actuator_" + std::to_string(id + 1));
       } else {
         a.actuator_file_names.push_back(act.attribute("name").value());
       }
     }
   }
-  (void)unnamed_actuators;
 
   a.vehicle_xml = ToString(doc);
   MjModelPtr model;
