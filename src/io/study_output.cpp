@@ -40,16 +40,6 @@ const char* const kMetricColumns[] = {"engage_time_s_max",      "engage_time_s_m
                                       "wall_time_s"};
 const char* const kLawMetricColumns[] = {"law_error_final_max", "shape_error_final_m"};
 
-// The largest of a summary's numbers at @p key (an array, or an object of numbers).
-std::optional<double> LargestOf(const nlohmann::json& j, const char* key) {
-  std::optional<double> largest;
-  if (!j.is_object() || !j.contains(key)) return largest;
-  for (const nlohmann::json& v : j[key]) {
-    if (v.is_number()) largest = std::max(largest.value_or(v.get<double>()), v.get<double>());
-  }
-  return largest;
-}
-
 }  // namespace
 
 std::string ShellQuote(const std::string& text) {

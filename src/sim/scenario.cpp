@@ -255,6 +255,13 @@ void Scenario::ValidateForPlant(const std::string& plant_name) const {
           "dynamic.physics_timestep_s",
           "dt_s (" + Text(dt_s) + ") must be a whole multiple of it (" +
               Text(dynamic.physics_timestep_s) + ") on the dynamic plant");
+  // An MJCF airframe has no drag model (docs/airframes.md), so moving air could act on it only
+  // through a loop that flies through the air; under the ground reference it would not act at all.
+  const std::string& airframe = dynamic.airframe;
+  const bool mjcf = airframe.size() >= 4 && airframe.compare(airframe.size() - 4, 4, ".xml") == 0;
+  Require(!(wind && mjcf && dynamic.velocity_reference == VelocityReference::kGround), "wind",
+          "an MJCF airframe (dynamic.airframe) has no drag for the wind to act on; fly it with "
+          "dynamic.velocity_reference: air, whose loop holds its velocity through the air");
 }
 
 PositionSensorParams Scenario::SensorParamsFor(const std::string& plant_name) const {

@@ -461,6 +461,16 @@ std::vector<BadInput> Cases() {
                    "/tests/mujoco/data/x_style/quad.xml\n  airframe_fnv1a64: 1\n",
                {}, "{file}", "airframe_fnv1a64: ^1", "dynamic.airframe_fnv1a64",
                ", not 1: it changed since this scenario was written"});
+  // What an MJCF airframe cannot fly: moving air under the ground reference (no drag to act on),
+  // and the air effects modelled for the presets' four rotor discs.
+  const std::string x_style = std::string(kBase) + "dynamic:\n  airframe: " + FORMSIM_SOURCE_DIR +
+                              "/tests/mujoco/data/x_style/quad.xml\n";
+  c.push_back({"airframe_mjcf_in_wind_under_the_ground_reference",
+               x_style + "wind:\n  mean_ne_mps: [0.1, 0]\n", {"--plant", "dynamic"}, "{file}",
+               "^mean_ne_mps", "wind", "has no drag for the wind to act on"});
+  c.push_back({"airframe_mjcf_with_ground_effect", x_style + "  ground_effect: true\n",
+               {"--plant", "dynamic"}, "--plant dynamic", "", "dynamic.ground_effect",
+               "not for an MJCF airframe"});
   c.push_back({"airframe_file_missing", std::string(kBase) + "dynamic:\n  airframe: none.xml\n", {},
                "{file}", "none.xml", "dynamic.airframe", "cannot open"});
 

@@ -104,7 +104,7 @@ TEST_F(MjcfImportTest, MixerGivesTheCommandedWrenchThroughMujocosActuatorForces)
     const int dof = m->jnt_dofadr[m->body_jntadr[v.body_id]];
     const double g = v.weight_n();
     const double arm = v.actuation == MjActuation::kPerRotor ? 0.1 : 1e-3;  // moments in range
-    for (const Eigen::Vector4d w : {Eigen::Vector4d(g, 0, 0, 0), Eigen::Vector4d(1.2 * g, 0.01 * g * arm, -0.02 * g * arm, 0.001 * g * arm),
+    for (const Eigen::Vector4d& w : {Eigen::Vector4d(g, 0, 0, 0), Eigen::Vector4d(1.2 * g, 0.01 * g * arm, -0.02 * g * arm, 0.001 * g * arm),
                                     Eigen::Vector4d(0.8 * g, -0.03 * g * arm, 0.0, -0.002 * g * arm)}) {
       const Eigen::VectorXd u = v.ControlFor(w[0], w.tail<3>());
       for (Eigen::Index k = 0; k < u.size(); ++k) {

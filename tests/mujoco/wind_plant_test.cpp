@@ -80,7 +80,9 @@ TEST_F(WindPlantTest, TheGroundReferencedLoopDriftsAtItsSteadyStateWithTheDragOn
       // The drift is the wind's doing: it has the wind's sign (v |v| - (v - w) |v - w| has the
       // sign of w), and in a hover it is far below the wind.
       EXPECT_GT((expected - v_ref(axis)) * w(axis), 0.0);
-      if (v_ref.isZero()) EXPECT_LT(std::abs(expected), 0.05 * std::abs(w(axis)));
+      if (v_ref.isZero()) {
+        EXPECT_LT(std::abs(expected), 0.05 * std::abs(w(axis)));
+      }
     }
   }
 }
