@@ -17,6 +17,7 @@ add_library(formsim_core
   core/axis_ticks.cpp
   core/generators.cpp
   core/safety_filter.cpp
+  core/normal_generator.cpp
   core/wind.cpp
   core/rigidity.cpp
   core/formation_laws.cpp

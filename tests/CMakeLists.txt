@@ -46,7 +46,7 @@ formsim_add_test(core_test
           core/bias_profile_test.cpp core/team_test.cpp core/generators_test.cpp
           core/half_plane_qp_test.cpp core/safety_filter_test.cpp core/team_safety_test.cpp
           core/format_test.cpp core/axis_ticks_test.cpp
-          core/network_test.cpp core/wind_test.cpp
+          core/network_test.cpp core/wind_test.cpp core/normal_generator_test.cpp
           core/rigidity_test.cpp core/formation_laws_test.cpp core/reference_motion_test.cpp
   LIBS formsim_core)
 

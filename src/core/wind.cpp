@@ -129,19 +129,18 @@ DrydenGust::DrydenGust(DrydenParams params, double dt_s) : params_(params), dt_s
 }
 
 void DrydenGust::Reset() {
-  rng_.seed(params_.seed);
-  normal_.reset();
+  normal_.Seed(params_.seed);
   // Stationary start: u ~ N(0, 1), x_v ~ N(0, P_inf).
-  u_ = normal_(rng_);
-  const double n1 = normal_(rng_);
-  const double n2 = normal_(rng_);
+  u_ = normal_();
+  const double n1 = normal_();
+  const double n2 = normal_();
   x_v_ << std::sqrt(lateral_.stationary_var[0]) * n1, std::sqrt(lateral_.stationary_var[1]) * n2;
 }
 
 void DrydenGust::Step() {
-  u_ = longitudinal_.a * u_ + longitudinal_.noise_gain * normal_(rng_);
-  const double n1 = normal_(rng_);
-  const double n2 = normal_(rng_);
+  u_ = longitudinal_.a * u_ + longitudinal_.noise_gain * normal_();
+  const double n1 = normal_();
+  const double n2 = normal_();
   x_v_ = lateral_.phi * x_v_ + lateral_.noise_factor * Eigen::Vector2d(n1, n2);
 }
 

@@ -129,9 +129,9 @@ double SampleCrossCorrelation(const std::vector<double>& x, const std::vector<do
 }
 
 // The tolerance of every statistical check: 5 standard errors (a correct generator fails one
-// check with probability 6e-7). With the fixed seeds below the largest deviation observed on
-// this machine is 2.9 standard errors (the longitudinal rho at 1 Tc, L / V = 0.5 s); each check
-// prints its z-score on failure.
+// check with probability 6e-7). With the fixed seeds below every check observed on this machine
+// lies within 1.7 standard errors (the largest, 1.6, the lateral rho at lag 8 of L / V = 2 s);
+// each check prints its z-score on failure.
 constexpr double kStandardErrors = 5.0;
 
 struct GustCase {

@@ -15,11 +15,11 @@
 
 #include <cstdint>
 #include <optional>
-#include <random>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include "formsim/core/normal_generator.hpp"
 #include "formsim/core/types.hpp"
 
 namespace formsim {
@@ -116,8 +116,9 @@ SecondOrderGustStep DiscretiseLateral(double length_scale_m, double airspeed_mps
 
 /// One Dryden gust process: the longitudinal and lateral gust along the axes (u, v), sampled at
 /// t_k = k dt. Both axes start from their stationary distributions, so the process is stationary
-/// from k = 0. One generator per process (std::mt19937_64 seeded with params.seed); each step
-/// draws, in order, one normal for u and two for v.
+/// from k = 0. One generator per process (a ZigguratNormal on xoshiro256++ seeded with
+/// params.seed: 32 bytes of state, and a series fixed by the seed alone); each step draws, in
+/// order, one normal for u and two for v.
 class DrydenGust {
  public:
   /// @throws std::invalid_argument if @p params fails Validate() or @p dt_s is not finite > 0.
@@ -138,8 +139,7 @@ class DrydenGust {
   double dt_s_;
   FirstOrderGustStep longitudinal_;
   SecondOrderGustStep lateral_;
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  ZigguratNormal normal_;
   double u_ = 0.0;                                  ///< unit-variance longitudinal state
   Eigen::Vector2d x_v_ = Eigen::Vector2d::Zero();   ///< lateral state (unit-variance output)
 };
