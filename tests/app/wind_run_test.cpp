@@ -149,7 +149,7 @@ TEST(WindRunTest, OnTheMujocoPlantTheGroundReferencedLoopRejectsMostOfTheWind) {
 // deviation is about sqrt(2 T_c / T) with T_c = 2 integral of rho^2 (rho the autocorrelation over
 // sigma^2): T_c = 1 s for the first-order form, 0.625 s for the second-order one. That is 3.2%
 // (and less) per vehicle, 1.8% over three, 0.9% on sigma; the tolerance, 5%, is more than 5 of
-// those (observed: 0.4998 and 0.4995 m/s). The axis is the mean's direction.
+// those (observed: 0.4875 and 0.5030 m/s). The axis is the mean's direction.
 TEST(WindRunTest, TheSummarysMeasuredGustSigmaIsTheSigmaAskedFor) {
   const RunResult r = FlyInMemory("report-triangle-wind.yaml", "kinematic",
                                   {"duration_s=2000", "output.log_every=1000",
