@@ -12,24 +12,20 @@ constexpr double kTwoToMinus53 = 1.0 / 9007199254740992.0;
 
 double Density(double x) { return std::exp(-0.5 * x * x); }  // unnormalised N(0, 1)
 
-/// x[i], the right edge of layer i (x[0] = v / f(r), the base's virtual width, x[1] = r,
-/// x[128] = 0), and f[i] = f(x[i]); layer i >= 1 is [0, x[i]] x [f(x[i]), f(x[i + 1])].
-struct Tables {
-  double x[kLayers + 1];
-  double f[kLayers + 1];
-  Tables() {
-    x[0] = kV / Density(kR);
-    x[1] = kR;
-    for (int i = 1; i < kLayers - 1; ++i) {
-      x[i + 1] = std::sqrt(-2.0 * std::log(kV / x[i] + Density(x[i])));
-    }
-    x[kLayers] = 0.0;
-    for (int i = 0; i <= kLayers; ++i) f[i] = Density(x[i]);
+ZigguratNormal::Tables MakeTables() {
+  ZigguratNormal::Tables t;
+  t.x[0] = kV / Density(kR);
+  t.x[1] = kR;
+  for (int i = 1; i < kLayers - 1; ++i) {
+    t.x[i + 1] = std::sqrt(-2.0 * std::log(kV / t.x[i] + Density(t.x[i])));
   }
-};
+  t.x[kLayers] = 0.0;
+  for (int i = 0; i <= kLayers; ++i) t.f[i] = Density(t.x[i]);
+  return t;
+}
 
-const Tables& ZigguratTables() {
-  static const Tables tables;
+const ZigguratNormal::Tables& ZigguratTables() {
+  static const ZigguratNormal::Tables tables = MakeTables();
   return tables;
 }
 
@@ -51,18 +47,10 @@ void Xoshiro256PlusPlus::Seed(std::uint64_t seed) {
   for (std::uint64_t& s : s_) s = SplitMix64Next(state);
 }
 
-double ZigguratNormal::operator()() {
-  const Tables& t = ZigguratTables();
-  const std::uint64_t word = bits_();
-  const int layer = static_cast<int>(word & (kLayers - 1));
-  const bool negative = (word >> 7) & 1U;
-  const double x = Uniform53(word) * t.x[layer];
-  if (x < t.x[layer + 1]) return negative ? -x : x;
-  return Slow(layer, x, negative);
-}
+ZigguratNormal::ZigguratNormal(std::uint64_t seed) : bits_(seed), tables_(&ZigguratTables()) {}
 
 double ZigguratNormal::Slow(int layer, double x, bool negative) {
-  const Tables& t = ZigguratTables();
+  const Tables& t = *tables_;
   for (;;) {
     if (layer == 0) {
       // The tail beyond r (Marsaglia 1964): a = -ln(U1) / r, b = -ln(U2), accept when 2b > a^2.

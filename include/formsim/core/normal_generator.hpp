@@ -54,13 +54,28 @@ class Xoshiro256PlusPlus {
 /// (about 98.8% of draws): bits 0-6 pick the layer, bit 7 the sign, bits 11-63 the abscissa.
 class ZigguratNormal {
  public:
-  explicit ZigguratNormal(std::uint64_t seed = 1) : bits_(seed) {}
+  /// The layers' edges x[i] (x[0] = v / f(r), the base's virtual width; x[1] = r; x[128] = 0)
+  /// and f[i] = exp(-x[i]^2 / 2); layer i >= 1 is [0, x[i]] x [f[i], f[i + 1]].
+  struct Tables {
+    double x[129];
+    double f[129];
+  };
+
+  explicit ZigguratNormal(std::uint64_t seed = 1);
   void Seed(std::uint64_t seed) { bits_.Seed(seed); }
-  double operator()();
+  double operator()() {
+    const std::uint64_t word = bits_();
+    const int layer = static_cast<int>(word & 127U);
+    const bool negative = (word >> 7) & 1U;
+    const double x = static_cast<double>(word >> 11) * (1.0 / 9007199254740992.0) * tables_->x[layer];
+    if (x < tables_->x[layer + 1]) return negative ? -x : x;  // inside the layer's rectangle
+    return Slow(layer, x, negative);
+  }
 
  private:
   double Slow(int layer, double x, bool negative);
   Xoshiro256PlusPlus bits_;
+  const Tables* tables_;  ///< shared by every sampler, built once
 };
 
 }  // namespace formsim
