@@ -57,6 +57,29 @@ double ExponentialMoment(int n, double beta, double T) {
   return factorial / std::pow(2.0 * beta, n + 1) * p;
 }
 
+/// Draws a process's stationary start: u ~ N(0, 1), x_v ~ N(0, P_inf).
+void StartGust(const SecondOrderGustStep& lateral, ZigguratNormal& normal, double& u,
+               Eigen::Vector2d& x_v) {
+  u = normal();
+  const double n1 = normal();
+  const double n2 = normal();
+  x_v << std::sqrt(lateral.stationary_var[0]) * n1, std::sqrt(lateral.stationary_var[1]) * n2;
+}
+
+/// One step of a process: one normal for u, then two for v.
+void StepGust(const FirstOrderGustStep& longitudinal, const SecondOrderGustStep& lateral,
+              ZigguratNormal& normal, double& u, Eigen::Vector2d& x_v) {
+  u = longitudinal.a * u + longitudinal.noise_gain * normal();
+  const double n1 = normal();
+  const double n2 = normal();
+  x_v = lateral.phi * x_v + lateral.noise_factor * Eigen::Vector2d(n1, n2);
+}
+
+Eigen::Vector2d GustUv(double sigma_mps, const SecondOrderGustStep& lateral, double u,
+                       const Eigen::Vector2d& x_v) {
+  return sigma_mps * Eigen::Vector2d(u, lateral.output.dot(x_v));
+}
+
 }  // namespace
 
 void DrydenParams::Validate() const {
@@ -130,22 +153,15 @@ DrydenGust::DrydenGust(DrydenParams params, double dt_s) : params_(params), dt_s
 
 void DrydenGust::Reset() {
   normal_.Seed(params_.seed);
-  // Stationary start: u ~ N(0, 1), x_v ~ N(0, P_inf).
-  u_ = normal_();
-  const double n1 = normal_();
-  const double n2 = normal_();
-  x_v_ << std::sqrt(lateral_.stationary_var[0]) * n1, std::sqrt(lateral_.stationary_var[1]) * n2;
+  StartGust(lateral_, normal_, u_, x_v_);
 }
 
 void DrydenGust::Step() {
-  u_ = longitudinal_.a * u_ + longitudinal_.noise_gain * normal_();
-  const double n1 = normal_();
-  const double n2 = normal_();
-  x_v_ = lateral_.phi * x_v_ + lateral_.noise_factor * Eigen::Vector2d(n1, n2);
+  StepGust(longitudinal_, lateral_, normal_, u_, x_v_);
 }
 
 Eigen::Vector2d DrydenGust::gust_uv_mps() const {
-  return params_.sigma_mps * Eigen::Vector2d(u_, lateral_.output.dot(x_v_));
+  return GustUv(params_.sigma_mps, lateral_, u_, x_v_);
 }
 
 void WindParams::Validate() const {
@@ -176,12 +192,13 @@ WindField::WindField(WindParams params, int vehicle_count, double dt_s)
   if (params_.gusts) {
     const int processes =
         params_.correlation == GustCorrelation::kShared ? 1 : vehicle_count_;
-    gusts_.reserve(processes);
-    for (int i = 0; i < processes; ++i) {
-      DrydenParams p = *params_.gusts;
-      p.seed = VehicleGustSeed(params_.gusts->seed, i);
-      gusts_.emplace_back(p, dt_s_);
-    }
+    const DrydenParams& g = *params_.gusts;
+    longitudinal_ = DiscretiseLongitudinal(g.length_scale_m, g.airspeed_mps, dt_s_);
+    lateral_ = DiscretiseLateral(g.length_scale_m, g.airspeed_mps, dt_s_);
+    for (int i = 0; i < processes; ++i) seeds_.push_back(VehicleGustSeed(g.seed, i));
+    normals_.resize(seeds_.size());
+    u_.resize(seeds_.size());
+    x_v_.resize(seeds_.size());
   }
   air_ne_mps_.resize(vehicle_count_, 2);
   Reset();
@@ -189,13 +206,18 @@ WindField::WindField(WindParams params, int vehicle_count, double dt_s)
 
 void WindField::Reset() {
   step_ = 0;
-  for (DrydenGust& g : gusts_) g.Reset();
+  for (std::size_t i = 0; i < seeds_.size(); ++i) {
+    normals_[i].Seed(seeds_[i]);
+    StartGust(lateral_, normals_[i], u_[i], x_v_[i]);
+  }
   Update();
 }
 
 void WindField::Step() {
   ++step_;
-  for (DrydenGust& g : gusts_) g.Step();
+  for (std::size_t i = 0; i < seeds_.size(); ++i) {
+    StepGust(longitudinal_, lateral_, normals_[i], u_[i], x_v_[i]);
+  }
   Update();
 }
 
@@ -204,10 +226,12 @@ void WindField::Update() {
       params_.mean_ne_mps +
       params_.sinusoid_amplitude_ne_mps * std::sin(2.0 * kPi * time_s() / params_.sinusoid_period_s);
   const Vector2d& steady = steady_ne_mps_;
+  const double sigma = params_.gusts ? params_.gusts->sigma_mps : 0.0;
   for (int i = 0; i < vehicle_count_; ++i) {
     Vector2d w = steady;
-    if (!gusts_.empty()) {
-      const Eigen::Vector2d g = gusts_[gusts_.size() == 1 ? 0 : i].gust_uv_mps();
+    if (!seeds_.empty()) {
+      const std::size_t k = seeds_.size() == 1 ? 0 : static_cast<std::size_t>(i);
+      const Eigen::Vector2d g = GustUv(sigma, lateral_, u_[k], x_v_[k]);
       w += g[0] * axis_u_ne_ + g[1] * axis_v_ne_;
     }
     air_ne_mps_.row(i) = w.transpose();

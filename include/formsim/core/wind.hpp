@@ -171,7 +171,10 @@ std::uint64_t VehicleGustSeed(std::uint64_t seed, int index);
 /// The air's horizontal velocity at each vehicle of a team, at t_k = k dt:
 ///   w_i(t_k) = mean + A sin(2 pi t_k / P) + g_u,i(t_k) e_u + g_v,i(t_k) e_v,
 /// with e_u the mean's direction (North when the mean is zero) and e_v = [-e_u,E, e_u,N].
-/// Deterministic for its parameters, team size and dt; it knows nothing of the plant.
+/// Deterministic for its parameters, team size and dt; it knows nothing of the plant. Vehicle i's
+/// gusts are those of DrydenGust with the seed VehicleGustSeed(seed, i) (vehicle 0's for every
+/// vehicle under kShared); the field keeps the processes' discretisation once and each process's
+/// state (its generator, u and x_v) in arrays, so a step reads about 64 bytes per process.
 class WindField {
  public:
   /// @throws std::invalid_argument if @p params fails Validate(), @p vehicle_count < 1 or
@@ -202,7 +205,13 @@ class WindField {
   double dt_s_;
   Vector2d axis_u_ne_;
   Vector2d axis_v_ne_;
-  std::vector<DrydenGust> gusts_;  ///< none, one (shared) or one per vehicle
+  /// One discretisation for every process (they differ only in their seeds).
+  FirstOrderGustStep longitudinal_;
+  SecondOrderGustStep lateral_;
+  std::vector<std::uint64_t> seeds_;     ///< none, one (shared) or one per vehicle
+  std::vector<ZigguratNormal> normals_;  ///< each process's generator
+  std::vector<double> u_;                ///< each process's unit-variance longitudinal state
+  std::vector<Eigen::Vector2d> x_v_;     ///< each process's lateral state
   long long step_ = 0;
   Vector2d steady_ne_mps_ = Vector2d::Zero();
   TeamMatrix air_ne_mps_;
