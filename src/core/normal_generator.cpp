@@ -30,7 +30,7 @@ const ZigguratNormal::Tables& ZigguratTables() {
 }
 
 double Uniform53(std::uint64_t word) {  // [0, 1)
-  return static_cast<double>(word >> 11) * kTwoToMinus53;
+  return static_cast<double>(static_cast<std::int64_t>(word >> 11)) * kTwoToMinus53;
 }
 
 }  // namespace

@@ -67,7 +67,9 @@ class ZigguratNormal {
     const std::uint64_t word = bits_();
     const int layer = static_cast<int>(word & 127U);
     const bool negative = (word >> 7) & 1U;
-    const double x = static_cast<double>(word >> 11) * (1.0 / 9007199254740992.0) * tables_->x[layer];
+    // word >> 11 < 2^53: converted through int64_t, exactly, in one instruction.
+    const double x = static_cast<double>(static_cast<std::int64_t>(word >> 11)) *
+                     (1.0 / 9007199254740992.0) * tables_->x[layer];
     if (x < tables_->x[layer + 1]) return negative ? -x : x;  // inside the layer's rectangle
     return Slow(layer, x, negative);
   }
