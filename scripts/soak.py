@@ -10,7 +10,10 @@ A scenario draws a team size (1..12 mostly, a few of 13..30), a graph family (pa
 complete, star, explicit edges), a formation (regular polygon, positions, displacements), biases
 (constant, step, ramp, sinusoid, random walk; or the vehicle generator's), measurement noise, and
 optionally a network block (delay, loss, range), a safety block, the lagged plant's time constant
-and dynamic keys, an estimator model, and a plant (kinematic, lagged, dynamic). Runs are short:
+and dynamic keys, an estimator model, and a plant (kinematic, lagged, dynamic). The air and the
+airframe (_air(): a wind block with a sinusoid and Dryden gusts, the velocity reference, ground
+effect, downwash, the project's own MJCF test airframes) come from a second generator of the same
+(SEED, index), so the other draws are those of a soak without them. Runs are short:
 1 to 4 s of simulated time, 0.4 to 1.5 s on the dynamic plant. 3 % of the scenarios (when the
 kinematic plant is among --plants) are valid but Euler-unstable (_unstable()): their state runs
 away, and the run must end "diverged" (exit 3) with outputs consistent up to that step.
@@ -141,6 +144,46 @@ def _unstable(rng, seed, index):
              "engagement: {min_time_s: 0, bias_rate_threshold: 1.0e9}",
              "output: {log_every: 1}"]
     return "kinematic", "\n".join(lines) + "\n", n, 1
+
+
+# The project's own MJCF airframes (tests/mujoco/data), by absolute path.
+MJCF_AIRFRAMES = [os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "mujoco",
+                               "data", d) for d in ("x_style/quad.xml", "wrench_style/micro.xml")]
+
+
+def _air(seed, index, dynamic, dyn):
+    """The wind block's line (or None), and the air and airframe keys added to `dyn`."""
+    rng = random.Random((seed * 1000003 + index) ^ 0x5EED)
+    mjcf = dynamic and rng.random() < 0.15 and all(os.path.exists(f) for f in MJCF_AIRFRAMES)
+    if mjcf:
+        dyn["airframe"] = os.path.normpath(rng.choice(MJCF_AIRFRAMES))
+        dyn["inner_loop"] = "tuned"
+    if dynamic and rng.random() < 0.3:
+        dyn["velocity_reference"] = rng.choice(["ground", "air"])
+    if dynamic and not mjcf:
+        for key in ("ground_effect", "downwash"):
+            if rng.random() < 0.2:
+                dyn[key] = True
+    # An MJCF airframe has no drag: wind reaches it only through the air-referenced loop.
+    if rng.random() >= 0.3 or (mjcf and dyn.get("velocity_reference") != "air"):
+        return None
+    wind = {"mean_ne_mps": list(_pair(rng, -0.3, 0.3))}
+    if rng.random() < 0.4:
+        wind["sinusoid"] = {"amplitude_ne_mps": list(_pair(rng, -0.1, 0.1)),
+                            "period_s": _r(rng.uniform(0.5, 100.0))}
+    if rng.random() < 0.5:
+        gusts = {"model": "dryden", "correlation": rng.choice(["independent", "shared"]),
+                 "seed": rng.randrange(1000)}
+        if rng.random() < 0.2:
+            gusts["intensity"] = rng.choice(["light", "moderate", "severe"])
+        else:
+            gusts["sigma_mps"] = _r(rng.uniform(0.0, 0.5))
+        if rng.random() < 0.3:
+            gusts["length_scale_m"] = _r(rng.uniform(1.0, 300.0))
+        if rng.random() < 0.3:
+            gusts["airspeed_mps"] = _r(rng.uniform(0.1, 20.0))
+        wind["gusts"] = gusts
+    return f"wind: {_flow(wind)}"
 
 
 def generate(seed, index, plants=PLANTS):
@@ -281,6 +324,9 @@ def generate(seed, index, plants=PLANTS):
             dyn["aerodynamic_drag"] = False
         if rng.random() < 0.2:
             dyn["measurement_noise_std_m"] = _r(rng.uniform(0.0, 0.05))
+    wind = _air(seed, index, dynamic, dyn)
+    if wind:
+        lines.append(wind)
     if dyn:
         lines.append(f"dynamic: {_flow(dyn)}")
     return plant, "\n".join(lines) + "\n", n, log_every
