@@ -105,6 +105,22 @@ void RunStatistics::OnStep(const StepView& view) {
       min_separation_ = c;
       min_separation_time_s_ = view.t_s;
     }
+    if (airframe_span_m_ && !close_pairs_.empty()) {
+      // Vehicles flown at their own altitudes (the dynamic plant's poses) pass above one another:
+      // a pair more than a span apart in height does not touch.
+      if (const auto poses = view.plant.poses_W()) {
+        const double span = *airframe_span_m_;
+        close_pairs_.erase(std::remove_if(close_pairs_.begin(), close_pairs_.end(),
+                                          [&](const ClosestPair& c) {
+                                            const auto z = [&](int i) {
+                                              return (*poses)[static_cast<size_t>(i)].p_W.z();
+                                            };
+                                            const double dz = z(c.first) - z(c.second);
+                                            return std::abs(dz) >= span;
+                                          }),
+                           close_pairs_.end());
+      }
+    }
     if (airframe_span_m_) airframe_contacts_.Observe(view.t_s, close_pairs_);
   }
   if (const auto touching = view.plant.vehicle_contacts()) {

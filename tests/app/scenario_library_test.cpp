@@ -25,6 +25,7 @@
 #include "formsim/app/plant_factory.hpp"
 #include "formsim/core/separation.hpp"
 #include "formsim/io/scenario_loader.hpp"
+#include "formsim/sim/run_statistics.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "support/linalg_reference.hpp"
 #include "test_util.hpp"
@@ -272,6 +273,22 @@ TEST(DynamicLibraryTest, ReportTriangleFileIsTheBuiltInReportScenario) {
 
 INSTANTIATE_TEST_SUITE_P(Library, DynamicLibraryTest,
                          ::testing::Values("hexagon-cycle", "ring-12", "stacked-pair"), TestName);
+
+// The stacked pair flies one vehicle 2 m above the other at the same horizontal place: on the
+// dynamic plant, whose poses give the heights, that is no airframe contact; on the planar
+// kinematic plant, which ignores altitudes, the pair converges onto one place and is one.
+TEST(StackedPairTest, APairTwoMetresApartInHeightIsAnAirframeContactOnlyOnAPlanarPlant) {
+  const Scenario given = LoadScenarioFile((kLibraryDir / "stacked-pair.yaml").string());
+  for (const std::string plant : {"dynamic", "kinematic"}) {
+    ModelFiles models(DataDir() + "/models", given.dynamic.airframe);
+    const Scenario s = ScenarioForPlant(given, plant, models);
+    Simulation sim(s, MakePlant(s, plant, models));
+    RunStatistics statistics(models.airframe().span_m(), 1);
+    sim.AddObserver(&statistics);
+    ASSERT_EQ(sim.Run().status, RunStatus::kCompleted) << plant;
+    EXPECT_EQ(statistics.airframe_contacts().empty(), plant == "dynamic") << plant;
+  }
+}
 
 // The benchmark team on the dynamic plant (3000 vehicles in shards of 4): 0.2 s of resting and
 // lifting off, to show that it builds and flies (a whole run: docs/performance.md).

@@ -46,8 +46,8 @@ class RunStatistics final : public StepObserver {
   double min_separation_time_s() const { return min_separation_time_s_; }
   /// The span given to the constructor.
   std::optional<double> airframe_span_m() const { return airframe_span_m_; }
-  /// Intervals with a pair's horizontal centre distance below the span, sorted by start; empty
-  /// without a span.
+  /// Intervals with a pair's horizontal centre distance below the span (and, on a plant with
+  /// poses, its height difference too), sorted by start; empty without a span.
   std::vector<ContactInterval> airframe_contacts() const { return airframe_contacts_.intervals(); }
   size_t airframe_contact_count() const { return airframe_contacts_.count(); }
   /// Intervals in which the plant reported two vehicles touching (Plant::vehicle_contacts), with
