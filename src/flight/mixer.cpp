@@ -6,6 +6,20 @@
 #include <string>
 
 namespace formsim {
+namespace {
+
+// The largest k in [0, 1] that keeps u + k y within [lo, hi], entry by entry (u itself within).
+template <class Vector>
+double LargestFittingFraction(const Vector& u, const Vector& y, const Vector& lo, const Vector& hi) {
+  double k = 1.0;
+  for (Eigen::Index j = 0; j < u.size(); ++j) {
+    if (y[j] > 0.0) k = std::min(k, (hi[j] - u[j]) / y[j]);
+    if (y[j] < 0.0) k = std::min(k, (lo[j] - u[j]) / y[j]);
+  }
+  return std::max(k, 0.0);
+}
+
+}  // namespace
 
 Mixer::Mixer(const Airframe& airframe) {
   airframe.Validate();
@@ -48,12 +62,9 @@ MixerOutput Mixer::Mix(double thrust_n, const Eigen::Vector3d& moment_B_n_m) con
     out.saturated = true;
   }
   // Yaw last: the largest fraction in [0, 1] that keeps every rotor within limits.
-  double yaw_scale = 1.0;
-  for (int k = 0; k < 4; ++k) {
-    if (f_yaw[k] > 0.0) yaw_scale = std::min(yaw_scale, (f_max_n_ - f[k]) / f_yaw[k]);
-    if (f_yaw[k] < 0.0) yaw_scale = std::min(yaw_scale, (f_min_n_ - f[k]) / f_yaw[k]);
-  }
-  yaw_scale = std::max(yaw_scale, 0.0);
+  const double yaw_scale = LargestFittingFraction<Eigen::Vector4d>(
+      f, f_yaw, Eigen::Vector4d::Constant(f_min_n_),
+      Eigen::Vector4d::Constant(f_max_n_));
   if (yaw_scale < 1.0) out.saturated = true;
   out.yaw_scale = yaw_scale;
   f += yaw_scale * f_yaw;
@@ -160,12 +171,7 @@ AllocationMixerOutput AllocationMixer::Mix(double thrust_n, const Eigen::Vector3
   if (alpha != t) out.saturated = true;
   Eigen::VectorXd u = r + alpha * inverse_.col(0);
   // Yaw last: the largest fraction in [0, 1] that keeps every control within its range.
-  double k = 1.0;
-  for (Eigen::Index j = 0; j < n; ++j) {
-    if (y[j] > 0.0) k = std::min(k, (u_max_[j] - u[j]) / y[j]);
-    if (y[j] < 0.0) k = std::min(k, (u_min_[j] - u[j]) / y[j]);
-  }
-  k = std::max(k, 0.0);
+  const double k = LargestFittingFraction(u, y, u_min_, u_max_);
   if (k < 1.0) out.saturated = true;
   out.yaw_scale = k;
   u += k * y;

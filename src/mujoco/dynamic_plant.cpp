@@ -227,18 +227,18 @@ void DynamicPlant::AddAirEffects(QuadrotorTeam& team, int j) const {
   if (force_n > 0.0) team.AddForce(j, Eigen::Vector3d(0.0, 0.0, -force_n));
 }
 
+double DynamicPlant::TakeDesiredAttitude(QuadrotorTeam& team, int j,
+                                         const InnerLoopOutput& out) const {
+  team.SetAttitude(j, out.R_WD);
+  return config_.airframe.mass_kg *
+         (out.a_des_W_mps2 + Eigen::Vector3d(0.0, 0.0, team.gravity_mps2())).norm();
+}
+
 void DynamicPlant::ApplyRotorThrusts(QuadrotorTeam& team, int j,
                                      const InnerLoopOutput& out) const {
   Eigen::Vector4d thrusts_n = out.rotor_thrusts_n;
-  if (config_.ideal_attitude) {
-    // The body takes the desired attitude now; the collective is what the loop asked for
-    // along it, |F| = m |a_des + g e_z|, split evenly (no moment is needed).
-    team.SetAttitude(j, out.R_WD);
-    const double collective_n =
-        config_.airframe.mass_kg *
-        (out.a_des_W_mps2 + Eigen::Vector3d(0.0, 0.0, team.gravity_mps2())).norm();
-    thrusts_n.setConstant(collective_n / 4.0);
-  }
+  // ideal_attitude: the collective split evenly (no moment is needed).
+  if (config_.ideal_attitude) thrusts_n.setConstant(TakeDesiredAttitude(team, j, out) / 4.0);
   if (config_.ideal_motors) {
     team.SetRotorThrusts(j, thrusts_n);
   } else {
@@ -250,12 +250,10 @@ void DynamicPlant::ApplyControls(QuadrotorTeam& team, int j, const InnerLoopOutp
   const MjVehicle& v = config_.mjcf->vehicle;
   Eigen::VectorXd u = out.controls;
   if (config_.ideal_attitude) {
-    // As for the rotors: the desired attitude now, the collective |F| along it and no moment.
-    team.SetAttitude(j, out.R_WD);
-    const double collective_n =
-        config_.airframe.mass_kg *
-        (out.a_des_W_mps2 + Eigen::Vector3d(0.0, 0.0, team.gravity_mps2())).norm();
-    u = v.ControlFor(collective_n, Eigen::Vector3d::Zero()).cwiseMax(v.ctrl_min).cwiseMin(v.ctrl_max);
+    // ideal_attitude: the collective and no moment, within ctrlrange.
+    u = v.ControlFor(TakeDesiredAttitude(team, j, out), Eigen::Vector3d::Zero())
+            .cwiseMax(v.ctrl_min)
+            .cwiseMin(v.ctrl_max);
   }
   if (config_.ideal_motors) {
     team.SetControlStates(j, u);

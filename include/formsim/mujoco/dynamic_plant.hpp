@@ -196,6 +196,9 @@ class DynamicPlant final : public Plant {
   };
   /// Vehicle j's rotor thrusts from the inner loop's output (a built-in airframe).
   void ApplyRotorThrusts(QuadrotorTeam& team, int j, const InnerLoopOutput& out) const;
+  /// dynamic.ideal_attitude: vehicle j takes the desired attitude R_WD now (angular velocity
+  /// zero); returns the collective the loop asked for along it, |F| = m |a_des + g e_z|, N.
+  double TakeDesiredAttitude(QuadrotorTeam& team, int j, const InnerLoopOutput& out) const;
   /// Vehicle j's actuator controls from the inner loop's output (an MJCF airframe).
   void ApplyControls(QuadrotorTeam& team, int j, const InnerLoopOutput& out) const;
   void UpdatePositions();
